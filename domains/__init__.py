@@ -1,0 +1,1 @@
+"""Data package: world models (PDDL domains, arena and object catalogues, example tasks)."""

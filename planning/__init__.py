@@ -1,0 +1,1 @@
+"""Planning: PDDL problems from a world state, Fast Downward runs, plan parsing and validation."""

@@ -1,0 +1,1 @@
+"""The PyBullet world: youBot model, arena, objects, controllers, sensors and fault injection."""

@@ -1,0 +1,1 @@
+"""Skills: one small state machine per PDDL action, ticked once per simulation step."""
