@@ -21,7 +21,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("agent.cmd_run", "run one episode in PyBullet (default: a 3-object BTT, headless)"),
     "plan": ("planning.cmd_plan", "plan a task string or a PDDL domain/problem with Fast Downward"),
     "parse-task": ("agent.cmd_parse_task", "parse a referee-box task string and print it"),
-    "check-rules": ("agent.cmd_check_rules", "load .clp files into a fresh CLIPS and report errors"),
+    "check-rules": ("agent.cmd_check_rules", "load .clp files into a fresh CLIPS, report errors"),
     "replay": ("agent.cmd_replay", "reconstruct the beliefs at any step of a trace"),
     "bench": ("agent.cmd_bench", "benchmarks: planner, kb, sim, strategies"),
 }
@@ -55,7 +55,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     parser = _root_parser()
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name, (module_name, help_text) in COMMANDS.items():
+    for name, (_module_name, help_text) in COMMANDS.items():
         if name == chosen and module is not None:
             cmd = sub.add_parser(
                 name,

@@ -1,0 +1,65 @@
+"""Reconstruct the beliefs recorded in a trace at any step, and what changed around it.
+
+Beliefs are the facts alive after an event: a dict fact id -> fact text, built from
+the `assert` / `retract` events of `agent.trace`. A step is an event's `seq`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass
+class Replay:
+    """The beliefs after event `seq`, and the fact changes since the last `tick` event."""
+
+    seq: int
+    sim_time_s: float
+    facts: dict[str, str] = field(default_factory=dict)
+    changes: list[tuple[str, str, str]] = field(default_factory=list)  # (+/-, fact id, text)
+    event: dict[str, Any] | None = None
+    last_seq: int = -1  # the last event in the trace (to tell the user the range)
+
+
+def replay(events: Iterable[dict[str, Any]], step: int | None = None) -> Replay:
+    """Apply fact changes up to and including event `step` (None: the whole trace)."""
+    state = Replay(seq=-1, sim_time_s=0.0)
+    for event in events:
+        seq = int(event.get("seq", state.last_seq + 1))
+        state.last_seq = seq
+        if step is not None and seq > step:
+            continue  # keep reading to report the trace's extent
+        state.seq = seq
+        state.event = event
+        state.sim_time_s = float(event.get("sim_time_s", state.sim_time_s))
+        kind = event.get("kind")
+        if kind == "tick":
+            state.changes = []
+        elif kind == "assert":
+            state.facts[event["fact"]] = event["text"]
+            state.changes.append(("+", event["fact"], event["text"]))
+        elif kind == "retract":
+            text = state.facts.pop(event["fact"], event.get("text", ""))
+            state.changes.append(("-", event["fact"], text))
+    return state
+
+
+def _fact_number(fact_id: str) -> int:
+    digits = fact_id.rsplit("-", 1)[-1]
+    return int(digits) if digits.isdigit() else 0
+
+
+def format_replay(state: Replay) -> str:
+    """Human-readable beliefs and changes, facts in index order."""
+    lines = [f"step {state.seq} of {state.last_seq} (sim time {state.sim_time_s:.3f} s)"]
+    if state.event is not None:
+        lines.append(f"event: {state.event.get('kind')}")
+    lines.append(f"beliefs ({len(state.facts)} facts):")
+    for fact_id in sorted(state.facts, key=_fact_number):
+        lines.append(f"  {fact_id:>7} {state.facts[fact_id]}")
+    lines.append(f"changed since the last tick ({len(state.changes)}):")
+    for sign, fact_id, text in state.changes:
+        lines.append(f"  {sign} {fact_id:>7} {text}")
+    return "\n".join(lines)
