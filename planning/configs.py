@@ -1,0 +1,156 @@
+"""Named planner configurations: a registry name -> `PlannerConfig` (Fast Downward 26.6 syntax).
+
+- The driver's aliases that are one search (lama, lama-first, seq-sat-lama-2011,
+  seq-opt-lmcut, seq-opt-bjolp): their search strings, copied verbatim from the
+  driver's `aliases.py` (a test checks they still match), so they also run on the
+  fast path (in-process translation + the `downward` binary).
+- The driver's portfolios (seq-sat-fdss-*, seq-opt-fdss-*, ...): `alias=` only,
+  they run through the driver.
+- The ten 2016 parameter sets `2016-c{1,2}-w{1..5}`: lazy weighted A* over ff and
+  the landmark-sum heuristic (RHW landmarks with reasonable orders), preferred
+  operators from both, the heuristics' cost type normal (c1) or plus-one (c2),
+  weight w. Mercury's red-black heuristic does not exist in this Fast Downward;
+  ff is the closest stand-in.
+- `anytime`: lama-first's greedy phase, then lazy w-A* with w = 5, 4, 3, 2, 1
+  (plus-one costs), each phase bounded by the best cost so far, until the time
+  limit; every plan found is kept with the time it was found.
+- `default`: `anytime` on the compact domain (measured: see planning/bench.py and
+  the closing note of issue 2), `fast`: lama-first on the compact domain (one plan,
+  lowest latency, for replanning inside the knowledge base).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from agent.errors import PlanningError
+
+_LM = "landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false)"
+_LM_POS = "landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref={pref})"
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """How to call Fast Downward: search arguments for `downward`, or a driver alias."""
+
+    name: str
+    description: str
+    search: tuple[str, ...] = ()  # arguments for the downward binary, e.g. ("--search", "...")
+    alias: str | None = None  # driver-only alias (portfolios)
+    anytime: bool = False  # keeps improving until the time limit
+    variant: str = "main"  # domain variant the problem is written for: main | compact
+
+    def search_string(self) -> str:
+        """The search arguments as one line (for reports)."""
+        return f"--alias {self.alias}" if self.alias else " ".join(self.search)
+
+
+def _lama(pref: str) -> tuple[str, ...]:
+    lm = _LM_POS.format(pref=pref)
+    return (
+        "--search", "--if-unit-cost",
+        f"let(hlm,{lm},let(hff,ff(),iterated([lazy_greedy([hff,hlm],preferred=[hff,hlm]),"
+        "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=5),"
+        "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
+        "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
+        "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))",
+        "--if-non-unit-cost",
+        f"let(hlm1,eval_modify_costs({lm},cost_type=one),"
+        "let(hff1,eval_modify_costs(ff(),cost_type=one),"
+        f"let(hlm2,eval_modify_costs({lm},cost_type=plusone),"
+        "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
+        "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
+        "reopen_closed=false),"
+        "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false),"
+        "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=5),"
+        "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=3),"
+        "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=2),"
+        "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=1)],repeat_last=true)))))",
+        "--always",
+    )
+
+
+LAMA_FIRST = (
+    "--search",
+    f"let(hlm,eval_modify_costs({_LM},cost_type=one),"
+    "let(hff,eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))",
+)
+
+
+def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
+    """One 2016 parameter set: lazy w-A*, ff + landmarks with `cost_type`, preferred ops."""
+    return (
+        "--search",
+        f"let(hff,eval_modify_costs(ff(),cost_type={cost_type}),"
+        f"let(hlm,eval_modify_costs({_LM},cost_type={cost_type}),"
+        f"lazy_wastar([hff,hlm],preferred=[hff,hlm],w={w})))",
+    )
+
+
+def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1)) -> tuple[str, ...]:
+    """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight."""
+    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights)
+    return (
+        "--search",
+        f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
+        "let(hff1,eval_modify_costs(ff(),cost_type=one),"
+        f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
+        "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
+        "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
+        f"reopen_closed=false),{phases}],repeat_last=true)))))",
+    )
+
+
+def _registry() -> dict[str, PlannerConfig]:
+    configs = [
+        PlannerConfig("lama-first", "driver alias: greedy search, ff + landmarks, unit costs",
+                      LAMA_FIRST),
+        PlannerConfig("lama", "driver alias: LAMA 2011 anytime (pref=false)", _lama("false"),
+                      anytime=True),
+        PlannerConfig("seq-sat-lama-2011", "driver alias: LAMA 2011 anytime (pref=true)",
+                      _lama("true"), anytime=True),
+        PlannerConfig("seq-opt-lmcut", "driver alias: optimal A* with LM-cut",
+                      ("--search", "astar(lmcut())")),
+        PlannerConfig("seq-opt-bjolp", "driver alias: optimal A* with landmark cost partitioning",
+                      ("--search", "let(lmc,landmark_cost_partitioning(lm_reasonable_orders_hps("
+                       "lm_merged([lm_rhw(),lm_hm(m=1)]))),astar(lmc,lazy_evaluator=lmc))")),
+    ]
+    for portfolio in ("seq-sat-fdss-1", "seq-sat-fdss-2", "seq-sat-fdss-2014",
+                      "seq-sat-fdss-2018", "seq-sat-fdss-2023", "seq-opt-fdss-1",
+                      "seq-opt-fdss-2", "seq-opt-merge-and-shrink", "seq-sat-fd-autotune-1",
+                      "seq-sat-fd-autotune-2"):
+        configs.append(PlannerConfig(portfolio, "driver alias/portfolio (runs via the driver)",
+                                     alias=portfolio,
+                                     anytime=portfolio.startswith("seq-sat")))
+    for c, cost_type in ((1, "normal"), (2, "plusone")):
+        for w in range(1, 6):
+            configs.append(PlannerConfig(
+                f"2016-c{c}-w{w}",
+                f"2016 parameter set: lazy w-A* w={w}, ff + landmarks, cost type {cost_type}",
+                wastar_2016(cost_type, w)))
+    configs += [
+        PlannerConfig("anytime", "lama-first, then lazy w-A* w=5,4,3,2,1 until the time limit",
+                      anytime_search(), anytime=True),
+        PlannerConfig("anytime-compact", "anytime on the compact domain", anytime_search(),
+                      anytime=True, variant="compact"),
+        PlannerConfig("lama-first-compact", "lama-first on the compact domain", LAMA_FIRST,
+                      variant="compact"),
+    ]
+    return {c.name: c for c in configs}
+
+
+CONFIGS: dict[str, PlannerConfig] = _registry()
+CONFIGS["default"] = PlannerConfig("default", "anytime-compact: " + CONFIGS["anytime"].description,
+                                   anytime_search(), anytime=True, variant="compact")
+CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
+                                LAMA_FIRST, variant="compact")
+
+
+def get_config(name: str) -> PlannerConfig:
+    """The configuration called `name`; an unknown name raises PlanningError listing the known."""
+    try:
+        return CONFIGS[name]
+    except KeyError:
+        raise PlanningError(f"unknown planner config {name!r}; known: "
+                            + ", ".join(sorted(CONFIGS))) from None

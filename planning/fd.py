@@ -1,0 +1,299 @@
+"""Run Fast Downward (the planner inside the up-fast-downward wheel) and return a value.
+
+Two ways to call it, same result type:
+- `fast` (the default): translate in this process with the translator's own modules
+  (under a lock: its options are a module global and it prints to stdout, which is
+  captured into the log), then run the compiled `downward` binary on the SAS file.
+  This skips the driver's two interpreter start-ups (~190 ms per call).
+- `driver`: `python fast-downward.py` with its own `--overall-time-limit` and
+  `--overall-memory-limit`; needed for portfolios (`alias=` configs).
+Both run the search in a private temporary directory per call, in a new process
+group with CPU-time and address-space limits (`resource.setrlimit`), under our own
+wall-clock timeout that kills the whole group. The directory is polled while the
+search runs, so every anytime plan (`plan.1`, `plan.2`, ...) gets the time it
+appeared. Exit codes follow the driver's table: 0 solved, 10/11/12 unsolvable (12:
+an incomplete search gave up), 22/24 memory, 23 time, 30-37 errors; a run that
+wrote plans is SOLVED whatever its code (the anytime `lama` exits 23).
+
+The planner log is kept in `log_dir` when given, or in a kept temporary directory
+when the run did not solve; `RunResult.log_path` names it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import enum
+import importlib.util
+import io
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+from agent.errors import PlanningError
+from planning.configs import PlannerConfig
+from planning.plan import GroundAction, parse_plan_file
+
+
+class PlanStatus(enum.Enum):
+    """Outcome of a planner call."""
+
+    SOLVED = "SOLVED"
+    UNSOLVABLE = "UNSOLVABLE"
+    TIMEOUT = "TIMEOUT"
+    MEMOUT = "MEMOUT"
+    ERROR = "ERROR"
+
+
+EXIT_CODES: dict[int, tuple[PlanStatus, str]] = {
+    0: (PlanStatus.SOLVED, "solved"),
+    1: (PlanStatus.ERROR, "planner crashed"),
+    10: (PlanStatus.UNSOLVABLE, "translator proved the task unsolvable"),
+    11: (PlanStatus.UNSOLVABLE, "search proved the task unsolvable"),
+    12: (PlanStatus.UNSOLVABLE, "incomplete search found no plan (not a proof)"),
+    20: (PlanStatus.MEMOUT, "translator out of memory"),
+    21: (PlanStatus.TIMEOUT, "translator out of time"),
+    22: (PlanStatus.MEMOUT, "search out of memory"),
+    23: (PlanStatus.TIMEOUT, "search out of time"),
+    24: (PlanStatus.MEMOUT, "search out of time and memory"),
+    30: (PlanStatus.ERROR, "translator critical error"),
+    31: (PlanStatus.ERROR, "translator input error"),
+    32: (PlanStatus.ERROR, "search critical error"),
+    33: (PlanStatus.ERROR, "search input error"),
+    34: (PlanStatus.ERROR, "search unsupported feature"),
+    35: (PlanStatus.ERROR, "driver critical error"),
+    36: (PlanStatus.ERROR, "driver input error"),
+    37: (PlanStatus.ERROR, "driver unsupported feature"),
+}
+
+_TRANSLATE_LOCK = threading.Lock()
+
+
+@dataclass(frozen=True)
+class FoundPlan:
+    """One plan file the planner wrote, with the time (s since the call began) it appeared."""
+
+    actions: tuple[GroundAction, ...]
+    reported_cost: int | None
+    time_s: float
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What one planner call produced."""
+
+    status: PlanStatus
+    plans: tuple[FoundPlan, ...]
+    exit_code: int | None
+    planning_time_s: float
+    reason: str
+    log_path: Path | None
+    translate_time_s: float = 0.0
+    mode: str = "fast"
+
+    @property
+    def best(self) -> FoundPlan | None:
+        """The last (cheapest) plan, or None."""
+        return self.plans[-1] if self.plans else None
+
+
+@dataclass(frozen=True)
+class Planner:
+    """Where the wheel's planner lives."""
+
+    driver: Path
+    downward: Path
+
+
+@cache
+def locate_planner() -> Planner:
+    """Find fast-downward.py and the downward binary without importing up_fast_downward."""
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        raise PlanningError("up-fast-downward is not installed (pip install up-fast-downward)")
+    root = Path(next(iter(spec.submodule_search_locations))) / "downward"
+    planner = Planner(root / "fast-downward.py", root / "builds" / "release" / "bin" / "downward")
+    for path in (planner.driver, planner.downward):
+        if not path.exists():
+            raise PlanningError(f"the up-fast-downward wheel lacks {path}")
+    return planner
+
+
+def _limits(cpu_s: int, memory_mb: int):
+    def apply() -> None:
+        resource.setrlimit(resource.RLIMIT_CPU, (cpu_s, cpu_s + 1))
+        mem = memory_mb * 1024 * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (mem, mem))
+    return apply
+
+
+def translate_in_process(domain: Path, problem: Path, sas_file: Path) -> tuple[int, str]:
+    """Run FD's translator here; returns (exit code as the driver would give it, its output)."""
+    out = io.StringIO()
+    with _TRANSLATE_LOCK, contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+        try:
+            from fast_downward.translate import main as tmain
+            from fast_downward.translate import normalize, options, pddl_parser
+            options.set_options([str(domain), str(problem), "--sas-file", str(sas_file)])
+            task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
+            normalize.normalize(task)
+            sas_task = tmain.pddl_to_sas(task)
+            with open(sas_file, "w") as handle:
+                sas_task.output(handle)
+            code = 0
+        except pddl_parser.ParseError as exc:
+            print(exc)
+            code = 31
+        except SystemExit as exc:  # the translator exits on some input errors
+            code = exc.code if isinstance(exc.code, int) else 31
+        except MemoryError:
+            code = 20
+        except Exception as exc:  # a translator bug must become a value, not a crash
+            print(f"translator raised {type(exc).__name__}: {exc}")
+            code = 30
+    return code, out.getvalue()
+
+
+def _collect(workdir: Path, seen: dict[Path, float], start: float) -> None:
+    for path in workdir.glob("plan*"):
+        if path not in seen:
+            seen[path] = time.perf_counter() - start
+
+
+def _plan_order(path: Path) -> int:
+    suffix = path.name.partition(".")[2]
+    return int(suffix) if suffix.isdigit() else 0
+
+
+def _watch(cmd: list[str], workdir: Path, log, stdin, wall_s: float, cpu_s: int,
+           memory_mb: int, start: float) -> tuple[int | None, bool, dict[Path, float]]:
+    """Run `cmd`, polling for plan files; kill the group at the wall-clock deadline."""
+    seen: dict[Path, float] = {}
+    proc = subprocess.Popen(cmd, cwd=workdir, stdin=stdin, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True, preexec_fn=_limits(cpu_s, memory_mb))
+    deadline = start + wall_s
+    killed = False
+    while True:
+        try:
+            proc.wait(timeout=0.005)
+            break
+        except subprocess.TimeoutExpired:
+            _collect(workdir, seen, start)
+            if time.perf_counter() > deadline:
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+                killed = True
+                break
+    _collect(workdir, seen, start)
+    return proc.returncode, killed, seen
+
+
+def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limit_s: float = 10.0,
+                memory_limit_mb: int = 2048, log_dir: Path | None = None,
+                mode: str = "fast") -> RunResult:
+    """Plan `problem` with `config`; every outcome but misuse is a `RunResult` value."""
+    if mode not in ("fast", "driver"):
+        raise PlanningError(f"unknown planner mode {mode!r} (fast, driver)")
+    if time_limit_s <= 0:
+        raise PlanningError(f"time limit must be positive, got {time_limit_s}")
+    for path in (domain, problem):
+        if not Path(path).is_file():
+            raise PlanningError(f"PDDL file not found: {path}")
+    if config.alias:
+        mode = "driver"
+    planner = locate_planner()
+    start = time.perf_counter()
+    workdir = Path(tempfile.mkdtemp(prefix="youbot-fd-"))
+    log_file = workdir / "planner.log"
+    translate_s = 0.0
+    try:
+        with open(log_file, "w") as log:
+            cpu = max(1, int(time_limit_s + 1))
+            if mode == "fast":
+                sas = workdir / "output.sas"
+                code, output = translate_in_process(Path(domain).resolve(),
+                                                    Path(problem).resolve(), sas)
+                translate_s = time.perf_counter() - start
+                log.write(output)
+                log.flush()
+                if code != 0:
+                    exit_code, killed, seen = code, False, {}
+                else:
+                    cmd = [str(planner.downward), *config.search,
+                           "--internal-plan-file", str(workdir / "plan")]
+                    with open(sas) as stdin:
+                        exit_code, killed, seen = _watch(cmd, workdir, log, stdin,
+                                                         time_limit_s, cpu, memory_limit_mb,
+                                                         start)
+            else:
+                lead = ["--alias", config.alias] if config.alias else []
+                cmd = [sys.executable, str(planner.driver), "--plan-file", str(workdir / "plan"),
+                       "--overall-time-limit", f"{max(1, int(time_limit_s))}s",
+                       "--overall-memory-limit", f"{memory_limit_mb}M", *lead,
+                       str(Path(domain).resolve()), str(Path(problem).resolve()),
+                       *config.search]
+                exit_code, killed, seen = _watch(cmd, workdir, log, subprocess.DEVNULL,
+                                                 time_limit_s + 2, cpu + 2,
+                                                 memory_limit_mb + 512, start)
+        elapsed = time.perf_counter() - start
+        plans = tuple(
+            FoundPlan(*_parsed(path), seen[path])
+            for path in sorted(seen, key=_plan_order) if path.name.startswith("plan")
+            and path.stat().st_size > 0 and _complete(path))
+        status, reason = _status(exit_code, killed, plans)
+        log_path = _keep_log(log_file, log_dir, status)
+        return RunResult(status, plans, exit_code, elapsed, reason, log_path, translate_s, mode)
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+def _complete(path: Path) -> bool:
+    """A plan file counts once its cost line is written (a killed run may leave half a file)."""
+    return "; cost =" in path.read_text(encoding="utf-8", errors="replace")
+
+
+def _parsed(path: Path) -> tuple[tuple[GroundAction, ...], int | None]:
+    plan = parse_plan_file(path)
+    return plan.actions, plan.reported_cost
+
+
+def _status(exit_code: int | None, killed: bool, plans: tuple[FoundPlan, ...]
+            ) -> tuple[PlanStatus, str]:
+    if plans:
+        return PlanStatus.SOLVED, ""
+    if killed:
+        return PlanStatus.TIMEOUT, "wall-clock limit reached without a plan"
+    if exit_code is not None and exit_code < 0:
+        sig = -exit_code
+        if sig in (signal.SIGXCPU, signal.SIGKILL):
+            return PlanStatus.TIMEOUT, f"killed by signal {sig} (CPU limit)"
+        return PlanStatus.ERROR, f"planner killed by signal {sig}"
+    status, reason = EXIT_CODES.get(exit_code or 0, (PlanStatus.ERROR,
+                                                     f"unexpected exit code {exit_code}"))
+    if status is PlanStatus.SOLVED:  # exit 0 but no plan file
+        return PlanStatus.ERROR, "planner exited 0 without writing a plan"
+    return status, f"{reason} (exit code {exit_code})"
+
+
+def _keep_log(log_file: Path, log_dir: Path | None, status: PlanStatus) -> Path | None:
+    if log_dir is not None:
+        log_dir = Path(log_dir)
+        log_dir.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix="planner-", suffix=".log", dir=log_dir)
+        os.close(fd)
+        shutil.copyfile(log_file, name)
+        return Path(name)
+    if status is PlanStatus.SOLVED:
+        return None
+    kept = Path(tempfile.mkdtemp(prefix="youbot-fd-log-")) / "planner.log"
+    shutil.copyfile(log_file, kept)
+    return kept
