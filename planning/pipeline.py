@@ -1,0 +1,196 @@
+"""World state -> validated plan: the one call the knowledge base and the CLI make.
+
+`plan_world` writes the PDDL problem (goals by type assigned to instances), runs
+Fast Downward with a named configuration, validates every plan it wrote against
+the domain and problem (cost recomputed and compared with the planner's), maps
+compact-domain plans back to executable main-domain actions and validates those
+again against `domain.pddl`. A solved-but-invalid plan is returned as ERROR with
+the reason, never as SOLVED. Only misuse raises `PlanningError`.
+
+`plan_files` does the same for any IPC-style STRIPS domain/problem pair.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import tempfile
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from agent.errors import PlanningError
+from agent.paths import domain_dir
+from planning.compact import expand_compact_plan
+from planning.configs import PlannerConfig, get_config
+from planning.fd import PlanStatus, RunResult, run_planner
+from planning.pddl_model import Domain, Problem, load_domain, load_problem, parse_problem
+from planning.plan import GroundAction
+from planning.problem import Costs, write_problem
+from planning.validate import replay
+from planning.world import WorldState
+
+log = logging.getLogger(__name__)
+
+# domain variant -> file in domains/atwork
+VARIANT_DOMAINS: dict[str, str] = {"main": "domain.pddl", "compact": "domain-compact.pddl"}
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The validated outcome of one planning call."""
+
+    status: PlanStatus
+    plan: tuple[GroundAction, ...] = ()
+    cost: int | None = None
+    valid: bool = False
+    planning_time_s: float = 0.0
+    reason: str = ""
+    log_path: Path | None = None
+    anytime: tuple[tuple[float, int], ...] = ()  # (seconds since the call, cost) per plan
+    assignment: dict[int, str] = field(default_factory=dict)  # goal index -> object
+    config: str = ""
+    exit_code: int | None = None
+    problem_path: Path | None = None
+
+    def to_json(self) -> str:
+        """One JSON object (status, valid, cost, plan, planning_time_s, ...)."""
+        return json.dumps(self.as_dict(), sort_keys=True)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The fields as JSON-ready values."""
+        return {
+            "status": self.status.value,
+            "valid": self.valid,
+            "cost": self.cost,
+            "length": len(self.plan),
+            "plan": [str(a) for a in self.plan],
+            "planning_time_s": round(self.planning_time_s, 4),
+            "reason": self.reason,
+            "log_path": str(self.log_path) if self.log_path else None,
+            "anytime": [[round(t, 4), c] for t, c in self.anytime],
+            "assignment": {str(k): v for k, v in self.assignment.items()},
+            "config": self.config,
+            "exit_code": self.exit_code,
+            "problem_path": str(self.problem_path) if self.problem_path else None,
+        }
+
+
+_DOMAINS: dict[tuple[str, float], Domain] = {}
+
+
+def _domain(path: Path) -> Domain:
+    """Parsed domain, cached by path and modification time."""
+    key = (str(Path(path).resolve()), Path(path).stat().st_mtime)
+    if key not in _DOMAINS:
+        _DOMAINS[key] = load_domain(path)
+    return _DOMAINS[key]
+
+
+def default_domain(variant: str = "main") -> Path:
+    """The atwork domain file of a variant."""
+    try:
+        return domain_dir() / VARIANT_DOMAINS[variant]
+    except KeyError:
+        raise PlanningError(f"unknown domain variant {variant!r}; known: "
+                            + ", ".join(VARIANT_DOMAINS)) from None
+
+
+def world_costs(arena: Any = None) -> dict[tuple[str, str], int]:
+    """Integer navigation costs of `arena` (default the 2015 arena) from planning.navcost."""
+    try:
+        from planning.navcost import integer_costs, path_lengths
+    except ImportError:
+        from planning.reference import load_cost_table
+        log.warning("planning.navcost is not available: using the 2016 integer cost table")
+        return load_cost_table()
+    if arena is None or isinstance(arena, str | Path):
+        from agent.arena import load_arena
+        arena = load_arena(arena or "2015")
+    return dict(integer_costs(path_lengths(arena)))
+
+
+def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
+               expand=None, main: tuple[Domain, Problem] | None = None) -> PlanResult:
+    """Validate every plan of `run`; expand compact plans and validate them on `main` too."""
+    base = PlanResult(run.status, planning_time_s=run.planning_time_s, reason=run.reason,
+                      log_path=run.log_path, config=config, exit_code=run.exit_code)
+    if run.status is not PlanStatus.SOLVED:
+        return base
+    anytime: list[tuple[float, int]] = []
+    best: tuple[tuple[GroundAction, ...], int] | None = None
+    for index, found in enumerate(run.plans):
+        verdict = replay(domain, problem, found.actions, found.reported_cost)
+        actions = found.actions
+        if verdict and expand is not None and main is not None:
+            actions = expand(found.actions)
+            verdict = replay(main[0], main[1], actions, found.reported_cost)
+        if not verdict:
+            where = f" at step {verdict.step} {verdict.action}" if verdict.step is not None \
+                and verdict.action is not None else ""
+            reason = f"plan {index + 1} of {len(run.plans)} is invalid{where}: {verdict.reason}"
+            log.error(reason)
+            if index == len(run.plans) - 1:
+                return replace(base, status=PlanStatus.ERROR, reason=reason,
+                               anytime=tuple(anytime))
+            continue
+        assert verdict.cost is not None
+        anytime.append((found.time_s, verdict.cost))
+        best = (actions, verdict.cost)
+    assert best is not None
+    return replace(base, plan=best[0], cost=best[1], valid=True, anytime=tuple(anytime))
+
+
+def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = None,
+               config: str = "default", time_limit_s: float = 10.0,
+               domain: Path | None = None, workdir: Path | None = None) -> PlanResult:
+    """Plan `world` with the named `config`; the plan is in executable domain.pddl actions.
+
+    `costs` maps (place, place) -> integer cost for every ordered pair (default: the
+    arena's navigation costs); `domain` overrides the config's domain file (the
+    problem is still written for the config's variant); `workdir` keeps the
+    problem file and the planner log there.
+    """
+    cfg: PlannerConfig = get_config(config)
+    costs = world_costs(arena) if costs is None else costs
+    domain_path = Path(domain) if domain is not None else default_domain(cfg.variant)
+    if not domain_path.is_file():
+        raise PlanningError(f"domain file not found: {domain_path}")
+    dom = _domain(domain_path)
+    written = write_problem(world, costs, variant=cfg.variant)
+    own_dir = workdir is None
+    work = Path(tempfile.mkdtemp(prefix="youbot-plan-")) if own_dir else Path(workdir)
+    work.mkdir(parents=True, exist_ok=True)
+    try:
+        problem_path = work / "problem.pddl"
+        problem_path.write_text(written.text, encoding="utf-8")
+        problem = parse_problem(written.text, str(problem_path))
+        run = run_planner(domain_path, problem_path, cfg, time_limit_s=time_limit_s,
+                          log_dir=None if own_dir else work)
+        expand = main = None
+        if cfg.variant == "compact" and domain is None:
+            main_text = write_problem(world, costs, variant="main").text
+            if not own_dir:
+                (work / "problem-main.pddl").write_text(main_text, encoding="utf-8")
+            main = (_domain(default_domain("main")), parse_problem(main_text, "problem-main"))
+
+            def expand(plan: tuple[GroundAction, ...]) -> tuple[GroundAction, ...]:
+                return expand_compact_plan(plan, world)
+        result = _validated(run, dom, problem, cfg.name, expand, main)
+        return replace(result, assignment=dict(written.assignment),
+                       problem_path=None if own_dir else problem_path)
+    finally:
+        if own_dir:
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def plan_files(domain: Path, problem: Path, *, config: str = "default",
+               time_limit_s: float = 10.0, log_dir: Path | None = None) -> PlanResult:
+    """Plan and validate any STRIPS domain/problem pair with action costs."""
+    cfg = get_config(config)
+    dom = load_domain(Path(domain))  # malformed files raise PlanningError (file:line)
+    prob = load_problem(Path(problem))
+    run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
+                      log_dir=log_dir)
+    return replace(_validated(run, dom, prob, cfg.name), problem_path=Path(problem))
