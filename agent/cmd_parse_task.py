@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
-from agent.arena import load_arena
+from agent.arena import Arena, load_arena
 from agent.errors import TaskSpecError
 from agent.task_files import TaskLine, default_task_spec, read_task_file
-from agent.taskspec import parse_task, task_world
+from agent.taskspec import Task, parse_task, task_world
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,12 +30,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also print the planner's initial world state (objects, goals)")
 
 
-def _world_json(task, arena) -> dict:
+def _world_json(task: Task, arena: Arena) -> dict[str, Any]:
     w = task_world(task, arena)
     return {"robot_at": w.robot_at, "objects": w.objects, "on": w.on,
             "containers": sorted(w.containers),
             "goals": [{"object_type": g.object_type, "place": g.place, "into": g.into}
                       for g in w.goals]}
+
+
+def _parse(item: TaskLine, arena: Arena) -> Task:
+    try:
+        return parse_task(item.spec, arena)
+    except TaskSpecError as exc:
+        if item.path is None:
+            raise
+        located = TaskSpecError(f"{item.path}:{item.line}: {exc}", None, item.spec)
+        located.column = exc.column
+        raise located from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,15 +57,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         spec = default_task_spec() if args.spec == "default" else args.spec
         lines = [TaskLine(path=None, line=0, spec=spec)]  # type: ignore[arg-type]
-    for item in lines:
-        try:
-            task = parse_task(item.spec, arena)
-        except TaskSpecError as exc:
-            if item.path is None:
-                raise
-            located = TaskSpecError(f"{item.path}:{item.line}: {exc}", None, item.spec)
-            located.column = exc.column
-            raise located from None
+    tasks = [_parse(item, arena) for item in lines]  # all or nothing: errors before output
+    for task in tasks:
         if args.json:
             out = task.to_json()
             if args.world:
