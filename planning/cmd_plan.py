@@ -68,9 +68,12 @@ def run(args: argparse.Namespace) -> int:
                             time_limit_s=args.time_limit, log_dir=out)
     else:
         if args.task:
-            from agent.taskspec import parse_task, task_world
-            task = parse_task(args.task, arena=args.arena)
-            world, costs = task_world(task, arena=args.arena), None
+            from agent.arena import load_arena
+            from agent.task_world import task_world
+            from agent.taskspec import parse_task
+            arena = load_arena(args.arena or "2015")
+            world, costs = task_world(parse_task(args.task, arena), arena), None
+            args.arena = arena
         else:
             from planning.reference import load_cost_table, reference_world
             world, costs = reference_world(), load_cost_table()

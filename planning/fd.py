@@ -163,7 +163,7 @@ def translate_in_process(domain: Path, problem: Path, sas_file: Path) -> tuple[i
 
 
 def _collect(workdir: Path, seen: dict[Path, float], start: float) -> None:
-    for path in workdir.glob("plan*"):
+    for path in sorted(workdir.glob("plan*"), key=_plan_order):
         if path not in seen:
             seen[path] = time.perf_counter() - start
 

@@ -119,8 +119,13 @@ def validate_with_up(domain_path: Path, problem_path: Path,
     from unified_planning.plans import ActionInstance, SequentialPlan
     from unified_planning.shortcuts import PlanValidator, get_environment
 
-    get_environment().credits_stream = None
-    upp = PDDLReader().parse_problem(str(domain_path), str(problem_path))
+    env = get_environment()
+    env.credits_stream = None
+    env.error_used_name = False  # atwork names objects like their types (gripper)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        upp = PDDLReader().parse_problem(str(domain_path), str(problem_path))
     steps = []
     for step in plan:
         try:

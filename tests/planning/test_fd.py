@@ -1,0 +1,74 @@
+"""The Fast Downward runner: solved, anytime, unsolvable, timeout, input error, both modes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from agent.paths import domain_dir
+from planning.configs import CONFIGS
+from planning.fd import PlanStatus, locate_planner, run_planner
+from planning.problem import write_problem
+from planning.randomtask import random_world
+from planning.validate import validate_files
+from planning.world import GoalSpec, WorldState
+
+
+def test_planner_is_found_in_the_wheel():
+    planner = locate_planner()
+    assert planner.driver.name == "fast-downward.py" and planner.downward.name == "downward"
+
+
+@pytest.mark.parametrize("mode", ["fast", "driver"])
+def test_solves_reference_in_both_modes(ref_files, mode):
+    result = run_planner(*ref_files, CONFIGS["seq-opt-lmcut"], time_limit_s=20, mode=mode)
+    assert result.status is PlanStatus.SOLVED and result.exit_code == 0
+    best = result.best
+    assert best is not None and best.reported_cost == 31
+    assert validate_files(*ref_files, best.actions, best.reported_cost).valid
+    assert result.log_path is None  # solved without a log dir: nothing kept
+
+
+def test_anytime_plans_get_cheaper_and_are_timed(ref_files, tmp_path):
+    result = run_planner(*ref_files, CONFIGS["anytime"], time_limit_s=10, log_dir=tmp_path)
+    costs = [p.reported_cost for p in result.plans]
+    assert result.status is PlanStatus.SOLVED and len(costs) >= 2
+    assert costs == sorted(costs, reverse=True) and costs[-1] == 31
+    times = [p.time_s for p in result.plans]
+    assert times == sorted(times) and times[-1] <= result.planning_time_s
+    for plan in result.plans:
+        assert validate_files(*ref_files, plan.actions, plan.reported_cost).valid
+    assert result.log_path is not None and result.log_path.parent == tmp_path
+    assert "Solution found" in result.log_path.read_text()
+
+
+def test_unsolvable_is_a_value_with_a_kept_log(tmp_path, ref_costs):
+    # an inserted (heavy) object can never be picked again, but the goal wants it moved
+    world = WorldState("start", {"r20-1": "r20", "c-1": "container_b"},
+                       on={"r20-1": "s1", "c-1": "s1"}, inserted={"r20-1": "c-1"},
+                       containers=frozenset({"c-1"}), goals=(GoalSpec("r20", "s5", obj="r20-1"),))
+    problem = tmp_path / "p.pddl"
+    problem.write_text(write_problem(world, ref_costs).text)
+    result = run_planner(domain_dir() / "domain.pddl", problem, CONFIGS["lama-first"],
+                         time_limit_s=10)
+    assert result.status is PlanStatus.UNSOLVABLE and result.exit_code in (10, 11, 12)
+    assert result.plans == () and result.log_path is not None and result.log_path.exists()
+
+
+def test_timeout_kills_the_search(tmp_path, ref_costs):
+    problem = tmp_path / "p.pddl"
+    problem.write_text(write_problem(random_world(14, seed=1), ref_costs).text)
+    result = run_planner(domain_dir() / "domain.pddl", problem, CONFIGS["seq-opt-lmcut"],
+                         time_limit_s=1.0)
+    assert result.status is PlanStatus.TIMEOUT, result.reason
+    assert result.planning_time_s < 3.0 and result.log_path is not None
+
+
+def test_translator_input_error_is_reported(tmp_path, ref_files):
+    problem = tmp_path / "bad.pddl"
+    problem.write_text(Path(ref_files[1]).read_text().replace("(:domain atwork)",
+                                                              "(:domain other)"))
+    result = run_planner(ref_files[0], problem, CONFIGS["lama-first"], time_limit_s=5)
+    assert result.status is PlanStatus.ERROR and result.exit_code == 31
+    assert result.log_path is not None
