@@ -26,7 +26,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     for name, (module_name, help_text) in BENCHES.items():
         bench = sub.add_parser(name, help=help_text)
         bench.set_defaults(_bench_module=module_name)
-        importlib.import_module(module_name).add_arguments(bench)
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name != module_name:
+                raise
+            continue  # that benchmark has not landed yet; the others still work
+        module.add_arguments(bench)
 
 
 def run(args: argparse.Namespace) -> int:
