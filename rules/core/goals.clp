@@ -1,0 +1,70 @@
+;;; goals.clp -- the goal lifecycle (CLIPS Executive):
+;;; FORMULATED -> SELECTED -> EXPANDED -> COMMITTED -> DISPATCHED -> FINISHED -> EVALUATED
+;;; -> RETRACTED, outcome COMPLETED, FAILED or REJECTED. One TRANSPORT goal at a time covers
+;;; every open task goal. Expansion is the strategy's (expand-planner.clp or rules-only.clp);
+;;; what follows a FAILED goal is the strategy's too (e.g. replan-on-failure.clp).
+
+(defrule goal-formulate-first
+  "The task has open task goals and no goal was formulated yet."
+  (task (state RUNNING))
+  (task-goal (state OPEN))
+  (not (goal))
+  =>
+  (formulate-goal nil))
+
+(defrule goal-formulate-continue
+  "The last goal completed but task goals are still open (e.g. one was left unassigned)."
+  (task (state RUNNING))
+  (task-goal (state OPEN))
+  (goal (id ?id) (mode EVALUATED) (outcome COMPLETED))
+  (not (goal (parent ?id)))
+  (test (< (goal-count) (param max-goals 10)))
+  =>
+  (formulate-goal ?id))
+
+(defrule goal-select
+  ?g <- (goal (mode FORMULATED))
+  (not (goal (mode SELECTED|EXPANDED|COMMITTED|DISPATCHED|FINISHED)))
+  =>
+  (modify ?g (mode SELECTED)))
+
+(defrule goal-commit
+  ?g <- (goal (id ?id) (mode EXPANDED))
+  (plan (goal-id ?id))
+  =>
+  (modify ?g (mode COMMITTED)))
+
+(defrule goal-dispatch
+  ?g <- (goal (mode COMMITTED))
+  =>
+  (modify ?g (mode DISPATCHED)))
+
+(defrule goal-plan-completed
+  "Every action of a (non-incremental) plan reached FINAL."
+  ?g <- (goal (id ?id) (mode DISPATCHED))
+  (plan (id ?p) (goal-id ?id) (incremental FALSE))
+  (not (plan-action (plan-id ?p) (state ~FINAL)))
+  =>
+  (modify ?g (mode FINISHED) (outcome COMPLETED)))
+
+(defrule goal-plan-action-failed
+  "An action of a (non-incremental) plan FAILED: the goal fails with the action's reason."
+  ?g <- (goal (id ?id) (mode DISPATCHED))
+  (plan (id ?p) (goal-id ?id) (incremental FALSE))
+  (plan-action (plan-id ?p) (state FAILED) (action-name ?n) (param-values $?v)
+               (failure-reason ?r) (message ?m))
+  =>
+  (modify ?g (mode FINISHED) (outcome FAILED)
+          (message (str-cat ?n " " (implode$ ?v) ": " ?r (if (neq ?m "") then " " else "") ?m))))
+
+(defrule goal-evaluate
+  (declare (salience -10))
+  ?g <- (goal (mode FINISHED))
+  =>
+  (modify ?g (mode EVALUATED)))
+
+(defrule goal-retract
+  (declare (salience -20))
+  ?g <- (goal (mode EVALUATED))
+  =>
+  (modify ?g (mode RETRACTED)))

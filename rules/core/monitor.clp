@@ -1,0 +1,62 @@
+;;; monitor.clp -- observations against beliefs. An observation is the truth: a belief it
+;;; contradicts is removed (and replaced when the object was seen elsewhere), a
+;;; belief-mismatch fact records what changed; recovery rules decide what it means.
+
+(deffunction dispatched-goal ()
+  (bind ?id nil)
+  (do-for-fact ((?g goal)) (eq ?g:mode DISPATCHED) (bind ?id ?g:id))
+  ?id)
+
+(deffunction mark-lost (?o)
+  (if (not (any-factp ((?s object-status)) (eq ?s:name ?o)))
+    then (assert (object-status (name ?o) (status LOST)))))
+
+(defrule monitor-platform-missing
+  (declare (salience 20))
+  (observation (kind platform-contents) (objects $?seen))
+  ?s <- (wm-fact (predicate stored) (args ?o ?slot))
+  (test (not (member$ ?o ?seen)))
+  =>
+  (retract ?s)
+  (belief-remove occupied ?slot)
+  (assert (belief-mismatch (id (next-id)) (kind MISSING) (predicate stored) (args ?o ?slot)
+                           (goal-id (dispatched-goal))))
+  (mark-lost ?o))
+
+(defrule monitor-object-not-seen
+  (declare (salience 20))
+  (observation (kind objects-at) (location ?l) (objects $?seen))
+  ?b <- (wm-fact (predicate on) (args ?o ?l))
+  (test (not (member$ ?o ?seen)))
+  (not (wm-fact (predicate in) (args ?o ?)))
+  =>
+  (retract ?b)
+  (assert (belief-mismatch (id (next-id)) (kind MISSING) (predicate on) (args ?o ?l)
+                           (goal-id (dispatched-goal))))
+  (mark-lost ?o))
+
+(defrule monitor-object-seen-elsewhere
+  (declare (salience 20))
+  (observation (kind objects-at) (location ?l) (objects $? ?o $?))
+  ?b <- (wm-fact (predicate on) (args ?o ?l2&~?l))
+  =>
+  (retract ?b)
+  (belief-add on ?o ?l)
+  (assert (belief-mismatch (id (next-id)) (kind MOVED) (predicate on) (args ?o ?l2)
+                           (goal-id (dispatched-goal)))))
+
+(defrule monitor-lost-object-found
+  (declare (salience 20))
+  (observation (kind objects-at) (location ?l) (objects $? ?o $?))
+  ?s <- (object-status (name ?o) (status LOST))
+  (not (wm-fact (predicate on|stored) (args ?o ?)))
+  (not (wm-fact (predicate holding) (args ? ?o)))
+  =>
+  (retract ?s)
+  (belief-add on ?o ?l))
+
+(defrule monitor-observation-done
+  (declare (salience 19))
+  ?ob <- (observation)
+  =>
+  (retract ?ob))

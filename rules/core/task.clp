@@ -1,0 +1,73 @@
+;;; task.clp -- task goals: achieved, unachievable, and the task's final state.
+
+(deffunction task-final-state ()
+  (if (not (any-factp ((?t task-goal)) (neq ?t:state ACHIEVED)))
+    then COMPLETED
+    else (if (any-factp ((?t task-goal)) (eq ?t:state ACHIEVED)) then PARTIAL else FAILED)))
+
+(defrule task-goal-achieved
+  (declare (salience 25))
+  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into nil) (obj ?pin))
+  (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
+  (wm-fact (predicate on) (args ?o ?l))
+  (not (task-goal (achieved-by ?o)))
+  =>
+  (modify ?t (state ACHIEVED) (achieved-by ?o)))
+
+(defrule task-goal-achieved-into
+  (declare (salience 25))
+  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into ?c&~nil) (obj ?pin))
+  (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
+  (wm-fact (predicate on) (args ?o ?l))
+  (wm-fact (predicate in) (args ?o ?h))
+  (domain-object (name ?h) (kind ?hk&:(or (eq ?h ?c) (eq ?hk ?c))))
+  (not (task-goal (achieved-by ?o)))
+  =>
+  (modify ?t (state ACHIEVED) (achieved-by ?o)))
+
+(defrule task-goal-unassign-unusable
+  "A task goal assigned to a LOST or GIVEN-UP object is free for another instance."
+  (declare (salience 5))
+  ?t <- (task-goal (state OPEN) (assigned ?o&~nil))
+  (object-status (name ?o))
+  =>
+  (modify ?t (assigned nil)))
+
+(defrule task-goal-unachievable
+  "No usable instance of the kind is left for this task goal."
+  (declare (salience 4))
+  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (obj ?pin) (assigned nil))
+  (not (and (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
+            (not (object-status (name ?o)))
+            (not (task-goal (id ~?id) (achieved-by ?o)))
+            (not (task-goal (id ~?id) (state OPEN) (assigned ?o)))))
+  =>
+  (bind ?why (create$))
+  (do-for-all-facts ((?o domain-object) (?s object-status))
+                    (and (eq ?o:kind ?k) (eq ?s:name ?o:name))
+    (bind ?why (create$ ?why (str-cat ?o:name " " (lowcase ?s:status)))))
+  (modify ?t (state UNACHIEVABLE)
+          (reason (str-cat "no usable " ?k " left"
+                           (if (> (length$ ?why) 0) then (str-cat " (" (implode$ ?why) ")")
+                            else "")))))
+
+(defrule task-finished
+  "No goal is active and no task goal is open."
+  (declare (salience -30))
+  ?t <- (task (state RUNNING))
+  (not (goal (mode ~RETRACTED)))
+  (not (task-goal (state OPEN)))
+  =>
+  (modify ?t (state (task-final-state))))
+
+(defrule task-stuck
+  "No goal is active, task goals are still open, and nothing formulates a new goal."
+  (declare (salience -30))
+  ?t <- (task (state RUNNING))
+  (goal)
+  (not (goal (mode ~RETRACTED)))
+  (task-goal (state OPEN))
+  =>
+  (modify ?t (state (if (any-factp ((?g task-goal)) (eq ?g:state ACHIEVED)) then PARTIAL
+                     else FAILED))
+          (message "no goal left to pursue while task goals are open")))
