@@ -47,7 +47,7 @@ from agent.errors import ConfigError
 log = logging.getLogger(__name__)
 
 ALGORITHM_VERSION = 1
-MAX_SNAP_M = 0.5
+MAX_SNAP_M = 0.3
 
 Point = tuple[float, float]
 
