@@ -106,7 +106,16 @@ _LENGTHS: dict[tuple[str, float], dict[tuple[str, str], float]] = {}
 
 
 def _arena_key(arena: Arena) -> str:
-    return arena.source_hash or f"id-{id(arena)}"
+    """The arena file's hash, or a hash of the geometry for an arena built in code."""
+    if arena.source_hash:
+        return arena.source_hash
+    geometry = repr((arena.name, arena.places, arena.walls, arena.bounds, arena.resolution,
+                     arena.robot))
+    return "geometry-" + hashlib.sha256(geometry.encode()).hexdigest()
+
+
+def _where(arena: Arena) -> str:
+    return str(arena.source) if arena.source is not None else f"arena {arena.name}"
 
 
 def _inflation(arena: Arena, inflate_m: float | None) -> float:
@@ -288,7 +297,7 @@ def _compute_lengths(arena: Arena, inflate: float) -> dict[tuple[str, str], floa
         p = arena.places[name]
         node = graph.node_of(p.x, p.y)
         if node is None:
-            raise ConfigError(f"{arena.source}: place {name} at ({p.x:.3f}, {p.y:.3f}) is more "
+            raise ConfigError(f"{_where(arena)}: place {name} at ({p.x:.3f}, {p.y:.3f}) is more "
                               f"than {MAX_SNAP_M} m from free space (inflation {inflate} m)")
         nodes.append(node)
     dist, pred = dijkstra(graph.matrix, directed=False, indices=nodes, return_predecessors=True)
@@ -297,7 +306,7 @@ def _compute_lengths(arena: Arena, inflate: float) -> dict[tuple[str, str], floa
         for j in range(i + 1, len(names)):
             b = names[j]
             if not np.isfinite(dist[i, nodes[j]]):
-                raise ConfigError(f"{arena.source}: no path from {a} to {b} in arena "
+                raise ConfigError(f"{_where(arena)}: no path from {a} to {b} in arena "
                                   f"{arena.name} (inflation {inflate} m)")
             pa, pb = arena.places[a], arena.places[b]
             route = _route(graph, pred[i], nodes[i], nodes[j], (pa.x, pa.y), (pb.x, pb.y), True)

@@ -142,3 +142,17 @@ def test_unreachable_place_is_named(tmp_path: Path) -> None:
     bad.write_text(text)
     with pytest.raises(ConfigError, match=r"arena-trapped\.yaml: no path from \w+ to EXIT"):
         path_lengths(load_arena(bad), use_disk_cache=False)
+
+
+def test_arenas_built_in_code_are_cached_by_geometry(arena: Arena) -> None:
+    from agent.arena import Arena as A
+    walls = [w for w in arena.walls if w.name != "divider"]
+    open_arena = A(name="open", places=arena.places, walls=walls, bounds=arena.bounds,
+                   resolution=arena.resolution, robot=arena.robot)
+    same = A(name="open", places=arena.places, walls=list(walls), bounds=arena.bounds,
+             resolution=arena.resolution, robot=arena.robot)
+    lengths = path_lengths(open_arena, use_disk_cache=False)
+    assert lengths == path_lengths(same, use_disk_cache=False)
+    s1, s3 = arena.places["S1"], arena.places["S3"]
+    # without the divider S1 -> S3 is (nearly) straight
+    assert lengths[("S1", "S3")] < math.dist((s1.x, s1.y), (s3.x, s3.y)) + 0.1
