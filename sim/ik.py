@@ -1,0 +1,177 @@
+"""Analytic inverse kinematics of the youBot's 5-DOF arm, with an approach-pitch search.
+
+Frame: the robot's base frame (floor under the base centre, x forward, z up).
+J1 turns the arm's vertical plane; J2, J3, J4 form a planar 3-link chain in it;
+J5 rolls the gripper about the tool axis. "Math" angles are zero in the candle
+pose: theta1 = CANDLE1 - q1, theta2 = q2 - CANDLE2, theta3 = q3 - CANDLE3,
+theta4 = q4 - CANDLE4, theta5 = CANDLE5 - q5. The approach pitch is the tool
+axis' angle from straight up (pi = top-down, pi/2 = horizontal forward; negative
+when reaching backwards over the robot). A 5-DOF arm cannot take every
+orientation, so `solve` searches the pitch from top-down to horizontal and checks
+every joint limit (Bullet's own IK ignores them).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim import model as m
+
+LIMITS = tuple((j.lower, j.upper) for j in m.ARM_JOINTS)
+_EPS = 1e-6
+PITCH_STEP = math.radians(5.0)
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """An IK answer: `q` (URDF joint angles) and the pitch used, or `ok=False` and why."""
+
+    ok: bool
+    q: tuple[float, ...] = ()
+    pitch: float = 0.0
+    reason: str = ""
+
+
+def _rot(axis: str, a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    if axis == "x":
+        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _tf(rot: np.ndarray, xyz) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = rot
+    t[:3, 3] = xyz
+    return t
+
+
+def _joint_tf(spec: m.JointSpec, q: float) -> np.ndarray:
+    r, p, y = spec.rpy
+    rot = _rot("z", y) @ _rot("y", p) @ _rot("x", r)
+    ax = np.asarray(spec.axis, dtype=float)
+    axis_name = "xyz"[int(np.argmax(np.abs(ax)))]
+    rot = rot @ _rot(axis_name, q * float(ax[np.argmax(np.abs(ax))]))
+    return _tf(rot, spec.origin)
+
+
+def chain(q) -> list[np.ndarray]:
+    """Transforms (base frame) of arm_link_0..arm_link_5 and the tool centre point."""
+    t = _tf(np.eye(3), (m.ARM_MOUNT[0], m.ARM_MOUNT[1], m.BASE_LINK_Z + m.ARM_MOUNT[2]))
+    out = [t]
+    for spec, qi in zip(m.ARM_JOINTS, q, strict=True):
+        t = t @ _joint_tf(spec, qi)
+        out.append(t)
+    out.append(t @ _tf(np.eye(3), (0.0, 0.0, m.TCP_Z)))
+    return out
+
+
+def forward(q) -> tuple[np.ndarray, np.ndarray]:
+    """Tool centre point position and gripper rotation (columns: x, jaw y, tool z)."""
+    tcp = chain(q)[-1]
+    return tcp[:3, 3].copy(), tcp[:3, :3].copy()
+
+
+def within_limits(q, tol: float = 1e-4) -> str:
+    """'' if every joint is within its limits, else the first offending joint's name."""
+    for spec, qi in zip(m.ARM_JOINTS, q, strict=True):
+        if qi < spec.lower - tol or qi > spec.upper + tol:
+            return spec.name
+    return ""
+
+
+def _planar(r: float, z: float, pitch: float, elbow: int) -> tuple[float, float, float] | None:
+    """theta2..theta4 putting the TCP at (r, z) of the arm plane with the given pitch."""
+    s, c = math.sin(pitch), math.cos(pitch)
+    # Offset of the TCP from J4 in the arm plane: tool frame (WRIST_X, TOOL_LEN) rotated by pitch.
+    wr = r - (m.WRIST_X * c + m.TOOL_LEN * s)
+    wz = z - (-m.WRIST_X * s + m.TOOL_LEN * c)
+    dr, dz = wr - m.SHOULDER_R, wz - m.SHOULDER_Z
+    d2 = dr * dr + dz * dz
+    l2, l3 = m.UPPER_ARM, m.FOREARM
+    cos3 = (d2 - l2 * l2 - l3 * l3) / (2 * l2 * l3)
+    if cos3 > 1 + _EPS or cos3 < -1 - _EPS:
+        return None
+    t3 = elbow * math.acos(max(-1.0, min(1.0, cos3)))
+    t2 = math.atan2(dr, dz) - math.atan2(l3 * math.sin(t3), l2 + l3 * math.cos(t3))
+    t4 = pitch - t2 - t3
+    return t2, t3, t4
+
+
+def _wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def _roll(q4: tuple[float, ...], jaw_dir: np.ndarray) -> float | None:
+    """q5 that turns the jaw axis closest to `jaw_dir`, within limits (the jaw is symmetric)."""
+    base = chain((*q4, m.CANDLE[4]))[5][:3, :3]
+    d = base.T @ jaw_dir
+    t5 = math.atan2(-d[0], d[1])
+    lo, hi = LIMITS[4]
+    mid = (lo + hi) / 2
+    candidates = [m.CANDLE[4] - t5 + k * math.pi for k in range(-3, 4)]
+    ok = [c for c in candidates if lo - 1e-9 <= c <= hi + 1e-9]
+    return min(ok, key=lambda c: abs(c - mid)) if ok else None
+
+
+def _pitches(pitch: float | None, backwards: bool) -> list[float]:
+    if pitch is not None:
+        return [pitch]
+    n = round((math.pi / 2) / PITCH_STEP)
+    forward_pitches = [math.pi - k * PITCH_STEP for k in range(n + 1)]
+    return [-p for p in forward_pitches] if backwards else forward_pitches
+
+
+def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = None,
+          min_z: float = 0.0) -> IKResult:
+    """Joint angles putting the TCP at (x, y, z) (base frame), jaw closing along yaw + pi/2.
+
+    `pitch` None searches from top-down to horizontal (both forwards and, for
+    targets the arm must reach over its back, backwards). `min_z` is the lowest
+    height any joint or the TCP may take (the floor, or a table top minus a margin).
+    """
+    j1x, j1y = m.ARM_J1[0], m.ARM_J1[1]
+    heading = math.atan2(y - j1y, x - j1x)
+    dist = math.hypot(x - j1x, y - j1y)
+    jaw = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
+    reach = m.SHOULDER_R + m.UPPER_ARM + m.FOREARM + m.TOOL_LEN
+    dz = z - m.SHOULDER_Z
+    if math.hypot(max(dist - m.SHOULDER_R, 0.0), dz) > reach + 1e-9:
+        return IKResult(False, reason=f"out of reach: {math.hypot(dist, dz):.3f} m from the "
+                        f"shoulder, at most {reach:.3f} m")
+    last = "no approach pitch reaches the point"
+    # Branch 1: face the target (r > 0); branch 2: face away and reach backwards (r < 0).
+    for theta1, r, backwards in ((heading, dist, False), (_wrap(heading + math.pi), -dist, True)):
+        q1 = m.CANDLE[0] - theta1
+        if not LIMITS[0][0] - 1e-9 <= q1 <= LIMITS[0][1] + 1e-9:
+            last = f"arm_joint_1 limit: heading {math.degrees(theta1):.1f} deg"
+            continue
+        for p in _pitches(pitch, backwards):
+            for elbow in ((1, -1) if not backwards else (-1, 1)):
+                sol = _planar(r, z, p, elbow)
+                if sol is None:
+                    last = f"out of reach at pitch {math.degrees(p):.0f} deg"
+                    continue
+                t2, t3, t4 = sol
+                q4 = (q1, t2 + m.CANDLE[1], _wrap(t3) + m.CANDLE[2], _wrap(t4) + m.CANDLE[3])
+                bad = within_limits((*q4, m.CANDLE[4]))
+                if bad:
+                    last = f"{bad} limit at pitch {math.degrees(p):.0f} deg"
+                    continue
+                q5 = _roll(q4, jaw)
+                if q5 is None:
+                    last = "arm_joint_5 limit"
+                    continue
+                q = (*q4, q5)
+                frames = chain(q)
+                low = min(float(f[2, 3]) for f in frames[2:])
+                if low < min_z - 1e-6:
+                    last = f"arm below {min_z:.3f} m at pitch {math.degrees(p):.0f} deg"
+                    continue
+                return IKResult(True, tuple(float(v) for v in q), p)
+    return IKResult(False, reason=last)
