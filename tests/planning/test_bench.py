@@ -11,11 +11,11 @@ def test_tiny_bench_writes_csv_and_png(tmp_path, capsys):
     code = main(["bench", "planner", "--configs", "fast", "2016-c2-w5", "--sizes", "2",
                  "--runs", "1", "--time-limit", "5", "--costs", "1", "3", "--out", str(tmp_path)])
     assert code == 0
-    rows = list(csv.DictReader(open(tmp_path / "scalability.csv")))
+    rows = list(csv.DictReader((tmp_path / "scalability.csv").read_text().splitlines()))
     assert [(r["objects"], r["config"], r["solved"]) for r in rows] == [
         ("2", "fast", "1"), ("2", "2016-c2-w5", "1")]
     assert all(int(float(r["cost"])) > 0 for r in rows)
-    ranges = list(csv.DictReader(open(tmp_path / "cost_range.csv")))
+    ranges = list(csv.DictReader((tmp_path / "cost_range.csv").read_text().splitlines()))
     assert [r["status"] for r in ranges] == ["SOLVED", "SOLVED"]
     assert int(ranges[0]["length"]) >= 9 * 4  # 9 objects: pick, stage, unstage, place/insert
     assert (tmp_path / "scalability.png").stat().st_size > 0
