@@ -75,6 +75,7 @@ class Executive:
                  domain: str | Path | None = None,
                  costs: Mapping[tuple[str, str], int] | None = None,
                  arena: Any = None, planner_config: str = "default",
+                 replan_config: str | None = "fast",
                  time_limit_s: float = 10.0, run_limit: int = 100_000,
                  strategies_path: str | Path | None = None) -> None:
         self.strategy = strategy if isinstance(strategy, Strategy) else get_strategy(
@@ -85,9 +86,11 @@ class Executive:
         self.arena = arena
         self.run_limit = run_limit
         self.events: list[dict[str, Any]] = []
+        self._last_event: dict[tuple[str, int], dict[str, Any]] = {}
         self.gateway = Gateway({"trace-event": self._trace})
         self.expansion = PlannerExpansion(self.gateway, costs=self.costs, arena=arena,
-                                          config=planner_config, time_limit_s=time_limit_s)
+                                          config=planner_config, replan_config=replan_config,
+                                          time_limit_s=time_limit_s)
         self.gateway.set_handler("plan-goal", self.expansion)
         self.gateway.load(self.strategy.rule_files())
         self.gateway.reset()
@@ -110,6 +113,11 @@ class Executive:
         else:
             state, message = rest
             event.update(state=str(state), message=str(message))
+        # A fact version that changes no traced field (e.g. plan-action grounded) is no event.
+        key = (kind, event["id"])
+        if self._last_event.get(key) == event:
+            return
+        self._last_event[key] = event
         self.events.append(event)
 
     # ---- lifecycle ----

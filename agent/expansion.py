@@ -47,6 +47,7 @@ class PlanCall:
     planning_time_s: float
     wall_s: float
     reason: str = ""
+    config: str = ""
 
 
 @dataclass
@@ -57,6 +58,7 @@ class PlannerExpansion:
     costs: Mapping[tuple[str, str], int] | None = None
     arena: Any = None
     config: str = "default"
+    replan_config: str | None = "fast"  # for goals with a parent (replans); None: `config`
     time_limit_s: float = 10.0
     domain: Path | None = None
     calls: list[PlanCall] = field(default_factory=list)
@@ -78,18 +80,22 @@ class PlannerExpansion:
         from planning.pipeline import plan_world
 
         world, task_goal_ids = planning_world(self.gateway)
-        result = plan_world(world, arena=self.arena, costs=self.costs, config=self.config,
+        goal = self.gateway.find("goal", id=goal_id)
+        replan = bool(goal) and goal[0]["parent"] != "nil"
+        config = self.replan_config if replan and self.replan_config else self.config
+        result = plan_world(world, arena=self.arena, costs=self.costs, config=config,
                             time_limit_s=self.time_limit_s, domain=self.domain)
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
         if status == "solved" and result.valid:
             self._assert_plan(goal_id, result, task_goal_ids)
             call = PlanCall(goal_id, status, "EXPANDED", result.cost, len(result.plan),
-                            result.planning_time_s, wall)
+                            result.planning_time_s, wall, config=config)
             return "EXPANDED", f"plan of {len(result.plan)} actions, cost {result.cost}", call
         outcome = OUTCOMES.get(status, "FAILED")
         reason = result.reason or ("plan failed validation" if status == "solved" else status)
-        call = PlanCall(goal_id, status, outcome, None, 0, result.planning_time_s, wall, reason)
+        call = PlanCall(goal_id, status, outcome, None, 0, result.planning_time_s, wall, reason,
+                        config)
         return outcome, f"planner {status}: {reason}", call
 
     def _assert_plan(self, goal_id: int, result: Any, task_goal_ids: list[int]) -> None:

@@ -64,6 +64,7 @@ class _CaptureRouter(clips.Router):
         super().__init__("youbot-agent-router", 40)
         self._partial: dict[str, str] = {}
         self.errors: list[str] = []
+        self.loading = False  # load errors are raised as RulesError: log them at debug
 
     def query(self, name: str) -> bool:
         return name in _CAPTURED
@@ -77,7 +78,7 @@ class _CaptureRouter(clips.Router):
                 continue
             if name == "stderr":
                 self.errors.append(line)
-                log.error(line)
+                (log.debug if self.loading else log.error)(line)
             elif name == "stdwrn":
                 log.warning(line)
             else:
@@ -98,19 +99,27 @@ class _String(str):
     """Marks a value for a STRING slot (plain `str` values become symbols)."""
 
 
+_Symbol = clips.Symbol
+_PASS = frozenset((clips.Symbol, int, float))
+
+
 def _to_clips(value: Any) -> Any:
-    if isinstance(value, _String):
-        return str(value)
-    if isinstance(value, bool):
-        return clips.Symbol("TRUE" if value else "FALSE")
-    if isinstance(value, clips.Symbol | int | float):
+    """A Python value for a CLIPS slot: str -> SYMBOL, None -> nil, bool -> TRUE/FALSE."""
+    kind = type(value)
+    if kind is str:
+        return _Symbol(value)
+    if kind in _PASS:
         return value
-    if isinstance(value, str):
-        return clips.Symbol(value)
-    if isinstance(value, list | tuple):
-        return [_to_clips(v) for v in value]
+    if kind is list or kind is tuple:
+        return [_Symbol(v) if type(v) is str else _to_clips(v) for v in value]
+    if kind is _String:
+        return str(value)
     if value is None:
-        return clips.Symbol("nil")
+        return _Symbol("nil")
+    if kind is bool:
+        return _Symbol("TRUE" if value else "FALSE")
+    if isinstance(value, str):
+        return _Symbol(value)
     raise TypeError(f"cannot pass {value!r} to CLIPS")
 
 
@@ -187,12 +196,15 @@ class Gateway:
             if not path.is_file():
                 raise RulesError(f"{path}: rule file not found")
             self._router.take_errors()
+            self._router.loading = True
             try:
                 self.env.load(str(path))
             except clips.CLIPSError as exc:
                 problems = parse_load_errors(self._router.take_errors(), str(path))
                 text = "; ".join(str(p) for p in problems) or f"{path}: {exc}"
                 raise RulesError(text) from None
+            finally:
+                self._router.loading = False
             leftover = parse_load_errors(self._router.take_errors(), str(path))
             if leftover:
                 raise RulesError("; ".join(str(p) for p in leftover))

@@ -16,10 +16,11 @@
   "The last goal completed but task goals are still open (e.g. one was left unassigned)."
   (task (state RUNNING))
   (task-goal (state OPEN))
-  (goal (id ?id) (mode EVALUATED) (outcome COMPLETED))
+  ?g <- (goal (id ?id) (mode EVALUATED) (outcome COMPLETED))
   (not (goal (parent ?id)))
   (test (< (goal-count) (param max-goals 10)))
   =>
+  (modify ?g (mode RETRACTED))
   (formulate-goal ?id))
 
 (defrule goal-select

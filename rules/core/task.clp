@@ -5,6 +5,13 @@
     then COMPLETED
     else (if (any-factp ((?t task-goal)) (eq ?t:state ACHIEVED)) then PARTIAL else FAILED)))
 
+;;; The message of the most recent goal ("" if none).
+(deffunction last-goal-message ()
+  (bind ?best 0)
+  (bind ?msg "")
+  (do-for-all-facts ((?g goal)) (> ?g:id ?best) (bind ?best ?g:id) (bind ?msg ?g:message))
+  ?msg)
+
 (defrule task-goal-achieved
   (declare (salience 25))
   ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into nil) (obj ?pin))
@@ -42,14 +49,14 @@
             (not (task-goal (id ~?id) (achieved-by ?o)))
             (not (task-goal (id ~?id) (state OPEN) (assigned ?o)))))
   =>
-  (bind ?why (create$))
+  (bind ?why "")
   (do-for-all-facts ((?o domain-object) (?s object-status))
                     (and (eq ?o:kind ?k) (eq ?s:name ?o:name))
-    (bind ?why (create$ ?why (str-cat ?o:name " " (lowcase ?s:status)))))
+    (bind ?why (str-cat ?why (if (eq ?why "") then "" else ", ") ?o:name " "
+                        (lowcase ?s:status))))
   (modify ?t (state UNACHIEVABLE)
           (reason (str-cat "no usable " ?k " left"
-                           (if (> (length$ ?why) 0) then (str-cat " (" (implode$ ?why) ")")
-                            else "")))))
+                           (if (neq ?why "") then (str-cat " (" ?why ")") else "")))))
 
 (defrule task-finished
   "No goal is active and no task goal is open."
@@ -70,4 +77,5 @@
   =>
   (modify ?t (state (if (any-factp ((?g task-goal)) (eq ?g:state ACHIEVED)) then PARTIAL
                      else FAILED))
-          (message "no goal left to pursue while task goals are open")))
+          (message (str-cat "no goal left to pursue while task goals are open; last goal: "
+                            (last-goal-message)))))

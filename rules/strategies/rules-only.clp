@@ -196,12 +196,12 @@
   =>
   (modify ?goal (mode FINISHED) (outcome FAILED) (message "no applicable action")))
 
-(defrule ro-release-after-failed-pick
-  "A pick failed: the task goal is free again, so the rules may choose the object anew."
-  (declare (salience 7))
-  (plan-action (state FAILED) (action-name pick) (param-values ?o $?))
-  ?t <- (task-goal (state OPEN) (assigned ?o))
-  (not (wm-fact (predicate holding) (args ? ?o)))
-  (not (wm-fact (predicate stored) (args ?o ?)))
+(defrule ro-failed-pick-releases-goal
+  "A pick failed: its task goal is free again, so the rules may choose the object anew."
+  ?pa <- (plan-action (plan-id ?p) (state EXECUTION-FAILED) (action-name pick)
+                      (param-values ?o $?))
+  (plan (id ?p) (incremental TRUE))
   =>
-  (modify ?t (assigned nil)))
+  (do-for-all-facts ((?t task-goal)) (and (eq ?t:state OPEN) (eq ?t:assigned ?o))
+    (modify ?t (assigned nil)))
+  (modify ?pa (state FAILED)))
