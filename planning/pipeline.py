@@ -25,10 +25,17 @@ from agent.paths import domain_dir
 from planning.compact import expand_compact_plan
 from planning.configs import PlannerConfig, get_config
 from planning.fd import PlanStatus, RunResult, run_planner
-from planning.pddl_model import Domain, Problem, load_domain, load_problem, parse_problem
+from planning.pddl_model import (
+    Domain,
+    Problem,
+    UnsupportedPDDL,
+    load_domain,
+    load_problem,
+    parse_problem,
+)
 from planning.plan import GroundAction
 from planning.problem import Costs, write_problem
-from planning.validate import replay
+from planning.validate import replay, validate_with_up
 from planning.world import WorldState
 
 log = logging.getLogger(__name__)
@@ -189,8 +196,30 @@ def plan_files(domain: Path, problem: Path, *, config: str = "default",
                time_limit_s: float = 10.0, log_dir: Path | None = None) -> PlanResult:
     """Plan and validate any STRIPS domain/problem pair with action costs."""
     cfg = get_config(config)
-    dom = load_domain(Path(domain))  # malformed files raise PlanningError (file:line)
-    prob = load_problem(Path(problem))
+    try:
+        dom = load_domain(Path(domain))  # malformed files raise PlanningError (file:line)
+        prob = load_problem(Path(problem))
+    except UnsupportedPDDL as exc:  # valid PDDL beyond STRIPS: unified-planning validates
+        log.info("%s: validating with unified-planning", exc)
+        run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
+                          log_dir=log_dir)
+        return replace(_validated_up(run, Path(domain), Path(problem), cfg.name),
+                       problem_path=Path(problem))
     run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
                       log_dir=log_dir)
     return replace(_validated(run, dom, prob, cfg.name), problem_path=Path(problem))
+
+
+def _validated_up(run: RunResult, domain: Path, problem: Path, config: str) -> PlanResult:
+    """Validate the best plan with unified-planning (it reports no cost: the planner's is kept)."""
+    base = PlanResult(run.status, planning_time_s=run.planning_time_s, reason=run.reason,
+                      log_path=run.log_path, config=config, exit_code=run.exit_code)
+    if run.status is not PlanStatus.SOLVED or run.best is None:
+        return base
+    ok, why = validate_with_up(domain, problem, run.best.actions)
+    if not ok:
+        return replace(base, status=PlanStatus.ERROR,
+                       reason=f"unified-planning rejects the plan: {why}")
+    anytime = tuple((p.time_s, p.reported_cost) for p in run.plans if p.reported_cost is not None)
+    return replace(base, plan=run.best.actions, cost=run.best.reported_cost, valid=True,
+                   anytime=anytime)

@@ -79,3 +79,31 @@ def test_plan_files_on_any_strips_problem(ref_files):
 def test_plan_files_missing_file_names_it(ref_files, tmp_path):
     with pytest.raises(PlanningError, match=r"missing\.pddl"):
         plan_files(ref_files[0], tmp_path / "missing.pddl")
+
+
+DISJUNCTIVE_DOMAIN = """(define (domain lamps)
+  (:requirements :strips :typing :disjunctive-preconditions :action-costs)
+  (:types lamp)
+  (:predicates (on ?l - lamp) (key) (override))
+  (:functions (total-cost))
+  (:action switch :parameters (?l - lamp)
+    :precondition (or (key) (override))
+    :effect (and (on ?l) (increase (total-cost) 2)))
+  (:action take-key :parameters () :precondition (and) :effect (and (key)
+    (increase (total-cost) 1))))
+"""
+DISJUNCTIVE_PROBLEM = """(define (problem two) (:domain lamps)
+  (:objects a b - lamp)
+  (:init (= (total-cost) 0))
+  (:goal (and (on a) (on b)))
+  (:metric minimize (total-cost)))
+"""
+
+
+def test_plan_files_beyond_strips_is_validated_by_unified_planning(tmp_path):
+    domain, problem = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    domain.write_text(DISJUNCTIVE_DOMAIN)
+    problem.write_text(DISJUNCTIVE_PROBLEM)
+    result = plan_files(domain, problem, config="seq-opt-lmcut", time_limit_s=10)
+    assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 5
+    assert result.plan[0] == GroundAction("take-key", ())
