@@ -1,0 +1,190 @@
+"""Gripper: force-limited fingers; a grasp is confirmed by contacts of both fingers, then held.
+
+`close()` drives both fingers towards 0 with the force limit. When they stop, if
+both touch the same object, the object is held by a fixed constraint between the
+palm and the object (dynamic mode) or follows the palm (kinematic mode); while
+held, its collisions with the robot are off. `release()` opens the fingers and
+lets go. `break_grasp()` is the grasp-slip fault.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from sim import model as m
+from sim.control import DONE, IDLE, RUNNING, Control
+
+CONTACT_DIST = 0.0015  # m: kinematic mode counts a finger as touching within this
+STALL_STEPS = 12  # steps without finger motion before a move counts as finished
+HOLD_FORCE = 300.0  # N of the grasp constraint
+
+
+class Gripper:
+    """Two prismatic fingers and the grasp constraint; ticked by the World once per step."""
+
+    def __init__(self, world) -> None:
+        self.world = world
+        self.robot = world.robot
+        self.status = Control(IDLE)
+        self.holding: str | None = None
+        self._target = 0.0
+        self._closing = False
+        self._still = 0
+        self._last = (0.0, 0.0)
+        self._constraint: int | None = None
+        self.rel: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+        self.lost = False
+
+    # --- commands ----------------------------------------------------------------------
+    def open(self) -> Control:
+        """Open fully (does not release a held object: use `release`)."""
+        return self._move(self.robot.finger_travel, closing=False)
+
+    def close(self) -> Control:
+        """Close with the force limit; grasp whatever both fingers end up touching."""
+        return self._move(0.0, closing=True)
+
+    def release(self) -> Control:
+        """Let go of the held object and open."""
+        self._detach()
+        return self.open()
+
+    def width(self) -> float:
+        """Jaw opening between the finger faces (m)."""
+        ql, qr = self.robot.finger_q()
+        return m.FINGER_GAP_CLOSED + ql + qr
+
+    def finger_contacts(self, body: int | None = None) -> tuple[set[int], set[int]]:
+        """Bodies touching the left and the right finger (optionally only `body`)."""
+        out = []
+        for name in ("gripper_finger_link_l", "gripper_finger_link_r"):
+            link = self.robot.link[name]
+            hits: set[int] = set()
+            for b in self._candidates(body):
+                if self.world.mode == "dynamic":
+                    pts = p.getContactPoints(self.robot.body, b, link, -1,
+                                             physicsClientId=self.world.client)
+                else:
+                    pts = p.getClosestPoints(self.robot.body, b, CONTACT_DIST, link, -1,
+                                             physicsClientId=self.world.client)
+                if pts:
+                    hits.add(b)
+            out.append(hits)
+        return out[0], out[1]
+
+    def break_grasp(self) -> None:
+        """Drop the held object (fault): the constraint goes, the fingers stay."""
+        if self.holding is not None:
+            self._detach()
+            self.lost = True
+
+    # --- tick ---------------------------------------------------------------------------
+    def update(self, dt: float) -> Control:
+        """Advance the finger motion; on a finished close, try to grasp."""
+        if self.status.state != RUNNING:
+            return self.status
+        q = self.robot.finger_q()
+        if self.world.mode == "kinematic":
+            q = self._kinematic_step(q, dt)
+        moved = max(abs(q[0] - self._last[0]), abs(q[1] - self._last[1]))
+        self._last = q
+        self._still = self._still + 1 if moved < 1e-6 else 0
+        at_target = max(abs(q[0] - self._target), abs(q[1] - self._target)) < 2e-4
+        if at_target or self._still >= STALL_STEPS:
+            if self._closing:
+                self._try_grasp()
+            self.status = Control(DONE, progress=1.0)
+        return self.status
+
+    def follow(self) -> None:
+        """Kinematic mode: put the held object where the palm carries it."""
+        if self.holding is None or self.rel is None or self._constraint is not None:
+            return
+        pos, orn = self.robot.link_pose("gripper_palm_link")
+        wp, wo = p.multiplyTransforms(pos, orn, *self.rel)
+        body = self.world.objects[self.holding].body
+        p.resetBasePositionAndOrientation(body, wp, wo, physicsClientId=self.world.client)
+
+    # --- internals ----------------------------------------------------------------------
+    def _move(self, target: float, closing: bool) -> Control:
+        self._target = target
+        self._closing = closing
+        self._still = 0
+        self._last = self.robot.finger_q()
+        if self.world.mode == "dynamic":
+            for j in self.robot.finger_joints:
+                p.setJointMotorControl2(self.robot.body, j, p.POSITION_CONTROL,
+                                        targetPosition=target, force=m.FINGER_EFFORT,
+                                        maxVelocity=m.FINGER_VELOCITY,
+                                        physicsClientId=self.world.client)
+        self.status = Control(RUNNING)
+        return self.status
+
+    def _kinematic_step(self, q: tuple[float, float], dt: float) -> tuple[float, float]:
+        step = m.FINGER_VELOCITY * dt
+        new = []
+        for qi in q:
+            new.append(qi + float(np.clip(self._target - qi, -step, step)))
+        if self._closing and self.holding is None:
+            left, right = self.finger_contacts()
+            if left & right:  # both touch one object: stop where they are
+                return q
+        self.robot.set_finger_q(new[0])
+        return (new[0], new[0])
+
+    def _candidates(self, body: int | None) -> list[int]:
+        if body is not None:
+            return [body]
+        tcp = self.world.arm.tcp_world()
+        out = []
+        for obj in self.world.objects.values():
+            pos = self.world.body_position(obj.body)
+            if np.linalg.norm(pos - tcp) < 0.2:
+                out.append(obj.body)
+        return out
+
+    def _try_grasp(self) -> None:
+        if self.holding is not None:
+            return
+        left, right = self.finger_contacts()
+        both = sorted(left & right)
+        if not both:
+            return
+        body = both[0]
+        name = self.world.name_of(body)
+        self._attach(name, body)
+
+    def _attach(self, name: str, body: int) -> None:
+        client = self.world.client
+        ppos, porn = self.robot.link_pose("gripper_palm_link")
+        opos, oorn = p.getBasePositionAndOrientation(body, physicsClientId=client)
+        inv = p.invertTransform(ppos, porn)
+        self.rel = p.multiplyTransforms(*inv, opos, oorn)
+        for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
+            p.setCollisionFilterPair(self.robot.body, body, link, -1, 0, physicsClientId=client)
+        if self.world.mode == "dynamic":
+            self._constraint = p.createConstraint(
+                self.robot.body, self.robot.link["gripper_palm_link"], body, -1, p.JOINT_FIXED,
+                (0, 0, 0), self.rel[0], (0, 0, 0), self.rel[1], physicsClientId=client)
+            p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=client)
+            p.changeDynamics(body, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
+                             physicsClientId=client)
+        self.holding = name
+        self.lost = False
+        self.world.on_grasp(name)
+
+    def _detach(self) -> None:
+        if self.holding is None:
+            return
+        client = self.world.client
+        body = self.world.objects[self.holding].body
+        if self._constraint is not None:
+            p.removeConstraint(self._constraint, physicsClientId=client)
+            self._constraint = None
+        for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
+            p.setCollisionFilterPair(self.robot.body, body, link, -1, 1, physicsClientId=client)
+        name = self.holding
+        self.holding = None
+        self.rel = None
+        self.world.on_release(name)

@@ -1,0 +1,97 @@
+"""Heading schedule along a base path: which way the 0.58 x 0.38 m base faces at each point.
+
+The grid path is planned for the base's half width, so the rectangle fits only
+with a suitable heading. `plan_headings` resamples the path and searches
+(Dijkstra over sample x heading) for the headings with the least turning such
+that the footprint is free at every sample and every in-place turn sweeps free
+space (checked every 5 degrees), starting at the current heading and ending at
+the goal heading.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+
+SAMPLE_STEP = 0.05  # m between path samples
+FINE = 72  # sweep check resolution (5 degrees)
+COARSE_EVERY = 3  # candidate headings every 15 degrees
+TURN_COST = 0.3  # cost per radian turned (metres-equivalent), plus a constant per turn
+TURN_PENALTY = 0.05
+
+
+def _wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def resample(path: list[tuple[float, float]],
+             step: float = SAMPLE_STEP) -> list[tuple[float, float]]:
+    """Points every `step` metres along the polyline, every vertex kept."""
+    out = [path[0]]
+    for a, b in itertools.pairwise(path):
+        seg = math.dist(a, b)
+        n = max(1, math.ceil(seg / step))
+        for k in range(1, n + 1):
+            t = k / n
+            out.append((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
+    return out
+
+
+def plan_headings(footprint, points: list[tuple[float, float]], start: float,
+                  goal: float) -> list[float] | None:
+    """Heading after any turn at each point (held while driving on), or None if none is free.
+
+    The first entry may differ from `start` (a turn in place at the start); the last
+    entry is `goal`.
+    """
+    fine = [-math.pi + 2 * math.pi * k / FINE for k in range(FINE)]
+    cand = [_wrap(start), _wrap(goal), *fine[::COARSE_EVERY]]
+    n, n_c = len(points), len(cand)
+    free_f = footprint.free_table(points, fine)
+    free_c = footprint.free_table(points, cand)
+    free_c[0, 0] = True  # the robot is where it is
+    fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
+
+    def sweep(i: int, a: int, b: int) -> bool:
+        delta = _wrap(cand[b] - cand[a])
+        steps = round(abs(delta) / (2 * math.pi / FINE))
+        sign = 1 if delta > 0 else -1
+        idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
+        return bool(free_f[i, idx].all()) if idx else True
+
+    neighbours = {}
+    for j in range(n_c):
+        near = [k for k in range(n_c) if k != j and
+                (k < 2 or abs(_wrap(cand[k] - cand[j])) <= math.radians(31))]
+        neighbours[j] = near
+    dist = {(0, 0): 0.0}
+    prev: dict[tuple[int, int], tuple[int, int]] = {}
+    heap = [(0.0, 0, 0)]
+    while heap:
+        d, i, j = heapq.heappop(heap)
+        if d > dist.get((i, j), math.inf):
+            continue
+        if i == n - 1 and j == 1:
+            break
+        steps = []
+        if i + 1 < n and free_c[i + 1, j]:
+            steps.append((i + 1, j, 0.0))
+        for k in neighbours[j]:
+            if free_c[i, k] and sweep(i, j, k):
+                steps.append((i, k, TURN_COST * abs(_wrap(cand[k] - cand[j])) + TURN_PENALTY))
+        for ni, nk, cost in steps:
+            nd = d + cost
+            if nd < dist.get((ni, nk), math.inf) - 1e-12:
+                dist[(ni, nk)] = nd
+                prev[(ni, nk)] = (i, j)
+                heapq.heappush(heap, (nd, ni, nk))
+    if (n - 1, 1) not in dist:
+        return None
+    chain = [(n - 1, 1)]
+    while chain[-1] in prev:
+        chain.append(prev[chain[-1]])
+    result = [cand[0]] * n
+    for i, j in reversed(chain):
+        result[i] = cand[j]
+    return result

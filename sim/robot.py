@@ -1,0 +1,141 @@
+"""The youBot body in one PyBullet client: joint and link indices, base pose, slot poses.
+
+`Robot` loads the generated URDF (`sim.urdf`) with a fixed root (the virtual x / y /
+yaw joints move the base) and offers read/write access the controllers and
+sensors share. It holds no control logic.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+
+from sim import model as m
+from sim.urdf import write_urdf
+
+SLOTS: tuple[str, ...] = tuple(m.SLOT_XY)
+BASE_JOINTS = ("base_x_joint", "base_y_joint", "base_yaw_joint")
+ARM_JOINT_NAMES = tuple(j.name for j in m.ARM_JOINTS)
+FINGER_JOINTS = ("gripper_finger_joint_l", "gripper_finger_joint_r")
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Position of a centre in the world and its yaw (rad)."""
+
+    x: float
+    y: float
+    z: float
+    yaw: float = 0.0
+
+
+def yaw_of(quat) -> float:
+    """Yaw (about world z) of the body x axis of a quaternion."""
+    x, y, z, w = quat
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+class Robot:
+    """The loaded youBot: indices by name, base pose, arm and finger joint access."""
+
+    def __init__(self, client: int, finger_travel: float = m.FINGER_TRAVEL) -> None:
+        self.client = client
+        self.finger_travel = finger_travel
+        with tempfile.TemporaryDirectory(prefix="youbot-urdf-") as tmp:
+            path = write_urdf(Path(tmp) / "youbot.urdf", finger_travel)
+            self.body = p.loadURDF(str(path), useFixedBase=True, physicsClientId=client)
+        self.joint: dict[str, int] = {}
+        self.link: dict[str, int] = {"odom": -1}
+        for j in range(p.getNumJoints(self.body, physicsClientId=client)):
+            info = p.getJointInfo(self.body, j, physicsClientId=client)
+            self.joint[info[1].decode()] = j
+            self.link[info[12].decode()] = j
+        self.base_joints = [self.joint[n] for n in BASE_JOINTS]
+        self.arm_joints = [self.joint[n] for n in ARM_JOINT_NAMES]
+        self.finger_joints = [self.joint[n] for n in FINGER_JOINTS]
+        for j in range(p.getNumJoints(self.body, physicsClientId=client)):
+            # Disable the default velocity motors; controllers set their own.
+            p.setJointMotorControl2(self.body, j, p.VELOCITY_CONTROL, force=0.0,
+                                    physicsClientId=client)
+            p.changeDynamics(self.body, j, linearDamping=0.0, angularDamping=0.0,
+                             jointDamping=0.0, physicsClientId=client)
+        for name in ("gripper_finger_link_l", "gripper_finger_link_r"):
+            p.changeDynamics(self.body, self.link[name], lateralFriction=1.5,
+                             physicsClientId=client)
+
+    # --- base -----------------------------------------------------------------------
+    def base_pose(self) -> tuple[float, float, float]:
+        """(x, y, theta) of the base centre in the world."""
+        states = p.getJointStates(self.body, self.base_joints, physicsClientId=self.client)
+        return (states[0][0], states[1][0], math.atan2(math.sin(states[2][0]),
+                                                       math.cos(states[2][0])))
+
+    def base_velocity(self) -> tuple[float, float, float]:
+        """(vx, vy, wz) in the world frame."""
+        states = p.getJointStates(self.body, self.base_joints, physicsClientId=self.client)
+        return (states[0][1], states[1][1], states[2][1])
+
+    def set_base_pose(self, x: float, y: float, theta: float) -> None:
+        """Teleport the base (set-up, kinematic mode); velocities are zeroed."""
+        for j, v in zip(self.base_joints, (x, y, theta), strict=True):
+            p.resetJointState(self.body, j, v, 0.0, physicsClientId=self.client)
+
+    def base_to_world(self, bx: float, by: float, bz: float = 0.0) -> tuple[float, float, float]:
+        """A point in the base frame (floor under the base centre) in world coordinates."""
+        x, y, th = self.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        return (x + c * bx - s * by, y + s * bx + c * by, bz)
+
+    def world_to_base(self, wx: float, wy: float, wz: float = 0.0) -> tuple[float, float, float]:
+        """A world point in the base frame."""
+        x, y, th = self.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        dx, dy = wx - x, wy - y
+        return (c * dx + s * dy, -s * dx + c * dy, wz)
+
+    def slot_pose(self, slot: str) -> Pose:
+        """World pose of a platform slot's centre on the plate's top surface."""
+        if slot not in m.SLOT_XY:
+            raise KeyError(f"unknown platform slot {slot!r}; known: {', '.join(SLOTS)}")
+        sx, sy = m.SLOT_XY[slot]
+        x, y, z = self.base_to_world(sx, sy, m.slot_height())
+        return Pose(x, y, z, self.base_pose()[2])
+
+    # --- arm and fingers ------------------------------------------------------------
+    def arm_q(self) -> tuple[float, ...]:
+        """The five arm joint angles (URDF convention)."""
+        states = p.getJointStates(self.body, self.arm_joints, physicsClientId=self.client)
+        return tuple(s[0] for s in states)
+
+    def set_arm_q(self, q) -> None:
+        """Set the arm joints directly (set-up, kinematic mode)."""
+        for j, v in zip(self.arm_joints, q, strict=True):
+            p.resetJointState(self.body, j, float(v), 0.0, physicsClientId=self.client)
+
+    def finger_q(self) -> tuple[float, float]:
+        """Left and right finger positions (0 closed .. travel open)."""
+        states = p.getJointStates(self.body, self.finger_joints, physicsClientId=self.client)
+        return (states[0][0], states[1][0])
+
+    def set_finger_q(self, q: float) -> None:
+        """Set both fingers directly."""
+        for j in self.finger_joints:
+            p.resetJointState(self.body, j, float(q), 0.0, physicsClientId=self.client)
+
+    def link_pose(self, name: str) -> tuple[np.ndarray, tuple[float, ...]]:
+        """World position and orientation (quaternion) of a link frame."""
+        st = p.getLinkState(self.body, self.link[name], computeForwardKinematics=True,
+                            physicsClientId=self.client)
+        return np.array(st[4]), st[5]
+
+    def joint_values(self) -> list[float]:
+        """Every non-fixed joint's position (for state hashes)."""
+        out = []
+        for j in (*self.base_joints, *self.arm_joints, *self.finger_joints):
+            out.append(p.getJointState(self.body, j, physicsClientId=self.client)[0])
+        return out

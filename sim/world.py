@@ -1,0 +1,430 @@
+"""The simulated world: one PyBullet client with the arena, the youBot, objects, controllers,
+sensors and fault injection, stepped at 240 Hz in `dynamic` or `kinematic` fidelity.
+
+`dynamic` steps full physics (objects sleep when resting). `kinematic` has the
+same geometry, sensors and faults but no dynamics: the base follows the
+collision-checked path by resetting its joints, arm joints move at their velocity
+limits in sim time, a held object follows the palm, a released one drops onto
+whatever is below it and rides along when that is the robot's platform.
+`World.step()` ticks every controller once, then physics (or the kinematic
+update), then the faults. Same inputs and seed give the same states
+(`state_hash`); `rebuild()` resets the simulation and builds everything again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import math
+import struct
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+
+from agent.arena import load_arena
+from agent.catalogue import load_catalogue
+from agent.errors import SimError
+from sim import camera as cam
+from sim import model as m
+from sim import scene
+from sim.arm import FOLDED, ArmController
+from sim.base_controller import BaseController
+from sim.control import IDLE, Control
+from sim.faults import FaultProfile, FaultSampler, load_profile
+from sim.gripper import Gripper
+from sim.monitors import GraspMonitor, Laser, Odometry, PlatformMonitor
+from sim.perception import Perception
+from sim.placement import table_poses
+from sim.robot import Pose, Robot, yaw_of
+
+DT = 1.0 / 240.0
+MODES = ("dynamic", "kinematic")
+CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
+
+
+@dataclass
+class SimObject:
+    """One object in the world: instance name, catalogue type, body id."""
+
+    name: str
+    type: str
+    body: int
+
+
+@dataclass(frozen=True)
+class FaultEvent:
+    """A fault that fired: sim time, kind, detail."""
+
+    time: float
+    kind: str
+    detail: str
+
+
+class World:
+    """Arena + youBot + objects in one PyBullet client (never a module global)."""
+
+    def __init__(self, arena: str = "2015", mode: str = "dynamic", seed: int = 0,
+                 faults: str | FaultProfile = "none", gui: bool = False,
+                 start: str = "START", finger_travel: float = m.FINGER_TRAVEL) -> None:
+        if mode not in MODES:
+            raise SimError(f"unknown fidelity mode {mode!r}; known: {', '.join(MODES)}")
+        self.mode = mode
+        self.seed = int(seed)
+        self.profile = load_profile(faults) if isinstance(faults, str) else faults
+        self.arena = load_arena(arena)
+        self.catalogue = load_catalogue()
+        if start not in self.arena.places:
+            raise SimError(f"start place {start!r} is not in arena {self.arena.name}")
+        self.start = start
+        self.finger_travel = finger_travel
+        self.dt = DT
+        self._initial: list[tuple[str, list[str]]] = []
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if self.client < 0:
+            raise SimError("cannot connect to PyBullet (no display for --gui?)")
+        self._build()
+
+    # --- building ---------------------------------------------------------------------
+    def _build(self) -> None:
+        c = self.client
+        p.resetSimulation(physicsClientId=c)
+        p.setPhysicsEngineParameter(fixedTimeStep=DT, deterministicOverlappingPairs=1,
+                                    physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        self.time = 0.0
+        self.steps = 0
+        self.events: list[FaultEvent] = []
+        self.faults = FaultSampler(self.profile, self.seed)
+        self.placement_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 7]))
+        self.bodies = scene.build_arena(c, self.arena)
+        self.obstacles: list[tuple[int, float]] = []  # (body, removal time)
+        self.robot = Robot(c, self.finger_travel)
+        self.objects: dict[str, SimObject] = {}
+        self._by_body: dict[int, str] = {}
+        self._riders: dict[str, tuple] = {}
+        self._slip: tuple[str, float, np.ndarray, float] | None = None
+        self._drops: dict[str, float] = {}
+        self.base = BaseController(self)
+        self.base.on_path = self._on_path
+        self.arm = ArmController(self)
+        self.gripper = Gripper(self)
+        self.camera = cam.ArmCamera(self)
+        self.perception = Perception(self)
+        self.grasp_monitor = GraspMonitor(self)
+        self.platform = PlatformMonitor(self)
+        self.odometry = Odometry(self)
+        self.laser = Laser(self)
+        self.robot.set_base_pose(*self.arena.places[self.start].pose)
+        self.robot.set_arm_q(FOLDED)
+        self.robot.set_finger_q(self.finger_travel)
+        self.arm.hold_current()
+        self.gripper.open()
+        self.gripper.status = Control(IDLE)
+        placed = list(self._initial)
+        self._initial = []
+        for place, types in placed:
+            self.populate({place: types})
+
+    def rebuild(self) -> None:
+        """resetSimulation and build the same world again (same inputs, same seed)."""
+        self._build()
+
+    def populate(self, initial: Mapping[str, Sequence[str]]) -> dict[str, SimObject]:
+        """Put objects on tables: place name -> object types (task order). Returns new objects.
+
+        Instances are named `<type lower>-<k>`, k counting per type over every call.
+        """
+        made: dict[str, SimObject] = {}
+        for place_name, tokens in initial.items():
+            if place_name not in self.arena.places:
+                raise SimError(f"place {place_name!r} is not in arena {self.arena.name}")
+            place = self.arena.places[place_name]
+            types = []
+            for token in tokens:
+                name = self.catalogue.resolve(token)
+                if name is None:
+                    raise SimError(f"unknown object type {token!r} for place {place_name}")
+                types.append(self.catalogue[name])
+            taken = [self._footprint(o) for o in self.objects.values()
+                     if self.object_place(o.name) == place_name]
+            poses = table_poses(place, types, self.placement_rng, taken)
+            for otype, (x, y, z, yaw) in zip(types, poses, strict=True):
+                k = 1 + sum(1 for o in self.objects.values() if o.type == otype.name)
+                name = f"{otype.name.lower()}-{k}"
+                body = scene.spawn_object(self.client, otype, x, y, z, yaw)
+                obj = SimObject(name, otype.name, body)
+                self.objects[name] = obj
+                self._by_body[body] = name
+                made[name] = obj
+            self._initial.append((place_name, [t.name for t in types]))
+        return made
+
+    def _footprint(self, obj: SimObject) -> np.ndarray:
+        from sim.placement import GAP, _corners
+
+        pose = self.object_pose(obj.name)
+        sx, sy, _ = self.catalogue[obj.type].size
+        return _corners(pose.x, pose.y, pose.yaw, sx + GAP, sy + GAP)
+
+    # --- stepping -----------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Advance n steps of 1/240 s: controllers, physics or kinematics, faults."""
+        for _ in range(n):
+            self.base.update(self.dt)
+            self.arm.update(self.dt)
+            self.gripper.update(self.dt)
+            if self.mode == "dynamic":
+                p.stepSimulation(physicsClientId=self.client)
+                self.base.after_physics()
+            else:
+                self.gripper.follow()
+                self._move_riders()
+            self.steps += 1
+            self.time = self.steps * self.dt
+            self._fault_tick()
+
+    def run_until_idle(self, max_s: float = 60.0) -> None:
+        """Step until no controller is RUNNING (tests and scripts; skills tick instead)."""
+        limit = self.steps + int(max_s / self.dt)
+        while self.steps < limit and any(
+                c.status.running for c in (self.base, self.arm, self.gripper)):
+            self.step()
+
+    # --- queries ------------------------------------------------------------------------
+    def body_position(self, body: int) -> np.ndarray:
+        """World position of a body's base."""
+        return np.array(p.getBasePositionAndOrientation(body, physicsClientId=self.client)[0])
+
+    def name_of(self, body: int) -> str:
+        """Object name of a body id."""
+        return self._by_body[body]
+
+    def object_pose(self, name: str) -> Pose:
+        """World pose (centre, yaw of the long axis) of an object."""
+        obj = self.objects[name]
+        pos, orn = p.getBasePositionAndOrientation(obj.body, physicsClientId=self.client)
+        axis = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3) @ scene.long_axis(
+            self.catalogue[obj.type])
+        yaw = math.atan2(axis[1], axis[0]) if math.hypot(axis[0], axis[1]) > 1e-6 else yaw_of(orn)
+        return Pose(float(pos[0]), float(pos[1]), float(pos[2]), yaw)
+
+    def object_place(self, name: str) -> str | None:
+        """Where an object is: a place name (its table), a platform slot, gripper, floor, None."""
+        if name == self.gripper.holding:
+            return "gripper"
+        slot = self.platform.slot_of(name)
+        if slot is not None:
+            return slot
+        pose = self.object_pose(name)
+        for place_name, table in self.arena.tables().items():
+            c, s = math.cos(table.yaw), math.sin(table.yaw)
+            u = c * (pose.x - table.x) + s * (pose.y - table.y)
+            v = -s * (pose.x - table.x) + c * (pose.y - table.y)
+            if (abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2
+                    and table.height - 0.01 <= pose.z <= table.height + 0.15):
+                return place_name
+        return "floor" if pose.z < 0.10 else None
+
+    def base_in_collision(self) -> bool:
+        """Whether the base footprint touches a wall, a table or an obstacle."""
+        link = self.robot.link["base_link"]
+        bodies = self.bodies.obstacles() + [b for b, _ in self.obstacles]
+        return any(p.getClosestPoints(self.robot.body, b, 0.0, link, -1,
+                                      physicsClientId=self.client) for b in bodies)
+
+    def state_hash(self) -> str:
+        """sha256 over every joint and every object pose (exact floats)."""
+        h = hashlib.sha256()
+        values = list(self.robot.joint_values())
+        for name in sorted(self.objects):
+            pos, orn = p.getBasePositionAndOrientation(self.objects[name].body,
+                                                       physicsClientId=self.client)
+            h.update(name.encode())
+            values.extend(pos)
+            values.extend(orn)
+        for body, _ in self.obstacles:
+            values.extend(self.body_position(body))
+        h.update(struct.pack(f"<{len(values)}d", *values))
+        h.update(struct.pack("<q", self.steps))
+        return h.hexdigest()
+
+    # --- pictures -----------------------------------------------------------------------
+    def snapshot(self, path: Path, view: str = "overview", width: int = 640,
+                 height: int = 480) -> Path:
+        """Write a PNG from the overview camera, a robot close-up or the arm camera."""
+        if view == "arm":
+            return cam.save_png(self.camera.render(width, height), path)
+        if view == "overview":
+            x0, y0, x1, y1 = self.arena.bounds
+            cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+            eye, target, fov = (cx, cy - 4.2, 8.5), (cx, cy - 0.3, 0.0), 48.0
+        elif view == "robot":
+            x, y, th = self.robot.base_pose()
+            eye = (x - 1.3 * math.cos(th) + 0.6 * math.sin(th),
+                   y - 1.3 * math.sin(th) - 0.6 * math.cos(th), 1.1)
+            target, fov = (x + 0.2 * math.cos(th), y + 0.2 * math.sin(th), 0.2), 55.0
+        else:
+            raise SimError(f"unknown snapshot view {view!r} (overview, robot, arm)")
+        frame = cam.render(self.client, eye, target, (0, 0, 1), width, height, fov, far=20.0)
+        return cam.save_png(frame, path)
+
+    def close(self) -> None:
+        """Disconnect the PyBullet client."""
+        if self.client >= 0:
+            p.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- hooks from the gripper -------------------------------------------------------
+    def on_grasp(self, name: str) -> None:
+        """A grasp was made: forget riding, draw the slip fault."""
+        self._riders.pop(name, None)
+        self._drops.pop(name, None)
+        travel = self.faults.grasp_slip()
+        self._slip = None
+        if travel is not None:
+            self._slip = (name, travel, self.arm.tcp_world(), 0.0)
+
+    def on_release(self, name: str) -> None:
+        """An object was let go: kinematic mode drops it onto what is below."""
+        self._slip = None
+        if self.mode == "kinematic":
+            self._settle(name)
+
+    def fault_event(self, kind: str, detail: str) -> None:
+        """Record a fault that fired."""
+        self.events.append(FaultEvent(round(self.time, 6), kind, detail))
+
+    # --- kinematic helpers ------------------------------------------------------------
+    def _settle(self, name: str) -> None:
+        obj = self.objects[name]
+        otype = self.catalogue[obj.type]
+        pose = self.object_pose(name)
+        c = self.client
+        p.resetBasePositionAndOrientation(obj.body, (0, 0, -10), (0, 0, 0, 1), physicsClientId=c)
+        hit = p.rayTest((pose.x, pose.y, pose.z), (pose.x, pose.y, -0.05), physicsClientId=c)[0]
+        support_z = hit[3][2] if hit[0] >= 0 else 0.0
+        z = max(support_z, 0.0) + otype.size[2] / 2
+        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
+                                   scene.rest_rotation(otype))[1]
+        p.resetBasePositionAndOrientation(obj.body, (pose.x, pose.y, z), orn, physicsClientId=c)
+        if hit[0] == self.robot.body:
+            bpos, born = self.robot.link_pose("base_link")
+            inv = p.invertTransform(bpos, born)
+            self._riders[name] = p.multiplyTransforms(*inv, (pose.x, pose.y, z), orn)
+
+    def _move_riders(self) -> None:
+        if not self._riders:
+            return
+        bpos, born = self.robot.link_pose("base_link")
+        for name, rel in self._riders.items():
+            wp, wo = p.multiplyTransforms(bpos, born, *rel)
+            p.resetBasePositionAndOrientation(self.objects[name].body, wp, wo,
+                                              physicsClientId=self.client)
+
+    # --- faults -------------------------------------------------------------------------
+    def _fault_tick(self) -> None:
+        if self._slip is not None:
+            name, travel, last, acc = self._slip
+            tcp = self.arm.tcp_world()
+            acc += float(np.linalg.norm(tcp - last))
+            if acc >= travel and self.gripper.holding == name:
+                self.gripper.break_grasp()
+                self.fault_event("grasp_slip", name)
+                if self.mode == "kinematic":
+                    self._settle(name)
+                self._slip = None
+            else:
+                self._slip = (name, travel, tcp, acc)
+        if self.obstacles and self.obstacles[0][1] <= self.time:
+            body, _ = self.obstacles.pop(0)
+            p.removeBody(body, physicsClientId=self.client)
+        if self.steps % CHECK_PERIOD == 0 and self.objects:
+            self._platform_faults()
+
+    def _platform_faults(self) -> None:
+        contents = {n for n in self.platform.contents().values() if n is not None}
+        for name in list(self._drops):
+            if name not in contents:
+                del self._drops[name]
+        for name in sorted(contents):
+            if name not in self._drops:
+                self._drops[name] = self.base.distance_m + self.faults.platform_drop_distance()
+            elif self.base.distance_m >= self._drops[name]:
+                self._drop_off_platform(name)
+
+    def _drop_off_platform(self, name: str) -> None:
+        del self._drops[name]
+        self._riders.pop(name, None)
+        obj = self.objects[name]
+        otype = self.catalogue[obj.type]
+        slot = self.platform.slot_of(name) or "platform-middle"
+        sx, sy = m.SLOT_XY[slot]
+        x, y, _ = self.robot.base_to_world(sx - 0.30, sy)
+        yaw = self.robot.base_pose()[2]
+        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
+                                   scene.rest_rotation(otype))[1]
+        p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
+                                          physicsClientId=self.client)
+        self.fault_event("platform_drop", f"{name} from {slot}")
+
+    def _on_path(self, path: list[tuple[float, float]]) -> None:
+        hit, where = self.faults.blocked_path()
+        length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+        if hit and length > 1.2:
+            x, y = _point_along(path, where * length)
+            body = scene.spawn_obstacle(self.client, x, y)
+            self.obstacles.append((body, self.time + self.profile.blocked_duration_s))
+            self.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f})")
+        self._object_moved(path)
+
+    def _object_moved(self, path: list[tuple[float, float]]) -> None:
+        here = self._place_near(path[0])
+        goal = self._place_near(path[-1])
+        candidates = [n for n in sorted(self.objects)
+                      if self.object_place(n) in self.arena.tables() and
+                      self.object_place(n) not in (here, goal)]
+        pick = self.faults.object_moved(len(candidates))
+        if pick is None:
+            return
+        name = candidates[pick]
+        src = self.object_place(name)
+        rng = self.faults.generator("object_moved")
+        options = sorted(t for t in self.arena.tables() if t not in (src, here, goal))
+        dest = options[int(rng.integers(len(options)))]
+        otype = self.catalogue[self.objects[name].type]
+        taken = [self._footprint(o) for o in self.objects.values()
+                 if o.name != name and self.object_place(o.name) == dest]
+        try:
+            (x, y, z, yaw), = table_poses(self.arena.places[dest], [otype], rng, taken)
+        except SimError:
+            return
+        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
+                                   scene.rest_rotation(otype))[1]
+        p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
+                                          physicsClientId=self.client)
+        self.fault_event("object_moved", f"{name} from {src} to {dest}")
+
+    def _place_near(self, xy: tuple[float, float]) -> str | None:
+        for name, place in self.arena.places.items():
+            if math.dist(xy, (place.x, place.y)) < 0.3:
+                return name
+        return None
+
+
+def _point_along(path: list[tuple[float, float]], distance: float) -> tuple[float, float]:
+    for a, b in itertools.pairwise(path):
+        seg = math.dist(a, b)
+        if distance <= seg and seg > 0:
+            t = distance / seg
+            return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+        distance -= seg
+    return path[-1]
