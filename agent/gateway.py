@@ -145,6 +145,7 @@ class Gateway:
             "log-info": lambda *parts: logging.getLogger("agent.rules").info(
                 "".join(str(p) for p in parts)),
             "now": lambda: time.monotonic() - self._t0,
+            "trace-event": lambda *_event: None,
         }
         self._handlers = {**defaults, **handlers}
         for name in PYTHON_FUNCTIONS:

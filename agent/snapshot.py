@@ -16,7 +16,7 @@ from typing import Any
 
 import clips
 
-from agent.gateway import Gateway, clips_string
+from agent.gateway import Gateway
 from agent.pddl_facts import DomainModel
 from planning.world import GRIPPER, ROBOT, GoalSpec, WorldState
 
@@ -145,7 +145,7 @@ def _decode(value: Any) -> Any:
     if isinstance(value, list):
         return [_decode(v) for v in value]
     if isinstance(value, dict):
-        return clips_string(value["string"])
+        return str(value["string"])  # a CLIPS STRING (symbols are clips.Symbol)
     if isinstance(value, str):
         return clips.Symbol(value)
     return value

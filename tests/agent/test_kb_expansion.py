@@ -1,0 +1,118 @@
+"""Planner expansion: validated plans become plan-action facts; planning outcomes become goal
+outcomes with a reason; the execution interface's misuse and monitor behaviour."""
+
+from __future__ import annotations
+
+import pytest
+from kb_scenarios import TASK_2016
+
+from agent.bench_kb import TASK_5
+from agent.errors import RulesError, SkillError
+from agent.exec_interface import Observation, SkillResult
+from agent.executive import Executive
+from agent.snapshot import beliefs
+from agent.taskspec import parse_task
+from planning.reference import load_cost_table
+from planning.world import GoalSpec, WorldState
+
+
+def _one_object(**kwargs: object) -> WorldState:
+    return WorldState(robot_at="start", objects={"r20-1": "R20"}, on={"r20-1": "s1"},
+                      goals=(GoalSpec("R20", "s5"),), **kwargs)  # type: ignore[arg-type]
+
+
+def test_plan_becomes_plan_actions_and_the_first_request() -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    (request,) = ex.step()
+    assert (request.action, request.args) == ("move_base_safe", ("start", "s1", "youbot",
+                                                                 "gripper"))
+    call = ex.expansion.calls[0]
+    assert (call.status, call.outcome, call.cost, call.length) == ("solved", "EXPANDED", 31, 19)
+    actions = sorted(ex.gateway.facts("plan-action"), key=lambda f: f["order"])
+    assert [str(f["action-name"]) for f in actions[:3]] == ["move_base_safe",
+                                                            "perceive_location", "pick"]
+    assert [str(f["state"]) for f in actions] == ["RUNNING"] + ["PENDING"] * 18
+    assert {str(t["assigned"]) for t in ex.status().task_goals} == {"o1-1", "o2-1", "o3-1"}
+
+
+def test_unsolvable_goal_is_rejected_with_the_reason() -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table(), planner_config="fast")
+    ex.start(_one_object(slots=()))  # no platform: the robot cannot drive holding it
+    assert ex.step() == []
+    (goal,) = ex.status().goals
+    assert goal.outcome == "REJECTED"
+    assert goal.message.startswith("planner unsolvable")
+    assert ex.status().state == "FAILED"
+    assert "last goal: planner unsolvable" in ex.status().message
+
+
+def test_timeout_fails_the_goal_without_replanning() -> None:
+    # 10 ms: less than the translator alone needs for five objects
+    ex = Executive("replan-on-failure", costs=load_cost_table(), time_limit_s=0.01)
+    ex.start(parse_task(TASK_5))
+    assert ex.step() == []
+    (goal,) = ex.status().goals
+    assert (goal.outcome, goal.message.split(":")[0]) == ("FAILED", "planner timeout")
+
+
+def test_planning_layer_error_becomes_a_failed_goal() -> None:
+    world = WorldState(robot_at="start", objects={"r20-1": "R20"}, on={"r20-1": "s1"},
+                       goals=(GoalSpec("M20", "s5"),))  # no M20 anywhere
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(world)
+    ex.step()
+    (task_goal,) = ex.status().task_goals
+    assert task_goal["state"] == "UNACHIEVABLE"  # the rules saw it before the planner
+    assert ex.status().state == "FAILED"
+
+
+def test_expansion_bug_surfaces_as_rules_error() -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(_one_object())
+
+    def broken(_goal_id: object) -> None:
+        raise KeyError("snapshot bug")
+
+    ex.gateway.set_handler("plan-goal", broken)
+    with pytest.raises(RulesError, match=r"\(plan-goal\) raised KeyError: 'snapshot bug'"):
+        ex.step()
+
+
+def test_report_for_unknown_request_is_misuse() -> None:
+    ex = Executive("rules-only", costs=load_cost_table())
+    ex.start(_one_object())
+    ex.step()
+    with pytest.raises(SkillError, match="unknown skill request #999"):
+        ex.report(SkillResult(999, "SUCCEEDED"))
+    with pytest.raises(ValueError, match="outcome must be one of"):
+        SkillResult(1, "MAYBE")
+    with pytest.raises(RulesError, match="start called twice"):
+        ex.start(_one_object())
+
+
+def test_object_seen_elsewhere_moves_the_belief_and_triggers_a_mismatch_replan() -> None:
+    ex = Executive("replan-on-mismatch", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    (request,) = ex.step()  # move to s1
+    ex.report(SkillResult.success(request))
+    ex.observe(Observation.seen_at("s3", "o2-1"))  # o2 is not on s4 but on s3
+    (request,) = ex.step()
+    assert ("on", ("o2-1", "s3")) in beliefs(ex.gateway)
+    assert ("on", ("o2-1", "s4")) not in beliefs(ex.gateway)
+    goals = ex.status().goals
+    assert goals[0].outcome == "FAILED"
+    assert goals[0].message.startswith("mismatch: (on o2-1 s4) no longer holds")
+    assert goals[1].mode == "DISPATCHED"
+    assert request.action == "perceive_location"  # the new plan starts at s1
+    assert ex.expansion.calls[1].config == "fast"
+
+
+def test_skill_failure_with_reason_code_reaches_the_goal_message() -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(_one_object())
+    (request,) = ex.step()
+    ex.report(SkillResult.failure(request, "NAV_BLOCKED", "door closed"))
+    ex.step()
+    first = ex.status().goals[0]
+    assert first.message == "move_base_safe start s1 youbot gripper: NAV_BLOCKED door closed"
