@@ -21,6 +21,7 @@ import statistics
 import time
 from typing import Any
 
+TASK_2016 = "BTT<initialsituation(<S1,o1><S4,o2><S2,o3>);goalsituation(<S5,line(o1,o2,o3)>)>"
 TASK_5 = ("BTT<initialsituation(<S1,(o1,o2)><S2,o3><S3,o4><S4,o5>);"
           "goalsituation(<S5,line(o1,o2,o3)><S6,line(o4,o5)>)>")
 
@@ -118,6 +119,32 @@ def _first_pick_fails(request: Any, failures: dict[str, int]) -> bool:
     return False
 
 
+def _rules_vs_planner(costs: dict) -> dict[str, dict[str, float]]:
+    """Actions and path cost of the planner and of the rules-only agent, 2016 task."""
+    from agent.executive import Executive
+    from agent.taskspec import parse_task
+
+    out = {}
+    for strategy in ("replan-on-failure", "rules-only"):
+        ex = Executive(strategy, costs=costs)
+        ex.start(parse_task(TASK_2016))
+        _drive_all_success(ex)
+        out[strategy] = {"actions": len(ex.executed_actions()), "cost": ex.executed_cost(),
+                         "state": ex.status().state}
+    return out
+
+
+def _drive_all_success(ex: Any) -> None:
+    from agent.exec_interface import SkillResult
+
+    for _ in range(1000):
+        requests = ex.step()
+        if not requests and ex.status().done:
+            return
+        for request in requests:
+            ex.report(SkillResult.success(request))
+
+
 def measure(runs: int = 5, facts: int = 20_000) -> dict[str, Any]:
     """All figures as a dict (medians over `runs`)."""
     from planning.reference import load_cost_table
@@ -142,6 +169,7 @@ def measure(runs: int = 5, facts: int = 20_000) -> dict[str, Any]:
         latencies += lat[:1]
     out["replan_latency_ms_median"] = statistics.median(latencies) if latencies else None
     out["replan_latency_ms_all"] = [round(x, 1) for x in latencies]
+    out["rules_vs_planner_2016"] = _rules_vs_planner(costs)
     out["runs"] = runs
     out["task"] = TASK_5
     return out
@@ -161,4 +189,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"replan latency, 5 objects (median) : "
           f"{'n/a' if lat is None else f'{lat:.1f} ms'} "
           f"(runs: {result['replan_latency_ms_all']}; target < 150 ms)")
+    for name, row in result["rules_vs_planner_2016"].items():
+        print(f"2016 task, {name:<18}: {row['actions']} actions, path cost {row['cost']:g} "
+              f"({row['state']})")
     return 0

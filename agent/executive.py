@@ -132,7 +132,7 @@ class Executive:
 
             world = task_world(task_or_world, self.arena)
             kind, spec = task_or_world.test, task_or_world.spec
-        if self.costs is None and self.strategy.expansion == "planner":
+        if self.costs is None:  # the planner and the rules-only nearest-source choice need them
             from planning.pipeline import world_costs
 
             self.costs = world_costs(self.arena)

@@ -128,9 +128,7 @@
   =>
   (if (eq ?into nil)
     then (ro-add-action ?p ?g place ?o ?l ?robot ?gripper)
-    else (if (not (belief-holds perceived ?l))
-           then (ro-add-action ?p ?g perceive_location ?l ?robot ?gripper)
-           else (ro-add-action ?p ?g insert ?o (ro-container-at ?l ?into) ?gripper ?robot ?l))))
+    else (ro-add-action ?p ?g insert ?o (ro-container-at ?l ?into) ?gripper ?robot ?l)))
 
 (defrule ro-stage
   (declare (salience 4))
@@ -150,9 +148,12 @@
   (wm-fact (predicate gripper-is-free) (args ?gripper))
   (wm-fact (predicate at) (args ?robot ?l))
   (wm-fact (predicate stored) (args ?o ?slot))
-  (task-goal (state OPEN) (assigned ?o) (place ?l))
+  (task-goal (state OPEN) (assigned ?o) (place ?l) (into ?into))
   =>
-  (ro-add-action ?p ?g unstage ?o ?slot ?gripper))
+  ;; insert needs a perceived location, and perceiving needs a free gripper: perceive first
+  (if (and (neq ?into nil) (not (belief-holds perceived ?l)))
+    then (ro-add-action ?p ?g perceive_location ?l ?robot ?gripper)
+    else (ro-add-action ?p ?g unstage ?o ?slot ?gripper)))
 
 (defrule ro-pick-or-perceive
   (declare (salience 2))

@@ -172,3 +172,28 @@ def test_rules_only_matches_the_planner_on_the_2016_task(capsys: pytest.CaptureF
                      "(move_base_safe s1 s2 youbot gripper)",
                      "(move_base_safe s2 s4 youbot gripper)",
                      "(move_base_safe s4 s5 youbot gripper)"]
+
+
+@pytest.mark.parametrize("spec", [
+    "PPT<S1,(M20_100,R20),S5>",
+    "BMT<S2,S1,S4,line(R20,M20),S4>",
+    "BTT<initialsituation(<S1,(R20,R20)><S2,M20>);goalsituation(<S4,line(R20)><S5,line(R20,M20)>)>",
+])
+def test_rules_only_completes_other_tasks_like_the_planner(spec: str) -> None:
+    from scripted_skills import ScriptedSkills, drive
+
+    from agent.executive import Executive
+    from agent.taskspec import parse_task
+    from planning.reference import load_cost_table
+
+    done = {}
+    for strategy in ("replan-on-failure", "rules-only"):
+        ex = Executive(strategy, costs=load_cost_table())
+        ex.start(parse_task(spec))
+        drive(ex, ScriptedSkills())
+        assert ex.status().state == "COMPLETED", (strategy, ex.status())
+        assert set(task_goal_states(ex)) == {"ACHIEVED"}
+        done[strategy] = (len(ex.executed_actions()), ex.executed_cost())
+    print(spec, done)
+    planner_cost, rules_cost = done["replan-on-failure"][1], done["rules-only"][1]
+    assert planner_cost <= rules_cost <= 1.5 * planner_cost
