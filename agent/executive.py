@@ -87,6 +87,7 @@ class Executive:
         self.run_limit = run_limit
         self.events: list[dict[str, Any]] = []
         self._last_event: dict[tuple[str, int], dict[str, Any]] = {}
+        self._cursor = 0
         self.gateway = Gateway({"trace-event": self._trace})
         self.expansion = PlannerExpansion(self.gateway, costs=self.costs, arena=arena,
                                           config=planner_config, replan_config=replan_config,
@@ -195,6 +196,11 @@ class Executive:
             pending=tuple(self._issued.values()),
             actions_final=finals,
         )
+
+    def new_events(self) -> list[dict[str, Any]]:
+        """Trace events since the previous call (for the episode trace writer)."""
+        start, self._cursor = self._cursor, len(self.events)
+        return self.events[start:]
 
     # ---- results for comparisons ----
     def executed_actions(self) -> list[str]:

@@ -58,6 +58,17 @@
           (reason (str-cat "no usable " ?k " left"
                            (if (neq ?why "") then (str-cat " (" ?why ")") else "")))))
 
+(defrule task-goal-achievable-again
+  "An instance of the kind is usable again (e.g. a LOST object was seen): reopen the goal."
+  (declare (salience 4))
+  ?t <- (task-goal (id ?id) (state UNACHIEVABLE) (object-type ?k) (obj ?pin))
+  (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
+  (not (object-status (name ?o)))
+  (not (task-goal (id ~?id) (achieved-by ?o)))
+  (not (task-goal (id ~?id) (state OPEN) (assigned ?o)))
+  =>
+  (modify ?t (state OPEN) (reason "")))
+
 (defrule task-finished
   "No goal is active and no task goal is open."
   (declare (salience -30))

@@ -116,3 +116,20 @@ def test_skill_failure_with_reason_code_reaches_the_goal_message() -> None:
     ex.step()
     first = ex.status().goals[0]
     assert first.message == "move_base_safe start s1 youbot gripper: NAV_BLOCKED door closed"
+
+
+def test_object_missed_by_perception_then_seen_again_is_reopened() -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    (request,) = ex.step()  # move to s1
+    ex.report(SkillResult.success(request))
+    ex.observe(Observation.seen_at("s1"))  # o1-1 not seen: lost
+    ex.step()
+    assert ex.status().task_goals[0]["state"] == "UNACHIEVABLE"
+    assert ("on", ("o1-1", "s1")) not in beliefs(ex.gateway)
+    ex.observe(Observation.seen_at("s1", "o1-1"))  # there after all
+    ex.step()
+    assert ex.status().task_goals[0]["state"] == "OPEN"
+    assert ("on", ("o1-1", "s1")) in beliefs(ex.gateway)
+    assert [e["kind"] for e in ex.new_events()][:2] == ["task", "goal"]
+    assert ex.new_events() == []
