@@ -50,3 +50,14 @@ def test_unsupported_construct_names_file_line_and_action(tmp_path: Path) -> Non
 def test_missing_domain_file(tmp_path: Path) -> None:
     with pytest.raises(PlanningError, match="cannot read PDDL domain"):
         load_domain(tmp_path / "none.pddl")
+
+
+def test_executive_refuses_to_start_on_a_bad_domain(tmp_path: Path) -> None:
+    from agent.executive import Executive
+
+    bad = tmp_path / "cond.pddl"
+    bad.write_text("(define (domain d)\n  (:requirements :strips :conditional-effects)\n"
+                   "  (:predicates (p) (q))\n  (:action a\n    :parameters ()\n"
+                   "    :precondition (p)\n    :effect (when (p) (q))))\n", encoding="utf-8")
+    with pytest.raises(PlanningError, match=rf"{bad}:4: effect of a: conditional"):
+        Executive("replan-on-failure", domain=bad)
