@@ -1,0 +1,109 @@
+"""insert ?peg ?hole ?g ?r ?l: put the held peg into a perceived container or cavity plate at ?l.
+
+States: CHECK_HOLDING -> LOOKUP_CONTAINER (the perception memory of ?l, by the
+container's type) -> INSERT_IK (release points along the container's long axis,
+centre first, the peg's long axis along the container's; a pre-insert pose high
+enough to clear the walls) -> PRE_INSERT -> LOWER -> RELEASE -> SETTLE ->
+RETRACT -> VERIFY_INSERTED (the peg rests on the table of ?l and its centre lies
+inside the container's footprint, else INSERT_FAILED). An open container's
+support is its inner bottom; a cavity plate's is its top. The peg is added to
+the memory at ?l.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+from agent.errors import SkillError
+from sim.grasp import release_tcp_z
+from sim.robot import Pose
+from sim.scene import CONTAINER_WALL
+from skills.manipulation import ManipulationSkill
+from skills.memory import Seen
+
+ALONG_M = (0.0, 0.03, -0.03, 0.06, -0.06)  # release points along the container's long axis
+INSERT_APPROACH_M = 0.11  # pre-insert distance: the held peg clears a 70 mm wall
+
+
+def inside_footprint(pose: Pose, box: Pose, size_x: float, size_y: float) -> bool:
+    """Whether a point's (x, y) lies within a box's footprint (centre, yaw, size)."""
+    c, s = math.cos(box.yaw), math.sin(box.yaw)
+    u = c * (pose.x - box.x) + s * (pose.y - box.y)
+    v = -s * (pose.x - box.x) + c * (pose.y - box.y)
+    return abs(u) <= size_x / 2 and abs(v) <= size_y / 2
+
+
+class Insert(ManipulationSkill):
+    """Insert the held peg into a container or cavity plate on the table."""
+
+    action = "insert"
+    arities = (5,)
+    budget_s = 30.0
+    START = "CHECK_HOLDING"
+    STATES: ClassVar[dict[str, str]] = {
+        "CHECK_HOLDING": "_check_holding",
+        "LOOKUP_CONTAINER": "_lookup_container",
+        "INSERT_IK": "_insert_ik",
+        "PRE_INSERT": "_move_arm",
+        "LOWER": "_move_arm",
+        "RELEASE": "_release",
+        "SETTLE": "_settle",
+        "RETRACT": "_move_arm",
+        "VERIFY_INSERTED": "_verify_inserted",
+    }
+    CARRYING = frozenset({"PRE_INSERT", "LOWER"})
+
+    def bind_args(self, args: tuple[str, ...]) -> None:
+        self.hole_type = self.object_type(args[1])
+        self.location = self.place(args[4])
+        if not self.world.catalogue[self.hole_type].container or self.location.table is None:
+            raise SkillError(f"insert: {args[1]!r} is not a container type or {args[4]!r} "
+                             f"has no table")
+        self.report_location(self.location.name.lower())
+        self.container: Seen | None = None
+
+    def _lookup_container(self) -> None:
+        found = self.memory.of_type(self.location.name, self.hole_type)
+        if not found:
+            self.fail("OBJECT_NOT_PERCEIVED", f"no {self.hole_type} known at "
+                      f"{self.location.name.lower()}")
+            return
+        self.container = found[0]
+        self.advance()
+
+    def _insert_ik(self) -> None:
+        w = self.world
+        box = self.container.pose
+        ctype = w.catalogue[self.hole_type]
+        peg = w.catalogue[w.objects[self.held_name].type]
+        bottom = box.z - ctype.size[2] / 2
+        support = bottom + (ctype.size[2] if ctype.cavity_plate else CONTAINER_WALL)
+        z = release_tcp_z(support, peg.size[2], self.memory.grasp_offset_z)
+        table = self.location.table.height
+        for d in ALONG_M:
+            x, y = box.x + d * math.cos(box.yaw), box.y + d * math.sin(box.yaw)
+            for yaw in (box.yaw, box.yaw + math.pi):
+                sol = self.solve_with_approach(x, y, z, yaw, min_z=table,
+                                               approach=INSERT_APPROACH_M)
+                if sol is not None:
+                    at, pre = sol
+                    self.targets.update(PRE_INSERT=pre.q, LOWER=at.q, RETRACT=pre.q)
+                    self.spot = Seen(peg.name, Pose(x, y, support + peg.size[2] / 2, box.yaw))
+                    self.advance()
+                    return
+        self.fail("IK_UNREACHABLE", f"no release point over the {self.hole_type} at "
+                  f"({box.x:.3f}, {box.y:.3f}) is reachable")
+
+    def _verify_inserted(self) -> None:
+        w = self.world
+        ctype = w.catalogue[self.hole_type]
+        where = w.object_place(self.held_name)
+        pose = w.object_pose(self.held_name)
+        inside = inside_footprint(pose, self.container.pose, ctype.size[0], ctype.size[1])
+        if where == self.location.name and inside and self.held() is None:
+            self.memory.add(self.location.name, self.spot)
+            self.succeed()
+        else:
+            self.fail("INSERT_FAILED", f"{self.held_name} ended at {where} "
+                      f"({'inside' if inside else 'outside'} the {self.hole_type} footprint)")

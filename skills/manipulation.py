@@ -1,0 +1,149 @@
+"""Arm-and-gripper steps shared by pick, unstage, stage, place and insert.
+
+`ManipulationSkill` adds handlers the manipulation skills put into their state
+tables (each advances to the next state of the table when its controller is
+done): checks of the gripper (CHECK_GRIPPER_FREE, CHECK_HOLDING), gripper
+motions (OPEN_GRIPPER, CLOSE, VERIFY_GRASP, RELEASE), arm motions to a joint
+target the skill computed (`self.targets[state]`) or to a named configuration
+(`self.configs[state]`), and the grasp watch: while an object is carried, any
+arm state fails with GRASP_LOST the moment the grasp monitor loses it.
+IK is solved here in the base frame (`sim.ik.solve`) before anything moves, so
+an unreachable target fails with IK_UNREACHABLE without a motion.
+"""
+
+from __future__ import annotations
+
+import math
+
+from sim import ik
+from sim import model as m
+from sim.ik import IKResult
+from skills.base import Skill
+
+APPROACH_M = 0.08  # pregrasp / pre-place distance along the tool axis
+SETTLE_S = 0.25  # s for a released object to come to rest
+
+
+class ManipulationSkill(Skill):
+    """Shared states and IK helpers of the skills that move the arm and the gripper."""
+
+    budget_s = 40.0
+    CARRYING: frozenset[str] = frozenset()  # states in which an object is in the gripper
+
+    def bind(self, args: tuple[str, ...]) -> None:
+        self.targets: dict[str, tuple[float, ...]] = {}
+        self.configs: dict[str, str] = {}
+        self.held_name: str | None = None
+        self.bind_args(args)
+
+    def bind_args(self, args: tuple[str, ...]) -> None:
+        """Read the PDDL arguments (subclasses)."""
+
+    def on_failure(self) -> None:
+        """Leave the arm where it is (a held object stays held); stop the base."""
+        self.world.base.stop()
+
+    # --- gripper ----------------------------------------------------------------------
+    def _check_gripper_free(self) -> None:
+        name = self.held()
+        if name is not None:
+            self.fail("GRIPPER_NOT_FREE", f"the gripper already holds a {self.holding_type()}")
+        else:
+            self.advance()
+
+    def _check_holding(self) -> None:
+        name = self.held()
+        if name is None:
+            self.fail("NOT_HOLDING", "the gripper holds nothing")
+        else:
+            self.held_name = name
+            self.advance()
+
+    def _open_gripper(self) -> None:
+        if self.entering:
+            self.world.gripper.open()
+            return
+        self.advance_when(self.world.gripper.status, "GRASP_FAILED", "opening the gripper")
+
+    def _close(self) -> None:
+        if self.entering:
+            self.world.gripper.close()
+            return
+        self.advance_when(self.world.gripper.status, "GRASP_FAILED", "closing the gripper")
+
+    def _verify_grasp(self) -> None:
+        name = self.held()
+        if name is None:
+            left, right = self.world.grasp_monitor.finger_contacts()
+            self.fail("GRASP_FAILED", f"no grasp after closing (finger contacts: left {left}, "
+                      f"right {right}, jaw {self.world.gripper.width() * 1000:.1f} mm)")
+            return
+        self.held_name = name
+        self.advance()
+
+    def _release(self) -> None:
+        if self.entering:
+            self.world.gripper.release()
+            return
+        self.advance_when(self.world.gripper.status, "PLACE_FAILED", "releasing")
+
+    def _settle(self) -> None:
+        """Wait `SETTLE_S` for a released object to come to rest."""
+        if self.entering:
+            self.settle_until = self.world.time + SETTLE_S
+        elif self.world.time >= self.settle_until:
+            self.advance()
+
+    def _hold_done(self) -> None:
+        """Last state of pick / unstage: still holding what was grasped?"""
+        if self.grasp_lost():
+            self.fail("GRASP_LOST", f"{self.held_name} slipped out of the gripper")
+        else:
+            self.succeed()
+
+    # --- arm ----------------------------------------------------------------------------
+    def _move_arm(self) -> None:
+        """Go to `targets[state]` (joint vector) or `configs[state]` (named configuration)."""
+        arm = self.world.arm
+        state = self.state
+        if self.entering:
+            if state in self.targets:
+                arm.command_joints(self.targets[state])
+            else:
+                arm.command_config(self.configs[state])
+            return
+        if state in self.CARRYING and self.grasp_lost():
+            self.fail("GRASP_LOST", f"{self.held_name} slipped out of the gripper in {state}")
+            return
+        self.advance_when(arm.status, "ARM_FAILED", f"arm motion in {state}")
+
+    def grasp_lost(self) -> bool:
+        """Whether the object carried since the grasp is no longer held."""
+        return self.held_name is not None and self.held() != self.held_name
+
+    # --- IK -----------------------------------------------------------------------------
+    def solve_world(self, x: float, y: float, z: float, yaw: float, pitch: float | None = None,
+                    min_z: float = 0.0) -> IKResult:
+        """IK for a world-frame TCP target (x, y, z, gripper yaw), nothing moves."""
+        robot = self.world.robot
+        bx, by, _ = robot.world_to_base(x, y)
+        return ik.solve(bx, by, z, yaw - robot.base_pose()[2], pitch, min_z)
+
+    def solve_with_approach(self, x: float, y: float, z: float, yaw: float, min_z: float,
+                            approach: float = APPROACH_M) -> tuple[IKResult, IKResult] | None:
+        """IK of a target and of the point `approach` back along the tool axis (same pitch).
+
+        Falls back to a pre-pose straight above the target. None if either is unreachable.
+        """
+        at = self.solve_world(x, y, z, yaw, None, min_z)
+        if not at.ok:
+            return None
+        bx, by, _ = self.world.robot.world_to_base(x, y)
+        radial = math.atan2(by - m.ARM_J1[1], bx - m.ARM_J1[0])
+        x0, y0, _ = self.world.robot.base_to_world(
+            bx - approach * math.sin(at.pitch) * math.cos(radial),
+            by - approach * math.sin(at.pitch) * math.sin(radial))
+        pre = self.solve_world(x0, y0, z - approach * math.cos(at.pitch), yaw, at.pitch, min_z)
+        if not pre.ok:
+            pre = self.solve_world(x, y, z + approach, yaw, None, min_z)
+        return (at, pre) if pre.ok else None

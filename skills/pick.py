@@ -1,0 +1,87 @@
+"""pick ?o ?l ?r ?g: grasp an object of ?o's type from the table at ?l, top-down, and hold it.
+
+States: CHECK_GRIPPER_FREE -> OPEN_GRIPPER -> LOOKUP_OBJECT (the perception
+memory of ?l, by type: objects of one type are interchangeable) -> PREGRASP_IK
+(grasp and pregrasp IK for each candidate, the first reachable one wins) ->
+PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) -> LIFT (back to
+the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during
+LIFT / LIFT_TO_HOLD fails with GRASP_LOST. The picked object leaves the memory.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from agent.errors import SkillError
+from sim.grasp import grasp_tcp_z, grasp_yaw
+from skills.manipulation import ManipulationSkill
+from skills.memory import Seen
+
+
+class Pick(ManipulationSkill):
+    """Grasp a perceived object from a table."""
+
+    action = "pick"
+    arities = (4,)
+    START = "CHECK_GRIPPER_FREE"
+    STATES: ClassVar[dict[str, str]] = {
+        "CHECK_GRIPPER_FREE": "_check_gripper_free",
+        "OPEN_GRIPPER": "_open_gripper",
+        "LOOKUP_OBJECT": "_lookup_object",
+        "PREGRASP_IK": "_pregrasp_ik",
+        "PREGRASP": "_move_arm",
+        "APPROACH": "_move_arm",
+        "CLOSE": "_close",
+        "VERIFY_GRASP": "_verify_grasp",
+        "LIFT": "_move_arm",
+        "LIFT_TO_HOLD": "_move_arm",
+        "DONE": "_hold_done",
+    }
+    CARRYING = frozenset({"LIFT", "LIFT_TO_HOLD", "DONE"})
+
+    def bind_args(self, args: tuple[str, ...]) -> None:
+        self.obj_type = self.object_type(args[0])
+        self.location = self.place(args[1])
+        self.report_location(self.location.name.lower())
+        if self.location.table is None:
+            raise SkillError(f"pick: location {args[1]!r} has no table to pick from")
+        self.candidates: list[Seen] = []
+        self.target: Seen | None = None
+        self.configs["LIFT_TO_HOLD"] = "hold"
+
+    def _lookup_object(self) -> None:
+        loc = self.location.name.lower()
+        self.candidates = self.memory.of_type(loc, self.obj_type)
+        if not self.candidates:
+            known = ", ".join(sorted({s.type for s in self.memory.at(loc)})) or "nothing"
+            where = "seen" if self.memory.perceived(loc) else "perceived (location not perceived)"
+            self.fail("OBJECT_NOT_PERCEIVED", f"no {self.obj_type} {where} at {loc}; "
+                      f"memory has: {known}")
+            return
+        self.advance()
+
+    def _pregrasp_ik(self) -> None:
+        otype = self.world.catalogue[self.obj_type]
+        support = self.location.table.height
+        reasons = []
+        for seen in self.candidates:
+            z = grasp_tcp_z(seen.pose.z, otype.size[2], support)
+            sol = self.solve_with_approach(seen.pose.x, seen.pose.y, z,
+                                           grasp_yaw(seen.pose.yaw), min_z=support)
+            if sol is None:
+                reasons.append(f"({seen.pose.x:.3f}, {seen.pose.y:.3f})")
+                continue
+            at, pre = sol
+            self.target = seen
+            self.targets.update(PREGRASP=pre.q, APPROACH=at.q, LIFT=pre.q)
+            self.grasp_z = z
+            self.advance()
+            return
+        self.fail("IK_UNREACHABLE", f"no grasp of a {self.obj_type} reachable at "
+                  f"{', '.join(reasons)}")
+
+    def _verify_grasp(self) -> None:
+        super()._verify_grasp()
+        if self.held_name is not None:
+            self.memory.grasp_offset_z = self.grasp_z - self.target.pose.z
+            self.memory.remove(self.location.name.lower(), self.target)

@@ -1,0 +1,84 @@
+"""place ?o ?l ?r ?g: set the held object down on a free spot of the table at ?l.
+
+States: CHECK_HOLDING -> CHOOSE_SPOT (candidate spots from the table geometry,
+inside the arm's reach, clear of everything the memory knows is on that table;
+the first with a reachable release and pre-place pose wins) -> PRE_PLACE ->
+LOWER -> RELEASE -> SETTLE -> RETRACT -> VERIFY_PLACED (the object rests on the
+table of ?l, else PLACE_FAILED). The object's long axis ends across the robot,
+as the initial placements lie. The placed object is added to the memory.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from agent.errors import SimError, SkillError
+from sim.grasp import release_tcp_z
+from sim.placement import GAP, _corners, table_poses
+from sim.robot import Pose
+from skills.manipulation import ManipulationSkill
+from skills.memory import Seen
+
+SPOT_TRIES = 12
+
+
+class Place(ManipulationSkill):
+    """Put the held object down on the table in front of the robot."""
+
+    action = "place"
+    arities = (4,)
+    budget_s = 30.0
+    START = "CHECK_HOLDING"
+    STATES: ClassVar[dict[str, str]] = {
+        "CHECK_HOLDING": "_check_holding",
+        "CHOOSE_SPOT": "_choose_spot",
+        "PRE_PLACE": "_move_arm",
+        "LOWER": "_move_arm",
+        "RELEASE": "_release",
+        "SETTLE": "_settle",
+        "RETRACT": "_move_arm",
+        "VERIFY_PLACED": "_verify_placed",
+    }
+    CARRYING = frozenset({"PRE_PLACE", "LOWER"})
+
+    def bind_args(self, args: tuple[str, ...]) -> None:
+        self.location = self.place(args[1])
+        self.report_location(self.location.name.lower())
+        if self.location.table is None:
+            raise SkillError(f"place: location {args[1]!r} has no table to place on")
+
+    def _choose_spot(self) -> None:
+        w = self.world
+        otype = w.catalogue[w.objects[self.held_name].type]
+        table = self.location.table
+        taken = [_corners(s.pose.x, s.pose.y, s.pose.yaw, w.catalogue[s.type].size[0] + GAP,
+                          w.catalogue[s.type].size[1] + GAP)
+                 for s in self.memory.at(self.location.name)]
+        rng = np.random.default_rng([w.seed, w.steps])
+        z = release_tcp_z(table.height, otype.size[2], self.memory.grasp_offset_z)
+        for _ in range(SPOT_TRIES):
+            try:
+                (x, y, _, yaw), = table_poses(self.location, [otype], rng, taken)
+            except SimError as exc:
+                self.fail("PLACE_FAILED", f"no free spot on {self.location.name}: {exc}")
+                return
+            sol = self.solve_with_approach(x, y, z, yaw, min_z=table.height)
+            if sol is not None:
+                at, pre = sol
+                self.targets.update(PRE_PLACE=pre.q, LOWER=at.q, RETRACT=pre.q)
+                self.spot = Seen(otype.name, Pose(x, y, table.height + otype.size[2] / 2, yaw))
+                self.advance()
+                return
+        self.fail("IK_UNREACHABLE", f"no free spot on {self.location.name} within reach "
+                  f"after {SPOT_TRIES} tries")
+
+    def _verify_placed(self) -> None:
+        where = self.world.object_place(self.held_name)
+        if where == self.location.name and self.held() is None:
+            self.memory.add(self.location.name, self.spot)
+            self.succeed()
+        else:
+            self.fail("PLACE_FAILED", f"{self.held_name} ended at {where}, "
+                      f"not on {self.location.name}")
