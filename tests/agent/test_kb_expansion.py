@@ -133,3 +133,23 @@ def test_object_missed_by_perception_then_seen_again_is_reopened() -> None:
     assert ("on", ("o1-1", "s1")) in beliefs(ex.gateway)
     assert [e["kind"] for e in ex.new_events()][:2] == ["task", "goal"]
     assert ex.new_events() == []
+
+
+def test_mismatch_during_a_running_skill_waits_for_its_result() -> None:
+    ex = Executive("replan-on-mismatch", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    for _ in range(4):  # move, perceive, pick, stage o1-1
+        (request,) = ex.step()
+        ex.report(SkillResult.success(request))
+    (running,) = ex.step()  # the move to the next source is running
+    assert running.action == "move_base_safe"
+    ex.observe(Observation.platform())  # o1-1 fell off while driving
+    assert ex.step() == []  # nothing new while the move runs
+    assert ex.status().goals[0].mode == "DISPATCHED"
+    ex.report(SkillResult.success(running))
+    (first_of_new_plan,) = ex.step()
+    goals = ex.status().goals
+    assert goals[0].outcome == "FAILED" and goals[0].message.startswith("mismatch: (stored o1-1")
+    assert first_of_new_plan.goal_id == goals[1].id
+    assert first_of_new_plan.action == "perceive_location"  # continue with the other two
+    assert ex.status().task_goals[0]["state"] == "UNACHIEVABLE"
