@@ -35,7 +35,7 @@ ACCEL = 1.0  # m/s^2
 YAW_ACCEL = 2.0  # rad/s^2
 ALIGN_SPEED = 0.10  # m/s cap during fine alignment
 BLOCK_RANGE = 0.30  # m: laser return closer than this in the direction of travel
-BLOCK_CONE = math.radians(25)
+MAP_MATCH = 0.06  # m: laser returns this close to a mapped wall or table are the map
 BLOCK_WAIT = 1.0  # s blocked before the command fails
 LASER_PERIOD = 12  # steps between laser checks (20 Hz)
 HEADING_PERIOD = 6  # steps between heading decisions
@@ -123,6 +123,7 @@ class BaseController:
         self._heading: float | None = None
         self._tick_heading = 0
         self._footprint = Footprint(world.arena)
+        self._map = world.arena.occupancy(MAP_MATCH)
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float) -> Control:
@@ -278,26 +279,61 @@ class BaseController:
         return np.array([lin[0], lin[1], w]), remaining
 
     def _blocked(self, want: np.ndarray, remaining: float, dt: float) -> bool:
+        """Something in the corridor ahead: laser points or the proximity field (obstacles)."""
         self._tick += 1
         if remaining < 0.5 or self._tick % LASER_PERIOD:
+            if self._blocked_for > 0:
+                want[:] = 0.0
             return self._blocked_for > BLOCK_WAIT
-        _, _, th = self.robot.base_pose()
-        travel = math.atan2(want[1], want[0]) - th
-        seen = False
-        for which, offset in (("front", 0.0), ("back", math.pi)):
-            rel = _wrap(travel - offset)
-            if abs(rel) > math.pi / 2:
-                continue
-            ranges, angles = self.world.laser.scan_with_angles(which)
-            cone = np.abs(angles - rel) < BLOCK_CONE
-            if np.any(ranges[cone] < BLOCK_RANGE):
-                seen = True
+        speed = float(np.hypot(want[0], want[1]))
+        seen = speed > 1e-6 and self._obstacle_ahead(want[:2] / speed)
         if seen:
             self._blocked_for += dt * LASER_PERIOD
             want[:] = 0.0
         else:
             self._blocked_for = 0.0
         return self._blocked_for > BLOCK_WAIT
+
+    def _obstacle_ahead(self, direction: np.ndarray) -> bool:
+        x, y, th = self.robot.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        d = np.array([c * direction[0] + s * direction[1], -s * direction[0] + c * direction[1]])
+        lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
+        ahead = abs(lx * d[0]) + abs(ly * d[1])
+        side = abs(lx * d[1]) + abs(ly * d[0])
+        points = []
+        for which, (ox, oy, _) in (("front", m.LASER_FRONT), ("back", m.LASER_BACK)):
+            ranges, angles = self.world.laser.scan_with_angles(which)
+            yaw = 0.0 if which == "front" else math.pi
+            hit = ranges < self.world.laser.max_range - 1e-6
+            a = angles[hit] + yaw
+            points.append(np.stack([ox + ranges[hit] * np.cos(a), oy + ranges[hit] * np.sin(a)], 1))
+        pts = np.concatenate(points)
+        # Returns from the known arena (walls, tables on the map) are not obstacles.
+        wx, wy = x + c * pts[:, 0] - s * pts[:, 1], y + s * pts[:, 0] + c * pts[:, 1]
+        pts = pts[~self._known_map(wx, wy)]
+        along = pts @ d
+        lateral = pts @ np.array([-d[1], d[0]])
+        if np.any((along > ahead) & (along < ahead + BLOCK_RANGE) & (np.abs(lateral) < side)):
+            return True
+        # The lasers are blind beside the base: a proximity field sees obstacles there.
+        link = self.robot.link["base_link"]
+        for body in self.world.obstacle_bodies():
+            for pt in p.getClosestPoints(self.robot.body, body, BLOCK_RANGE, link, -1,
+                                         physicsClientId=self.world.client):
+                rel = np.array(pt[6][:2]) - (x, y)
+                if float(rel @ direction) > 0:
+                    return True
+        return False
+
+    def _known_map(self, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
+        g = self._map
+        cols = np.floor((wx - g.origin[0]) / g.resolution).astype(int)
+        rows = np.floor((wy - g.origin[1]) / g.resolution).astype(int)
+        rows_n, cols_n = g.shape
+        inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
+        occ = g.occupied[np.clip(rows, 0, rows_n - 1), np.clip(cols, 0, cols_n - 1)]
+        return ~inside | occ
 
     def _fail(self, reason: str, dt: float) -> Control:
         self._vel[:] = 0.0

@@ -144,34 +144,40 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     if math.hypot(max(dist - m.SHOULDER_R, 0.0), dz) > reach + 1e-9:
         return IKResult(False, reason=f"out of reach: {math.hypot(dist, dz):.3f} m from the "
                         f"shoulder, at most {reach:.3f} m")
-    last = "no approach pitch reaches the point"
+    reasons: list[str] = []
     # Branch 1: face the target (r > 0); branch 2: face away and reach backwards (r < 0).
     for theta1, r, backwards in ((heading, dist, False), (_wrap(heading + math.pi), -dist, True)):
         q1 = m.CANDLE[0] - theta1
+        first_fail = ""
         if not LIMITS[0][0] - 1e-9 <= q1 <= LIMITS[0][1] + 1e-9:
-            last = f"arm_joint_1 limit: heading {math.degrees(theta1):.1f} deg"
+            reasons.append(f"arm_joint_1 limit: heading {math.degrees(theta1):.1f} deg")
             continue
         for p in _pitches(pitch, backwards):
             for elbow in ((1, -1) if not backwards else (-1, 1)):
                 sol = _planar(r, z, p, elbow)
                 if sol is None:
-                    last = f"out of reach at pitch {math.degrees(p):.0f} deg"
+                    first_fail = first_fail or f"out of reach at pitch {math.degrees(p):.0f} deg"
                     continue
                 t2, t3, t4 = sol
                 q4 = (q1, t2 + m.CANDLE[1], _wrap(t3) + m.CANDLE[2], _wrap(t4) + m.CANDLE[3])
                 bad = within_limits((*q4, m.CANDLE[4]))
                 if bad:
-                    last = f"{bad} limit at pitch {math.degrees(p):.0f} deg"
+                    first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
                     continue
                 q5 = _roll(q4, jaw)
                 if q5 is None:
-                    last = "arm_joint_5 limit"
+                    first_fail = first_fail or "arm_joint_5 limit"
                     continue
                 q = (*q4, q5)
                 frames = chain(q)
                 low = min(float(f[2, 3]) for f in frames[2:])
                 if low < min_z - 1e-6:
-                    last = f"arm below {min_z:.3f} m at pitch {math.degrees(p):.0f} deg"
+                    first_fail = first_fail or (f"arm below {min_z:.3f} m at pitch "
+                                                f"{math.degrees(p):.0f} deg")
                     continue
                 return IKResult(True, tuple(float(v) for v in q), p)
-    return IKResult(False, reason=last)
+        span = "the given pitch" if pitch is not None else "any pitch from top-down to horizontal"
+        reasons.append(f"no solution at {span}; first: {first_fail}")
+    # The facing branch's reason is the informative one unless J1 ruled it out.
+    first = reasons[0]
+    return IKResult(False, reason=reasons[1] if first.startswith("arm_joint_1") else first)

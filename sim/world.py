@@ -235,6 +235,10 @@ class World:
         return any(p.getClosestPoints(self.robot.body, b, 0.0, link, -1,
                                       physicsClientId=self.client) for b in bodies)
 
+    def obstacle_bodies(self) -> list[int]:
+        """Obstacles that appeared (blocked-path fault), not part of the arena."""
+        return [b for b, _ in self.obstacles]
+
     def state_hash(self) -> str:
         """sha256 over every joint and every object pose (exact floats)."""
         h = hashlib.sha256()

@@ -1,0 +1,95 @@
+"""Analytic IK: reaches graspable poses over every service-area table height, rejects the rest."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from agent.arena import load_arena
+from agent.catalogue import load_catalogue
+from sim import ik
+from sim import model as m
+from sim.arm import configurations
+from sim.grasp import grasp_tcp_z
+from sim.placement import table_poses
+
+
+def _check(res: ik.IKResult, x: float, y: float, z: float, yaw: float) -> None:
+    assert res.ok, res.reason
+    assert ik.within_limits(res.q) == ""
+    pos, rot = ik.forward(res.q)
+    assert pos == pytest.approx((x, y, z), abs=1e-6)
+    # The jaw (gripper y axis) closes along yaw + pi/2 (up to the symmetric flip).
+    jaw = rot[:2, 1] / np.linalg.norm(rot[:2, 1])
+    want = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2)])
+    assert abs(float(jaw @ want)) > 0.95
+    # The approach pitch: the tool axis points down for a top-down grasp.
+    if abs(abs(res.pitch) - math.pi) < 1e-9:
+        assert rot[:, 2] == pytest.approx((0, 0, -1), abs=1e-6)
+
+
+@pytest.mark.parametrize("height", [0.0, 0.05, 0.10, 0.15])
+def test_reaches_a_grid_in_front_of_the_robot_at_every_table_height(height):
+    # Nav poses stand 0.35 m from the table edge: objects lie 0.37 .. 0.47 m ahead.
+    for x in np.linspace(0.37, 0.47, 6):
+        for y in np.linspace(-0.15, 0.15, 7):
+            for yaw in (-1.2, 0.0, 0.7, math.pi / 2):
+                z = grasp_tcp_z(height + 0.01, 0.02, height)
+                _check(ik.solve(x, y, z, yaw, min_z=height), x, y, z, yaw)
+
+
+def test_reaches_every_seeded_object_pose_on_every_service_area():
+    arena, cat = load_arena("2015"), load_catalogue()
+    rng = np.random.default_rng(0)
+    types = [cat[t] for t in ("S40_40_G", "R20", "M30", "F20_20_B")]
+    for place in arena.places.values():
+        if place.table is None:
+            continue
+        for x, y, z, yaw in table_poses(place, types, rng):
+            c, s = math.cos(place.theta), math.sin(place.theta)
+            bx, by = c * (x - place.x) + s * (y - place.y), -s * (x - place.x) + c * (y - place.y)
+            byaw = yaw - place.theta
+            tz = grasp_tcp_z(z, 0.02, place.table.height)
+            _check(ik.solve(bx, by, tz, byaw, min_z=place.table.height), bx, by, tz, byaw)
+
+
+def test_platform_slots_reachable():
+    for slot, (sx, sy) in m.SLOT_XY.items():
+        for lift in (0.03, 0.12):
+            res = ik.solve(sx, sy, m.slot_height() + lift, 0.0)
+            assert res.ok, (slot, res.reason)
+
+
+def test_rejects_unreachable_with_a_reason():
+    far = ik.solve(1.2, 0.0, 0.05, 0.0)
+    assert not far.ok and "out of reach" in far.reason
+    too_high = ik.solve(0.2, 0.0, 1.2, 0.0)
+    assert not too_high.ok and too_high.reason
+    below_table = ik.solve(0.40, 0.0, 0.05, 0.0, min_z=0.10)
+    assert not below_table.ok and "below" in below_table.reason
+    # Straight up at the J1 axis but lower than the fold allows with a top-down pitch.
+    under = ik.solve(m.ARM_J1[0], 0.0, -0.05, 0.0)
+    assert not under.ok
+
+
+def test_fixed_pitch_is_honoured_or_rejected():
+    res = ik.solve(0.42, 0.0, 0.12, 0.0, pitch=math.pi)
+    _check(res, 0.42, 0.0, 0.12, 0.0)
+    assert res.pitch == pytest.approx(math.pi)
+    assert not ik.solve(0.55, 0.0, 0.02, 0.0, pitch=math.pi).ok
+
+
+def test_named_configurations_within_limits():
+    configs = configurations()
+    for name in ("folded", "candle", "look_at_workspace", "hold", "pre_platform_left",
+                 "platform_left", "pre_platform_middle", "platform_middle",
+                 "pre_platform_right", "platform_right"):
+        assert ik.within_limits(configs[name]) == "", name
+    # pre/at slot configurations put the TCP over the slot.
+    for slot, (sx, sy) in m.SLOT_XY.items():
+        short = slot.removeprefix("platform-")
+        pos, _ = ik.forward(configs[f"platform_{short}"])
+        assert pos[:2] == pytest.approx((sx, sy), abs=1e-6)
+        assert pos[2] < ik.forward(configs[f"pre_platform_{short}"])[0][2]
