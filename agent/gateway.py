@@ -10,7 +10,8 @@ Everything that touches CLIPS goes through `Gateway`:
   rule calling anything else fails at load time. Handlers are supplied by name.
 - `run(limit)` runs at most `limit` rule firings and returns the number fired;
   afterwards it checks the CLIPS error state and any exception a callback
-  raised (callbacks catch, the gateway re-raises as `RulesError`).
+  raised (callbacks catch, halt the engine after the current rule, and the
+  gateway re-raises as `RulesError` when the run returns).
 - `assert_fact(template, **slots)` / `retract(fact)` / `modify(...)` are the
   fast path: cached templates, `clips.Symbol` conversion, no `assert_string`.
 """
@@ -162,6 +163,7 @@ class Gateway:
             except Exception as exc:
                 if self._callback_error is None:
                     self._callback_error = (name, exc)
+                self.env.eval("(halt)")  # no further rule fires; run() then raises
                 return clips.Symbol("FALSE")
             return _to_clips(result) if result is not None else clips.Symbol("nil")
 

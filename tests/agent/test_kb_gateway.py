@@ -57,11 +57,11 @@ def test_callback_exception_surfaces_with_its_message_and_state_is_cleared(
                                        "(defrule r (go (n ?n)) => (log-info ?n))\n")])
     gw.reset()
     gw.assert_fact("go", n=1)
+    gw.assert_fact("go", n=2)
     with pytest.raises(RulesError, match=r"\(log-info\) raised ValueError: the gripper is on fire"):
         gw.run()
     gw.set_handler("log-info", lambda *a: None)
-    gw.assert_fact("go", n=2)
-    assert gw.run() == 1  # the error state was cleared
+    assert gw.run() == 1  # halted after the failing rule; the error state was cleared
 
 
 def test_undeclared_handler_is_refused() -> None:
