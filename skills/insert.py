@@ -4,8 +4,8 @@ States: CHECK_HOLDING -> LOOKUP_CONTAINER (the perception memory of ?l, by the
 container's type) -> INSERT_IK (release points along the container's long axis,
 centre first, the peg's long axis along the container's; a pre-insert pose high
 enough to clear the walls) -> PRE_INSERT -> LOWER -> RELEASE -> SETTLE ->
-RETRACT -> VERIFY_INSERTED (the peg rests on the table of ?l and its centre lies
-inside the container's footprint, else INSERT_FAILED). An open container's
+RETRACT -> VERIFY_INSERTED (the camera, from the retract pose, sees a peg of the
+type whose centre lies inside a container's footprint, else INSERT_FAILED). An open container's
 support is its inner bottom; a cavity plate's is its top. The peg is added to
 the memory at ?l.
 """
@@ -24,6 +24,7 @@ from skills.memory import Seen
 
 ALONG_M = (0.0, 0.03, -0.03, 0.06, -0.06)  # release points along the container's long axis
 INSERT_APPROACH_M = 0.11  # pre-insert distance: the held peg clears a 70 mm wall
+NEAR_M = 0.08  # a peg seen this close to the release point is the one released
 
 
 def inside_footprint(pose: Pose, box: Pose, size_x: float, size_y: float) -> bool:
@@ -96,14 +97,24 @@ class Insert(ManipulationSkill):
                   f"({box.x:.3f}, {box.y:.3f}) is reachable")
 
     def _verify_inserted(self) -> None:
+        """Look again from the retract pose: is a peg of the type inside a container's footprint?"""
         w = self.world
         ctype = w.catalogue[self.hole_type]
-        where = w.object_place(self.held_name)
-        pose = w.object_pose(self.held_name)
-        inside = inside_footprint(pose, self.container.pose, ctype.size[0], ctype.size[1])
-        if where == self.location.name and inside and self.held() is None:
-            self.memory.add(self.location.name, self.spot)
+        peg_type = self.spot.type
+        reports = w.perception.perceive()
+        boxes = [r for r in reports if r.type == self.hole_type]
+        pegs = [r for r in reports if r.type == peg_type and  # the one just released
+                math.hypot(r.pose.x - self.spot.pose.x, r.pose.y - self.spot.pose.y) < NEAR_M]
+        inside = [(b, g) for b in boxes for g in pegs
+                  if inside_footprint(g.pose, b.pose, ctype.size[0], ctype.size[1])]
+        if inside and self.held() is None:
+            box, peg = inside[0]
+            loc = self.location.name
+            self.memory.remove(loc, self.container)
+            self.memory.add(loc, Seen(box.type, box.pose, box.pixels))
+            self.memory.add(loc, Seen(peg.type, peg.pose, peg.pixels))
             self.succeed()
         else:
-            self.fail("INSERT_FAILED", f"{self.held_name} ended at {where} "
-                      f"({'inside' if inside else 'outside'} the {self.hole_type} footprint)")
+            self.fail("INSERT_FAILED", f"after the release the camera sees {len(boxes)} "
+                      f"{self.hole_type} and {len(pegs)} {peg_type}, none inside one "
+                      f"(sim: {self.held_name} at {w.object_place(self.held_name)})")

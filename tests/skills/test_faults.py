@@ -1,0 +1,141 @@
+"""Each skill fails with the right reason code under the matching fault (rate 1.0 profiles) or
+misuse of its preconditions, and says so in its observations."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from skillkit import GRIPPER, ROBOT, make_world
+
+from sim.faults import FaultProfile
+from skills.memory import Seen, memory_for
+from skills.runner import run_skill
+
+MISS = FaultProfile("miss", perception_miss=1.0)
+SLIP = FaultProfile("slip", grasp_slip=1.0)
+BLOCK = FaultProfile("block", blocked_path=1.0)
+
+
+def _picked(w, obj="r20-1", loc="s1"):
+    assert run_skill(w, "perceive_location", loc, ROBOT, GRIPPER).succeeded
+    out = run_skill(w, "pick", obj, loc, ROBOT, GRIPPER)
+    assert out.succeeded, out
+    return out
+
+
+def test_perception_miss_gives_object_not_perceived_on_pick(worlds):
+    w = make_world("S1", ["R20", "M20"], faults=MISS)
+    worlds.append(w)
+    seen = run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER)
+    assert seen.succeeded and seen.observations.objects_at == ()  # a finding, not a failure
+    assert [e.kind for e in w.events].count("perception_miss") >= 2
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.reason == "OBJECT_NOT_PERCEIVED" and "no R20 seen at s1" in out.message
+    assert out.observations.holding is None
+
+
+def test_pick_without_perceiving_is_object_not_perceived(worlds):
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.reason == "OBJECT_NOT_PERCEIVED" and "not perceived" in out.message
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_grasp_slip_gives_grasp_lost(worlds, seed):
+    w = make_world("S1", ["R20"], faults=SLIP, seed=seed)
+    worlds.append(w)
+    assert run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER).succeeded
+    outs = [run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)]
+    if outs[0].succeeded:  # the slip happens within 0.03..0.40 m of TCP travel: maybe later
+        outs.append(run_skill(w, "stage", "r20-1", "platform-left", GRIPPER))
+    assert outs[-1].reason == "GRASP_LOST", outs
+    assert outs[-1].observations.holding is None
+    assert [e.kind for e in w.events] == ["grasp_slip"]
+    assert w.object_place("r20-1") not in ("gripper", "platform-left")
+
+
+def test_blocked_path_gives_nav_blocked(worlds):
+    w = make_world("S1", ["R20"], faults=BLOCK, at="START")
+    worlds.append(w)
+    memory_for(w).record("start", [])
+    out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER)
+    assert out.reason == "NAV_BLOCKED" and "BLOCKED" in out.message
+    assert [e.kind for e in w.events][:1] == ["blocked_path"]
+    assert not memory_for(w).perceived("start")  # the robot moved: memory forgotten
+
+
+def test_unreachable_object_gives_ik_unreachable(worlds):
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    true = w.object_pose("r20-1")
+    x, y, _ = w.robot.base_to_world(0.95, 0.0)  # beyond the arm's reach, still "on the table"
+    memory_for(w).record("s1", [Seen("R20", dataclasses.replace(true, x=x, y=y), 100)])
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.reason == "IK_UNREACHABLE"
+    assert out.states[-1] == "PREGRASP_IK"  # failed before moving the arm
+
+
+def test_wrong_pose_gives_grasp_failed(worlds):
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    true = w.object_pose("r20-1")
+    x, y, _ = w.robot.world_to_base(true.x, true.y)
+    wx, wy, _ = w.robot.base_to_world(x - 0.08, y)  # 8 cm short: nothing between the fingers
+    memory_for(w).record("s1", [Seen("R20", dataclasses.replace(true, x=wx, y=wy), 100)])
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.reason == "GRASP_FAILED" and out.states[-1] == "VERIFY_GRASP"
+    assert w.object_place("r20-1") == "S1"
+
+
+def test_stage_on_occupied_slot_and_empty_gripper(worlds):
+    w = make_world("S1", ["R20", "M20"])
+    worlds.append(w)
+    out = run_skill(w, "stage", "r20-1", "platform-left", GRIPPER)
+    assert out.reason == "NOT_HOLDING"
+    _picked(w)
+    assert run_skill(w, "stage", "r20-1", "platform-left", GRIPPER).succeeded
+    assert run_skill(w, "pick", "m20-1", "s1", ROBOT, GRIPPER).succeeded
+    out = run_skill(w, "stage", "m20-1", "platform-left", GRIPPER)
+    assert out.reason == "SLOT_OCCUPIED" and "holds a R20" in out.message
+    assert out.observations.holding == "M20"
+    assert out.observations.platform["platform-left"] == "R20"
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.reason == "GRIPPER_NOT_FREE"
+
+
+def test_unstage_from_empty_slot_and_place_with_empty_gripper(worlds):
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    assert run_skill(w, "unstage", "r20-1", "platform-right", GRIPPER).reason == "SLOT_EMPTY"
+    assert run_skill(w, "place", "r20-1", "s1", ROBOT, GRIPPER).reason == "NOT_HOLDING"
+    assert run_skill(w, "insert", "r20-1", "container_b-1", GRIPPER, ROBOT,
+                     "s1").reason == "NOT_HOLDING"
+
+
+def test_insert_without_a_perceived_container_and_outside_it(worlds):
+    w = make_world("S1", ["R20", "CONTAINER_B"])
+    worlds.append(w)
+    _picked(w)
+    mem = memory_for(w)
+    box = mem.of_type("s1", "CONTAINER_B")[0]
+    mem.remove("s1", box)
+    out = run_skill(w, "insert", "r20-1", "container_b-1", GRIPPER, ROBOT, "s1")
+    assert out.reason == "OBJECT_NOT_PERCEIVED" and out.observations.holding == "R20"
+    # The container is believed 14 cm from where it is: the peg lands beside it.
+    bx, by, _ = w.robot.world_to_base(box.pose.x, box.pose.y)
+    far = 0.14 if by < 0 else -0.14
+    wx, wy, _ = w.robot.base_to_world(bx, by + far)
+    mem.add("s1", dataclasses.replace(box, pose=dataclasses.replace(box.pose, x=wx, y=wy)))
+    out = run_skill(w, "insert", "r20-1", "container_b-1", GRIPPER, ROBOT, "s1")
+    assert out.reason == "INSERT_FAILED", out
+
+
+def test_time_budget_of_a_real_skill(worlds):
+    w = make_world("S1", ["R20"], at="START")
+    worlds.append(w)
+    out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER, budget_s=2.0)
+    assert out.reason == "TIMEOUT" and out.sim_s == pytest.approx(2.0, abs=0.01)
+    w.step(10)
+    assert not w.base.status.running  # a failed skill stops the base
