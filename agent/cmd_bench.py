@@ -4,6 +4,7 @@
   youbot-agent bench kb [--json]         fact changes/s, rule firings/s, replan latency
   youbot-agent bench sim [--json]        simulation steps/s in both modes, camera frame cost
   youbot-agent bench strategies ...      every strategy on identical tasks, seeds and faults
+  youbot-agent bench skills [--runs N]   sim and wall seconds per skill, both fidelity modes
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ BENCHES: dict[str, tuple[str, str]] = {
     "kb": ("agent.bench_kb", "knowledge-base throughput and replan latency"),
     "sim": ("sim.bench", "simulation steps per second and camera frame cost"),
     "strategies": ("agent.bench_strategies", "compare strategies on the same seeds and faults"),
+    "skills": ("skills.bench", "sim and wall seconds per skill (medians, both fidelity modes)"),
 }
 
 
