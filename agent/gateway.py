@@ -43,6 +43,7 @@ PYTHON_FUNCTIONS: dict[str, str] = {
 
 _ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")
 _CAPTURED = ("stdout", "stderr", "stdwrn")
+_WATCH_PREFIXES = ("==> f-", "<== f-", "FIRE ")
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,7 @@ class _CaptureRouter(clips.Router):
         self._partial: dict[str, str] = {}
         self.errors: list[str] = []
         self.loading = False  # load errors are raised as RulesError: log them at debug
+        self.watcher: Callable[[str], None] | None = None  # gets `(watch ...)` lines
 
     def query(self, name: str) -> bool:
         return name in _CAPTURED
@@ -82,6 +84,8 @@ class _CaptureRouter(clips.Router):
                 (log.debug if self.loading else log.error)(line)
             elif name == "stdwrn":
                 log.warning(line)
+            elif self.watcher is not None and line.startswith(_WATCH_PREFIXES):
+                self.watcher(line)
             else:
                 log.info(line)
 
@@ -213,6 +217,13 @@ class Gateway:
                 raise RulesError("; ".join(str(p) for p in leftover))
             self.loaded.append(path)
         self._templates.clear()
+
+    def watch(self, listener: Callable[[str], None]) -> None:
+        """Send every fact change and rule firing to `listener`, one CLIPS watch line each
+        (`==> f-12 (fact)`, `<== f-12 (fact)`, `FIRE 3 rule: f-1,f-2`), for the trace."""
+        self._router.watcher = listener
+        self.env.eval("(watch facts)")
+        self.env.eval("(watch rules)")
 
     def reset(self) -> None:
         """`(reset)`: remove all facts (rules and templates stay)."""
