@@ -139,3 +139,16 @@ def test_time_budget_of_a_real_skill(worlds):
     assert out.reason == "TIMEOUT" and out.sim_s == pytest.approx(2.0, abs=0.01)
     w.step(10)
     assert not w.base.status.running  # a failed skill stops the base
+
+
+def test_platform_drop_shows_in_the_move_observations_and_unstage_fails(worlds):
+    w = make_world("S1", ["R20"], faults=FaultProfile("drop", platform_drop_per_m=0.9))
+    worlds.append(w)
+    _picked(w)
+    assert run_skill(w, "stage", "r20-1", "platform-middle", GRIPPER).succeeded
+    move = run_skill(w, "move_base_safe", "s1", "s2", ROBOT, GRIPPER)
+    assert move.succeeded
+    assert move.observations.platform["platform-middle"] is None  # it fell off on the way
+    assert "platform_drop" in [e.kind for e in w.events]
+    out = run_skill(w, "unstage", "r20-1", "platform-middle", GRIPPER)
+    assert out.reason == "SLOT_EMPTY"
