@@ -80,3 +80,14 @@ def test_dynamic_carry_between_tables(worlds):
     worlds.append(w)
     _carry(w)
     assert w.object_place("r20-1") == "S2"
+
+
+def test_same_seed_same_outcomes_and_state(worlds):
+    runs = []
+    for _ in range(2):
+        w = make_world("S1", ["R20", "M20"], seed=11)
+        worlds.append(w)
+        outs = _carry(w)
+        runs.append(([(o.action, o.outcome, o.states, round(o.sim_s, 9)) for o in outs],
+                     w.state_hash()))
+    assert runs[0] == runs[1]
