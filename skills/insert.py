@@ -47,7 +47,7 @@ class Insert(ManipulationSkill):
         "LOOKUP_CONTAINER": "_lookup_container",
         "INSERT_IK": "_insert_ik",
         "PRE_INSERT": "_move_arm",
-        "LOWER": "_move_arm",
+        "LOWER": "_lower",
         "RELEASE": "_release",
         "SETTLE": "_settle",
         "RETRACT": "_move_arm",

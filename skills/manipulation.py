@@ -5,7 +5,8 @@ tables (each advances to the next state of the table when its controller is
 done): checks of the gripper (CHECK_GRIPPER_FREE, CHECK_HOLDING), gripper
 motions (OPEN_GRIPPER, CLOSE, VERIFY_GRASP, RELEASE), arm motions to a joint
 target the skill computed (`self.targets[state]`) or to a named configuration
-(`self.configs[state]`), and the grasp watch: while an object is carried, any
+(`self.configs[state]`), guarded ones for setting an object down (LOWER stops
+where the object meets the surface), and the grasp watch: while an object is carried, any
 arm state fails with GRASP_LOST the moment the grasp monitor loses it.
 IK is solved here in the base frame (`sim.ik.solve`) before anything moves, so
 an unreachable target fails with IK_UNREACHABLE without a motion.
@@ -15,6 +16,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from sim import ik
 from sim import model as m
 from sim.ik import IKResult
@@ -22,6 +25,8 @@ from skills.base import Skill
 
 APPROACH_M = 0.08  # pregrasp / pre-place distance along the tool axis
 SETTLE_S = 0.25  # s for a released object to come to rest
+STALL_M = 0.001  # a guarded move that moves less than this ...
+STALL_S = 0.3  # ... for this long has met a surface
 
 
 class ManipulationSkill(Skill):
@@ -34,6 +39,7 @@ class ManipulationSkill(Skill):
         self.targets: dict[str, tuple[float, ...]] = {}
         self.configs: dict[str, str] = {}
         self.held_name: str | None = None
+        self.contact = False  # a guarded move stopped at a surface
         self.bind_args(args)
 
     def bind_args(self, args: tuple[str, ...]) -> None:
@@ -102,8 +108,13 @@ class ManipulationSkill(Skill):
             self.succeed()
 
     # --- arm ----------------------------------------------------------------------------
-    def _move_arm(self) -> None:
-        """Go to `targets[state]` (joint vector) or `configs[state]` (named configuration)."""
+    def _move_arm(self, guarded: bool = False) -> None:
+        """Go to `targets[state]` (joint vector) or `configs[state]` (named configuration).
+
+        `guarded` (the LOWER states): a carried object that meets the surface stops
+        the arm short of its target; a TCP that stays within `STALL_M` for `STALL_S`
+        counts as contact, and the skill goes on (to release) from there.
+        """
         arm = self.world.arm
         state = self.state
         if self.entering:
@@ -111,11 +122,24 @@ class ManipulationSkill(Skill):
                 arm.command_joints(self.targets[state])
             else:
                 arm.command_config(self.configs[state])
+            self._still_since = (self.world.time, arm.tcp_world())
             return
         if state in self.CARRYING and self.grasp_lost():
             self.fail("GRASP_LOST", f"{self.held_name} slipped out of the gripper in {state}")
             return
-        self.advance_when(arm.status, "ARM_FAILED", f"arm motion in {state}")
+        if self.advance_when(arm.status, "ARM_FAILED", f"arm motion in {state}") or not guarded:
+            return
+        since, where = self._still_since
+        tcp = arm.tcp_world()
+        if float(np.linalg.norm(tcp - where)) > STALL_M:
+            self._still_since = (self.world.time, tcp)
+        elif self.world.time - since >= STALL_S and arm.status.running:
+            self.contact = True
+            self.advance()
+
+    def _lower(self) -> None:
+        """A guarded move down to `targets[state]` / `configs[state]` (see `_move_arm`)."""
+        self._move_arm(guarded=True)
 
     def grasp_lost(self) -> bool:
         """Whether the object carried since the grasp is no longer held."""

@@ -35,7 +35,7 @@ class Place(ManipulationSkill):
         "CHECK_HOLDING": "_check_holding",
         "CHOOSE_SPOT": "_choose_spot",
         "PRE_PLACE": "_move_arm",
-        "LOWER": "_move_arm",
+        "LOWER": "_lower",
         "RELEASE": "_release",
         "SETTLE": "_settle",
         "RETRACT": "_move_arm",

@@ -29,7 +29,7 @@ class Stage(ManipulationSkill):
         "CHECK_HOLDING": "_check_holding",
         "CHECK_SLOT": "_check_slot",
         "PRE_PLATFORM": "_move_arm",
-        "LOWER": "_move_arm",
+        "LOWER": "_lower",
         "RELEASE": "_release",
         "SETTLE": "_settle",
         "RETRACT": "_move_arm",
