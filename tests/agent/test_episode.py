@@ -1,0 +1,100 @@
+"""The agent loop end to end: real CLIPS, real Fast Downward, real PyBullet together."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from agent.episode import EpisodeConfig, run_episode
+from agent.replay import replay
+from agent.task_files import read_task_file
+from agent.trace import read_trace, strip_wall
+
+SUMMARY_KEYS = {"status", "goals_total", "goals_achieved", "sim_time_s", "wall_time_s",
+                "actions", "failed_actions", "replans", "planning_time_s"}
+
+
+def test_default_episode_kinematic_completes_and_writes_everything(tmp_path: Path) -> None:
+    summary = run_episode(EpisodeConfig(mode="kinematic", out=tmp_path))
+    assert summary.status == "COMPLETED"
+    assert (summary.goals_achieved, summary.goals_total) == (3, 3)
+    assert summary.actions == 19 and summary.failed_actions == 0 and summary.replans == 0
+    assert summary.distance_m > 5.0 and summary.sim_time_s > 30.0
+    data = json.loads((tmp_path / "summary.json").read_text())
+    assert set(data) >= SUMMARY_KEYS and data["status"] == "COMPLETED"
+    for name in ("scene.png", "timeline.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    events = list(read_trace(tmp_path / "trace.jsonl"))
+    kinds = {e["kind"] for e in events}
+    assert {"assert", "retract", "fire", "tick", "plan", "skill-request", "skill-result",
+            "observation", "kb-goal", "kb-plan-action"} <= kinds
+    assert events[-1]["kind"] == "episode-end" and events[-1]["status"] == "COMPLETED"
+    assert [e["seq"] for e in events] == list(range(len(events)))
+    # the replayed beliefs at the end hold the three objects on S5
+    facts = replay(events).facts.values()
+    on_s5 = [f for f in facts if f.startswith("(wm-fact (predicate on)") and " s5)" in f]
+    assert len(on_s5) == 3, on_s5
+
+
+def test_same_seed_same_faults_same_trace(tmp_path: Path) -> None:
+    traces = []
+    for run in ("a", "b"):
+        cfg = EpisodeConfig(mode="kinematic", faults="moderate", seed=2,
+                            strategy="retry-then-replan", out=tmp_path / run, pictures=False)
+        run_episode(cfg)
+        traces.append([strip_wall(e) for e in read_trace(tmp_path / run / "trace.jsonl")])
+    assert len(traces[0]) > 500
+    assert traces[0] == traces[1]
+
+
+def test_sigkilled_run_leaves_a_trace_replay_reads(tmp_path: Path) -> None:
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "agent", "run", "--mode", "kinematic",
+                             "--quiet", "--out", str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    trace = out / "trace.jsonl"
+    deadline = time.monotonic() + 60
+    try:
+        while time.monotonic() < deadline:
+            if trace.exists() and trace.read_bytes().count(b'"kind":"skill-result"') >= 4:
+                break  # mid-episode: four skills done, fifteen to go
+            time.sleep(0.02)
+        assert proc.poll() is None, "the episode ended before it could be killed"
+    finally:
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    events = list(read_trace(trace))
+    assert len(events) > 100
+    assert [e["seq"] for e in events] == list(range(len(events)))
+    state = replay(events)
+    assert state.last_seq == len(events) - 1 and state.facts
+    done = subprocess.run([sys.executable, "-m", "agent", "replay", str(trace), "--json"],
+                          capture_output=True, text=True, check=True)
+    assert json.loads(done.stdout)["last_step"] == len(events) - 1
+
+
+REFERENCE = [line.spec for line in read_task_file("reference")]
+
+
+@pytest.mark.parametrize("spec", REFERENCE, ids=[s.split("<")[0] + str(i)
+                                                 for i, s in enumerate(REFERENCE)])
+def test_reference_tasks_complete_in_kinematic_mode(spec: str) -> None:
+    summary = run_episode(EpisodeConfig(task=spec, mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == summary.goals_total
+
+
+@pytest.mark.slow
+def test_default_episode_dynamic_completes_under_a_minute(tmp_path: Path) -> None:
+    summary = run_episode(EpisodeConfig(out=tmp_path))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.wall_time_s < 60.0
