@@ -101,8 +101,7 @@ class PlannerExpansion:
     def _assert_plan(self, goal_id: int, result: Any, task_goal_ids: list[int]) -> None:
         gw = self.gateway
         plan_id = gw.next_id()
-        gw.assert_fact("plan", id=plan_id, goal_id=goal_id, cost=result.cost or 0,
-                       planning_time=float(result.planning_time_s))
+        gw.assert_fact("plan", id=plan_id, goal_id=goal_id, cost=result.cost or 0)
         for index, action in enumerate(result.plan):
             gw.assert_fact("plan-action", id=gw.next_id(), plan_id=plan_id, goal_id=goal_id,
                            order=index + 1, action_name=action.name,

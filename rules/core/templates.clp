@@ -101,8 +101,7 @@
   (slot id (type INTEGER))
   (slot goal-id (type INTEGER))
   (slot incremental (type SYMBOL) (allowed-symbols FALSE TRUE) (default FALSE))
-  (slot cost (type NUMBER) (default 0))
-  (slot planning-time (type NUMBER) (default 0)))
+  (slot cost (type NUMBER) (default 0)))
 
 (deftemplate plan-action
   (slot id (type INTEGER))
