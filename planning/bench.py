@@ -42,6 +42,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="per-run planner limit (default 60, quick 3)")
     parser.add_argument("--costs", nargs="+", type=int, metavar="C",
                         help="navigation costs of the cost-range experiment")
+    parser.add_argument("--cost-range-configs", nargs="+", metavar="NAME",
+                        help="configurations of the cost-range experiment "
+                             "(default: 2016-c2-w5 and default; quick: fast)")
     parser.add_argument("--skip-cost-range", action="store_true")
     parser.add_argument("--skip-scalability", action="store_true")
 
@@ -143,12 +146,14 @@ def _plot_cost_range(rows: list[dict], out: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ok = [r for r in rows if r["length"]]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
-    xs = [r["nav_cost"] for r in ok]
-    axes[0].plot(xs, [r["length"] for r in ok], marker="o")
-    axes[1].plot(xs, [r["planning_time_s"] for r in ok], marker="o")
-    axes[2].plot(xs, [r["removable"] for r in ok], marker="o")
+    for name in dict.fromkeys(r["config"] for r in rows):
+        ok = [r for r in rows if r["length"] and r["config"] == name]
+        xs = [r["nav_cost"] for r in ok]
+        axes[0].plot(xs, [r["length"] for r in ok], marker="o", label=name)
+        axes[1].plot(xs, [r["planning_time_s"] for r in ok], marker="o", label=name)
+        axes[2].plot(xs, [r["removable"] for r in ok], marker="o", label=name)
+    axes[2].legend(fontsize=7)
     for ax, title in zip(axes, ("plan length", "planning time [s]", "removable actions"),
                          strict=True):
         ax.set_xscale("log")
@@ -184,6 +189,9 @@ def run(args: argparse.Namespace) -> int:
     runs = args.runs or (1 if quick else 3)
     limit = args.time_limit or (3.0 if quick else 60.0)
     nav = args.costs or (QUICK_COSTS if quick else FULL_COSTS)
+    cr_configs = args.cost_range_configs or (("fast",) if quick else ("2016-c2-w5", "default"))
+    for name in cr_configs:
+        get_config(name)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     # the 2016 layout of the 2015 arena: START, S1..S7, EXIT (the arena's other places unused)
@@ -192,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
              if a.lower() in keep and b.lower() in keep}
     places = tuple(sorted({p.lower() for p, _ in costs if re.fullmatch(r"s\d+", p.lower())}))
     total = (0 if args.skip_scalability else len(sizes) * len(configs) * runs) \
-        + (0 if args.skip_cost_range else len(nav))
+        + (0 if args.skip_cost_range else len(nav) * len(cr_configs))
     with tqdm(total=total, desc="bench planner", unit="run") as progress:
         if not args.skip_scalability:
             rows = scalability(configs, sizes, runs, limit, costs, places, progress)
@@ -201,11 +209,11 @@ def run(args: argparse.Namespace) -> int:
             print(_table(rows, ["objects", "config", "solved", "first_plan_s", "best_plan_s",
                                 "cost", "length"]))
         if not args.skip_cost_range:
-            cr_config = "fast" if quick else "default"
-            cr = cost_range(nav, cr_config, min(limit, 10.0), places[:6], progress)
+            cr = [row for name in cr_configs
+                  for row in cost_range(nav, name, min(limit, 10.0), places[:6], progress)]
             _write_csv(out / "cost_range.csv", cr)
             _plot_cost_range(cr, out)
-            print(_table(cr, ["nav_cost", "status", "length", "cost", "planning_time_s",
+            print(_table(cr, ["nav_cost", "config", "status", "length", "cost", "planning_time_s",
                               "redundant_singles", "redundant_pairs", "removable"]))
     print(f"written to {out} (configs: {', '.join(configs)}; known: {len(CONFIGS)})")
     return 0

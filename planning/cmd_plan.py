@@ -79,6 +79,13 @@ def run(args: argparse.Namespace) -> int:
             world, costs = reference_world(), load_cost_table()
         result = plan_world(world, arena=args.arena, costs=costs, config=args.config,
                             time_limit_s=args.time_limit, workdir=out)
+    if out is not None and args.domain is None:  # make the folder self-contained
+        import shutil
+
+        from planning.configs import get_config
+        from planning.pipeline import default_domain
+        for variant in dict.fromkeys(("main", get_config(args.config).variant)):
+            shutil.copy(default_domain(variant), out / default_domain(variant).name)
     if out is not None and result.plan:
         (out / "plan.txt").write_text(format_plan(result.plan, result.cost), encoding="utf-8")
     if args.json:

@@ -14,9 +14,18 @@
 - `anytime`: lama-first's greedy phase, then lazy w-A* with w = 5, 4, 3, 2, 1
   (plus-one costs), each phase bounded by the best cost so far, until the time
   limit; every plan found is kept with the time it was found.
-- `default`: `anytime` on the compact domain (measured: see planning/bench.py and
-  the closing note of issue 2), `fast`: lama-first on the compact domain (one plan,
-  lowest latency, for replanning inside the knowledge base).
+- `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
+  domain (one plan, lowest latency, for replanning inside the knowledge base).
+
+Why (measured on this machine, random BTT tasks on the 2015 arena, median of 3
+seeds, 10 s limit, `youbot-agent bench planner --configs ... --runs 3`): the first
+plan of `default` comes at 0.07 / 0.08 / 0.12 / 0.20 s for 5 / 10 / 15 / 25
+objects, its best cost within 10 s is 42 / 69 / 89 / 141, against 42 / 69 / 120 /
+158 for `anytime` on the main domain; one lama-first plan costs 118 / 178 / 203
+(main) and 109 / 134 / 213 (compact) for 10 / 15 / 25 objects. The 2016 reference
+problem: cost 31 (optimal) in 0.13 s.
+`fast` answers a 5-object task in about 60 ms (the knowledge base's replan target
+is < 150 ms); `default` uses its whole time limit on tasks of 5+ objects.
 """
 
 from __future__ import annotations

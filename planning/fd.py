@@ -4,7 +4,10 @@ Two ways to call it, same result type:
 - `fast` (the default): translate in this process with the translator's own modules
   (under a lock: its options are a module global and it prints to stdout, which is
   captured into the log), then run the compiled `downward` binary on the SAS file.
-  This skips the driver's two interpreter start-ups (~190 ms per call).
+  This skips the driver's two interpreter start-ups: measured median of 7 calls on
+  a 5-object task, 51 ms against 154 ms through the driver (same plan). The
+  translator then runs without its own CPU/memory limits (it is fast for these
+  tasks: 15-40 ms); use `driver` for untrusted, huge inputs.
 - `driver`: `python fast-downward.py` with its own `--overall-time-limit` and
   `--overall-memory-limit`; needed for portfolios (`alias=` configs).
 Both run the search in a private temporary directory per call, in a new process

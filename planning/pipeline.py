@@ -105,17 +105,13 @@ def default_domain(variant: str = "main") -> Path:
 
 
 def world_costs(arena: Any = None) -> dict[tuple[str, str], int]:
-    """Integer navigation costs of `arena` (default the 2015 arena) from planning.navcost."""
-    try:
-        from planning.navcost import integer_costs, path_lengths
-    except ImportError:
-        from planning.reference import load_cost_table
-        log.warning("planning.navcost is not available: using the 2016 integer cost table")
-        return load_cost_table()
+    """Integer navigation costs of `arena` (an Arena, a name or a YAML path; default 2015)."""
+    from agent.arena import load_arena
+    from planning.navcost import arena_costs
+
     if arena is None or isinstance(arena, str | Path):
-        from agent.arena import load_arena
         arena = load_arena(arena or "2015")
-    return dict(integer_costs(path_lengths(arena)))
+    return arena_costs(arena)
 
 
 def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,

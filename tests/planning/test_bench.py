@@ -9,7 +9,8 @@ from agent.cli import main
 
 def test_tiny_bench_writes_csv_and_png(tmp_path, capsys):
     code = main(["bench", "planner", "--configs", "fast", "2016-c2-w5", "--sizes", "2",
-                 "--runs", "1", "--time-limit", "5", "--costs", "1", "3", "--out", str(tmp_path)])
+                 "--runs", "1", "--time-limit", "5", "--costs", "1", "3",
+                 "--cost-range-configs", "fast", "--out", str(tmp_path)])
     assert code == 0
     rows = list(csv.DictReader((tmp_path / "scalability.csv").read_text().splitlines()))
     assert [(r["objects"], r["config"], r["solved"]) for r in rows] == [

@@ -20,6 +20,12 @@ def test_task_string(capsys, tmp_path):
     out = capsys.readouterr().out
     assert "(place m20-1 s5 youbot gripper)" in out and "valid True" in out
     assert (tmp_path / "problem.pddl").exists() and (tmp_path / "plan.txt").exists()
+    assert (tmp_path / "domain-compact.pddl").exists() and (tmp_path / "problem-main.pddl").exists()
+    from planning.plan import parse_plan_file
+    from planning.validate import validate_files
+    plan = parse_plan_file(tmp_path / "plan.txt")
+    assert validate_files(tmp_path / "domain.pddl", tmp_path / "problem-main.pddl",
+                          plan.actions, plan.reported_cost).valid
 
 
 def test_files_mode_and_unsolvable_exit_code(capsys, ref_files, tmp_path):
