@@ -215,5 +215,5 @@ def run(args: argparse.Namespace) -> int:
             _plot_cost_range(cr, out)
             print(_table(cr, ["nav_cost", "config", "status", "length", "cost", "planning_time_s",
                               "redundant_singles", "redundant_pairs", "removable"]))
-    print(f"written to {out} (configs: {', '.join(configs)}; known: {len(CONFIGS)})")
+    print(f"written to {out} ({len(CONFIGS)} configurations known)")
     return 0
