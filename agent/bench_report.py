@@ -47,6 +47,7 @@ PLOTS = ("success_vs_faults.png", "time_to_complete.png", "decision_share.png")
 
 Row = dict[str, Any]
 UNIT = (0.0, 1.0)  # shares: intervals clipped to 0..1
+COUNT = (0.0, math.inf)  # counts and durations: never below 0
 
 
 # ---- CSV ----
@@ -189,9 +190,9 @@ def summarize(rows: Sequence[Row], fault_order: Sequence[str]) -> list[Cell]:
             errors=sum(1 for r in group if r["status"] == "ERROR"),
             success=wilson(len(completed), len(group)),
             goal_share=mean_ci(goal_shares, bounds=UNIT),
-            time_to_complete=mean_ci([r["sim_time_s"] for r in completed]),
-            failed_actions=mean_ci([r["failed_actions"] for r in group]),
-            replans=mean_ci([r["replans"] for r in group]),
+            time_to_complete=mean_ci([r["sim_time_s"] for r in completed], bounds=COUNT),
+            failed_actions=mean_ci([r["failed_actions"] for r in group], bounds=COUNT),
+            replans=mean_ci([r["replans"] for r in group], bounds=COUNT),
             decision_share=mean_ci(decision, bounds=UNIT),
             planning_share=mean_ci(plan, bounds=UNIT), rules_share=mean_ci(rules, bounds=UNIT)))
     return cells
@@ -357,7 +358,8 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
             low, high = _err(c.success, 100.0)
             lo.append(low)
             hi.append(high)
-        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=strategy)
+        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=strategy,
+                    color=f"C{k}")
     ax.set_xticks(range(len(faults)), faults)
     ax.set_xlabel("fault profile")
     ax.set_ylabel("episodes COMPLETED (%)")
@@ -372,6 +374,7 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
 
     width = 0.8 / max(1, len(strategies))
     fig, ax = plt.subplots(figsize=(7, 4.2))
+    never: list[str] = []
     for k, strategy in enumerate(strategies):
         xs, ys, lo, hi = [], [], [], []
         for i, f in enumerate(faults):
@@ -383,11 +386,17 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
             low, high = _err(c.time_to_complete)
             lo.append(low)
             hi.append(high)
-        ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=strategy)
+        if not xs:
+            never.append(strategy)
+            continue
+        ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=strategy, color=f"C{k}")
     ax.set_xticks(range(len(faults)), faults)
     ax.set_xlabel("fault profile")
     ax.set_ylabel("sim time to complete (s)")
     ax.set_title("Time to complete, COMPLETED episodes (mean, t 95 % CI)")
+    if never:
+        ax.text(0.01, 0.98, "never COMPLETED: " + ", ".join(never), transform=ax.transAxes,
+                va="top", fontsize=8)
     ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
