@@ -10,7 +10,6 @@ analytic IK, so they stay consistent with the model's numbers).
 
 from __future__ import annotations
 
-import math
 from functools import cache
 
 import numpy as np
@@ -22,7 +21,10 @@ from sim import model as m
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
 
 JOINT_TOL = 0.01  # rad
+MIN_SPEED = 0.05  # rad/s: floor of a synchronised joint's velocity
 FOLDED = (0.0100693, 0.0100693, -0.015708, 0.0221239, 0.11062)
+# Camera about 0.32 m above the floor looking down-forward at the table band in front.
+LOOK = (2.9496, 0.6025, -1.2670, 3.5000, 2.9234)
 PRE_SLOT_LIFT = 0.12  # m above the plate for pre_platform_*
 SLOT_TCP_LIFT = 0.03  # m above the plate for platform_*
 LOOK_TURN = 0.45  # rad, J1 turn of the left / right workspace views
@@ -49,8 +51,8 @@ def configurations() -> dict[str, tuple[float, ...]]:
     out: dict[str, tuple[float, ...]] = {
         "folded": FOLDED,
         "candle": tuple(m.CANDLE),
-        "look_at_workspace": _tcp_q(0.34, 0.0, 0.30, math.radians(145)),
-        "hold": _tcp_q(0.30, 0.0, 0.30),
+        "look_at_workspace": LOOK,
+        "hold": _tcp_q(0.32, 0.0, 0.25),
     }
     # The same view turned left / right (J1 turns about -z: a smaller q1 looks left).
     look = out["look_at_workspace"]
@@ -74,6 +76,7 @@ class ArmController:
         self._elapsed = 0.0
         self._budget = 0.0
         self._start_span = 1.0
+        self._speeds = np.full(5, m.ARM_VELOCITY)
 
     def command_joints(self, q) -> Control:
         """Move to joint vector q (URDF convention); FAILED `JOINT_LIMIT` if out of limits."""
@@ -88,11 +91,16 @@ class ArmController:
         self._start_span = max(span, 1e-6)
         self._elapsed = 0.0
         self._budget = span / m.ARM_VELOCITY + 3.0
+        # Synchronised: every joint arrives together (a straight line in joint space), the
+        # one with the longest way at the velocity limit.
+        delta = np.abs(np.array(q) - cur)
+        self._speeds = np.maximum(m.ARM_VELOCITY * delta / self._start_span, MIN_SPEED)
         if self.world.mode == "dynamic":
-            for j, qi, spec in zip(self.robot.arm_joints, q, m.ARM_JOINTS, strict=True):
+            for j, qi, spec, v in zip(self.robot.arm_joints, q, m.ARM_JOINTS, self._speeds,
+                                      strict=True):
                 p.setJointMotorControl2(self.robot.body, j, p.POSITION_CONTROL,
                                         targetPosition=qi, force=spec.effort,
-                                        maxVelocity=m.ARM_VELOCITY, positionGain=0.3,
+                                        maxVelocity=float(v), positionGain=0.3,
                                         velocityGain=1.0, physicsClientId=self.world.client)
         self.status = Control(RUNNING)
         return self.status
@@ -107,13 +115,7 @@ class ArmController:
     def command_tcp(self, x: float, y: float, z: float, yaw: float = 0.0, frame: str = "world",
                     pitch: float | None = None, min_z: float = 0.0) -> ik.IKResult:
         """Move the tool centre point to (x, y, z) with gripper yaw; IK in the base frame."""
-        if frame == "world":
-            bx, by, _ = self.robot.world_to_base(x, y)
-            byaw = yaw - self.robot.base_pose()[2]
-        elif frame == "base":
-            bx, by, byaw = x, y, yaw
-        else:
-            raise SimError(f"unknown frame {frame!r} (world or base)")
+        bx, by, byaw = self._to_base(x, y, yaw, frame)
         res = ik.solve(bx, by, z, byaw, pitch, min_z)
         if not res.ok:
             self.status = Control(FAILED, "IK_UNREACHABLE")
@@ -122,6 +124,21 @@ class ArmController:
         self.last_ik = res
         self.command_joints(res.q)
         return res
+
+    def approach(self, x: float, y: float, z: float, yaw: float = 0.0, frame: str = "world",
+                 back: float = 0.08, min_z: float = 0.0,
+                 jaw: float | None = None) -> tuple[ik.IKResult, ik.IKResult]:
+        """IK (pre, at) for a straight approach along the tool axis; no motion (see ik)."""
+        bx, by, byaw = self._to_base(x, y, yaw, frame)
+        return ik.solve_approach(bx, by, z, byaw, back, min_z, jaw)
+
+    def _to_base(self, x: float, y: float, yaw: float, frame: str) -> tuple[float, float, float]:
+        if frame == "world":
+            bx, by, _ = self.robot.world_to_base(x, y)
+            return bx, by, yaw - self.robot.base_pose()[2]
+        if frame == "base":
+            return x, y, yaw
+        raise SimError(f"unknown frame {frame!r} (world or base)")
 
     def joints(self) -> tuple[float, ...]:
         """Current joint angles."""
@@ -141,7 +158,7 @@ class ArmController:
         cur = np.array(self.robot.arm_q())
         goal = np.array(self.target)
         if self.world.mode == "kinematic":
-            step = np.clip(goal - cur, -m.ARM_VELOCITY * dt, m.ARM_VELOCITY * dt)
+            step = np.clip(goal - cur, -self._speeds * dt, self._speeds * dt)
             cur = cur + step
             self.robot.set_arm_q(cur)
         err = float(np.abs(goal - cur).max())

@@ -16,8 +16,10 @@ from sim import model as m
 from sim.control import DONE, IDLE, RUNNING, Control
 
 CONTACT_DIST = 0.0015  # m: kinematic mode counts a finger as touching within this
-STALL_STEPS = 12  # steps without finger motion before a move counts as finished
+STALL_STEPS = 24  # steps over which the fingers must not move for a move to count as finished
+STALL_MOTION = 5e-4  # m: "not moving" over STALL_STEPS
 HOLD_FORCE = 300.0  # N of the grasp constraint
+HELD_JAW_TOL = 0.002  # m: a held object still sits between the fingers
 
 
 class Gripper:
@@ -35,20 +37,26 @@ class Gripper:
         self._constraint: int | None = None
         self.rel: tuple[tuple[float, ...], tuple[float, ...]] | None = None
         self.lost = False
+        self._held_body = -1
+        self._held_q = (0.0, 0.0)
 
     # --- commands ----------------------------------------------------------------------
-    def open(self) -> Control:
-        """Open fully (does not release a held object: use `release`)."""
-        return self._move(self.robot.finger_travel, closing=False)
+    def open(self, width: float | None = None) -> Control:
+        """Open fully, or to a jaw `width` (m); does not release a held object (`release`)."""
+        travel = self.robot.finger_travel
+        if width is None:
+            return self._move(travel, closing=False)
+        q = min(travel, max(0.0, (width - m.FINGER_GAP_CLOSED) / 2))
+        return self._move(q, closing=False)
 
     def close(self) -> Control:
         """Close with the force limit; grasp whatever both fingers end up touching."""
         return self._move(0.0, closing=True)
 
-    def release(self) -> Control:
-        """Let go of the held object and open."""
+    def release(self, width: float | None = None) -> Control:
+        """Let go of the held object and open (fully or to `width`)."""
         self._detach()
-        return self.open()
+        return self.open(width)
 
     def width(self) -> float:
         """Jaw opening between the finger faces (m)."""
@@ -56,18 +64,23 @@ class Gripper:
         return m.FINGER_GAP_CLOSED + ql + qr
 
     def finger_contacts(self, body: int | None = None) -> tuple[set[int], set[int]]:
-        """Bodies touching the left and the right finger (optionally only `body`)."""
+        """Bodies touching the left and the right finger (optionally only `body`).
+
+        While an object is held, Bullet ignores collisions between it and the robot
+        (the grasp constraint links them), so contact is then read from the jaw: both
+        fingers still stand where they closed on the object.
+        """
+        if self.holding is not None and (body is None or body == self._held_body):
+            ql, qr = self.robot.finger_q()
+            ok = max(abs(ql - self._held_q[0]), abs(qr - self._held_q[1])) < HELD_JAW_TOL
+            return ({self._held_body}, {self._held_body}) if ok else (set(), set())
         out = []
         for name in ("gripper_finger_link_l", "gripper_finger_link_r"):
             link = self.robot.link[name]
             hits: set[int] = set()
             for b in self._candidates(body):
-                if self.world.mode == "dynamic":
-                    pts = p.getContactPoints(self.robot.body, b, link, -1,
-                                             physicsClientId=self.world.client)
-                else:
-                    pts = p.getClosestPoints(self.robot.body, b, CONTACT_DIST, link, -1,
-                                             physicsClientId=self.world.client)
+                pts = p.getClosestPoints(self.robot.body, b, CONTACT_DIST, link, -1,
+                                         physicsClientId=self.world.client)
                 if pts:
                     hits.add(b)
             out.append(hits)
@@ -87,9 +100,14 @@ class Gripper:
         q = self.robot.finger_q()
         if self.world.mode == "kinematic":
             q = self._kinematic_step(q, dt)
-        moved = max(abs(q[0] - self._last[0]), abs(q[1] - self._last[1]))
-        self._last = q
-        self._still = self._still + 1 if moved < 1e-6 else 0
+        # Stalled: less than STALL_MOTION over the last STALL_STEPS steps (fingers jitter a
+        # little against an object in dynamic mode).
+        self._still += 1
+        if self._still >= STALL_STEPS:
+            moved = max(abs(q[0] - self._last[0]), abs(q[1] - self._last[1]))
+            if moved >= STALL_MOTION:
+                self._still = 0
+                self._last = q
         at_target = max(abs(q[0] - self._target), abs(q[1] - self._target)) < 2e-4
         if at_target or self._still >= STALL_STEPS:
             if self._closing:
@@ -161,8 +179,11 @@ class Gripper:
         opos, oorn = p.getBasePositionAndOrientation(body, physicsClientId=client)
         inv = p.invertTransform(ppos, porn)
         self.rel = p.multiplyTransforms(*inv, opos, oorn)
+        fingers = set(self.robot.finger_joints)
         for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
-            p.setCollisionFilterPair(self.robot.body, body, link, -1, 0, physicsClientId=client)
+            if link not in fingers:  # the fingers keep touching it (the grasp monitor's contacts)
+                p.setCollisionFilterPair(self.robot.body, body, link, -1, 0,
+                                         physicsClientId=client)
         if self.world.mode == "dynamic":
             self._constraint = p.createConstraint(
                 self.robot.body, self.robot.link["gripper_palm_link"], body, -1, p.JOINT_FIXED,
@@ -170,6 +191,13 @@ class Gripper:
             p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=client)
             p.changeDynamics(body, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
                              physicsClientId=client)
+        self._held_body = body
+        self._held_q = self.robot.finger_q()
+        if self.world.mode == "dynamic":  # hold the fingers where they closed on the object
+            for j, qj in zip(self.robot.finger_joints, self._held_q, strict=True):
+                p.setJointMotorControl2(self.robot.body, j, p.POSITION_CONTROL,
+                                        targetPosition=qj, force=m.FINGER_EFFORT,
+                                        maxVelocity=m.FINGER_VELOCITY, physicsClientId=client)
         self.holding = name
         self.lost = False
         self.world.on_grasp(name)

@@ -21,6 +21,20 @@ import numpy as np
 from sim import model as m
 
 LIMITS = tuple((j.lower, j.upper) for j in m.ARM_JOINTS)
+TIP_MARGIN = 0.003  # m the fingertips keep above `min_z`
+_TIP_Z = m.TCP_Z + m.FINGERTIP_BEYOND_TCP
+JAW_MAX = m.FINGER_GAP_CLOSED + 2 * m.FINGER_TRAVEL
+
+
+def tips(jaw: float = JAW_MAX) -> np.ndarray:
+    """Fingertip corners in the wrist frame for a jaw opening, as homogeneous columns."""
+    inner = jaw / 2
+    return np.array([[sx * m.FINGER_BOX[0] / 2, sy * y, _TIP_Z, 1.0]
+                     for sx in (-1, 1) for sy in (-1, 1)
+                     for y in (inner, inner + m.FINGER_BOX[1])]).T
+
+
+_TIPS = tips()
 _EPS = 1e-6
 PITCH_STEP = math.radians(5.0)
 
@@ -128,23 +142,25 @@ def _pitches(pitch: float | None, backwards: bool) -> list[float]:
 
 
 def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = None,
-          min_z: float = 0.0) -> IKResult:
+          min_z: float = 0.0, jaw: float | None = None) -> IKResult:
     """Joint angles putting the TCP at (x, y, z) (base frame), jaw closing along yaw + pi/2.
 
     `pitch` None searches from top-down to horizontal (both forwards and, for
-    targets the arm must reach over its back, backwards). `min_z` is the lowest
-    height any joint or the TCP may take (the floor, or a table top minus a margin).
+    targets the arm must reach over its back, backwards). `min_z` is the support
+    surface (the floor or a table top): no joint may go below it and the open
+    fingertips (opened to `jaw` m, default fully) stay TIP_MARGIN above it.
     """
     j1x, j1y = m.ARM_J1[0], m.ARM_J1[1]
     heading = math.atan2(y - j1y, x - j1x)
     dist = math.hypot(x - j1x, y - j1y)
-    jaw = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
+    jaw_dir = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
     reach = m.SHOULDER_R + m.UPPER_ARM + m.FOREARM + m.TOOL_LEN
     dz = z - m.SHOULDER_Z
     if math.hypot(max(dist - m.SHOULDER_R, 0.0), dz) > reach + 1e-9:
         return IKResult(False, reason=f"out of reach: {math.hypot(dist, dz):.3f} m from the "
                         f"shoulder, at most {reach:.3f} m")
     reasons: list[str] = []
+    tip_pts = _TIPS if jaw is None else tips(jaw)
     # Branch 1: face the target (r > 0); branch 2: face away and reach backwards (r < 0).
     for theta1, r, backwards in ((heading, dist, False), (_wrap(heading + math.pi), -dist, True)):
         q1 = m.CANDLE[0] - theta1
@@ -164,13 +180,14 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
                 if bad:
                     first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
                     continue
-                q5 = _roll(q4, jaw)
+                q5 = _roll(q4, jaw_dir)
                 if q5 is None:
                     first_fail = first_fail or "arm_joint_5 limit"
                     continue
                 q = (*q4, q5)
                 frames = chain(q)
-                low = min(float(f[2, 3]) for f in frames[2:])
+                low = min(min(float(f[2, 3]) for f in frames[2:]),
+                          float((frames[5] @ tip_pts)[2].min()) - TIP_MARGIN)
                 if low < min_z - 1e-6:
                     first_fail = first_fail or (f"arm below {min_z:.3f} m at pitch "
                                                 f"{math.degrees(p):.0f} deg")
@@ -181,3 +198,27 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     # The facing branch's reason is the informative one unless J1 ruled it out.
     first = reasons[0]
     return IKResult(False, reason=reasons[1] if first.startswith("arm_joint_1") else first)
+
+
+def solve_approach(x: float, y: float, z: float, yaw: float = 0.0, back: float = 0.08,
+                   min_z: float = 0.0, jaw: float | None = None) -> tuple[IKResult, IKResult]:
+    """(pre, at): the grasp pose and a pre-pose `back` metres up the same approach axis.
+
+    The pitch is searched (top-down first) for one at which both poses are
+    reachable, so the last motion is a straight approach along the tool axis;
+    failing that, the pre-pose is straight above the grasp pose at any pitch.
+    """
+    first = solve(x, y, z, yaw, None, min_z, jaw)
+    if not first.ok:
+        return first, first
+    backwards = first.pitch < 0
+    for pitch in _pitches(None, backwards):
+        at = solve(x, y, z, yaw, pitch, min_z, jaw)
+        if not at.ok:
+            continue
+        pos, rot = forward(at.q)
+        px, py, pz = pos - rot[:, 2] * back
+        pre = solve(px, py, pz, yaw, pitch, min_z, jaw)
+        if pre.ok:
+            return pre, at
+    return solve(x, y, z + back, yaw, None, min_z, jaw), first

@@ -78,18 +78,18 @@ ARM_LINK0_BOX = (0.16, 0.12, 0.10)  # arm_link_0 mount block (centred 0.05 above
 # --- gripper ------------------------------------------------------------------------
 PALM_BOX = (0.050, 0.094, 0.054)  # x, y, z; spans z 0 .. 0.054 beyond the wrist frame
 PALM_MASS = 0.199
-FINGER_BOX = (0.014, 0.020, 0.046)  # x, y (jaw direction), z
+FINGER_BOX = (0.020, 0.014, 0.046)  # width x, thickness y (jaw direction), length z
 FINGER_MASS = 0.010
 STOCK_FINGER_TRAVEL = 0.0115  # stock youBot: each finger 0 .. 0.0115 (23 mm jaw)
 # The simulated robot carries the wider custom fingers RoboCup@Work teams fitted: the
 # stock 23 mm jaw cannot take the 40 mm profiles or the 46 mm M30 nut (objects.yaml).
 # `youbot_urdf(finger_travel=STOCK_FINGER_TRAVEL)` builds the stock gripper.
-FINGER_TRAVEL = 0.025  # each finger 0 .. 0.025 (50 mm jaw)
+FINGER_TRAVEL = 0.030  # each finger 0 .. 0.030 (60 mm jaw: room for tilted approaches)
 FINGER_EFFORT = 20.0  # N, force limit of each finger
 FINGER_VELOCITY = 0.02  # m/s
 # Inner gap between the fingers when closed (q = 0); open = closed + 2 * travel.
 FINGER_GAP_CLOSED = 0.0
-FINGERTIP_BEYOND_TCP = 0.012  # the fingertips reach this far past the tool centre point
+FINGERTIP_BEYOND_TCP = 0.006  # the fingertips reach this far past the tool centre point
 TCP_Z = PALM_BOX[2] + FINGER_BOX[2] - FINGERTIP_BEYOND_TCP  # TCP beyond the wrist frame
 CAMERA_MOUNT = (0.045, 0.0, 0.03)  # on the palm, looking along the tool axis
 CAMERA_FOV_DEG = 60.0

@@ -1,10 +1,11 @@
 """Seeded initial object poses on a service-area table, inside the arm's reach from its nav pose.
 
 Poses are drawn in the place's navigation frame (the robot standing at the nav
-pose): a band in front of the base, long axes across the robot so that a
-top-down grasp is reachable, footprints inside the table (with a margin) and
-not overlapping each other (oriented-rectangle test). Each pose is checked with
-the analytic IK before it is accepted.
+pose): a band in front of the base, long axes pointing away from the robot or
+across it (+-20 degrees), footprints (with room for the open fingers) inside
+the table (with a margin) and not overlapping each other (oriented rectangles).
+Each pose is checked with the analytic IK (grasp pose and a straight 8 cm approach)
+before it is accepted.
 """
 
 from __future__ import annotations
@@ -15,13 +16,16 @@ import numpy as np
 
 from agent.errors import SimError
 from sim import ik
-from sim.grasp import grasp_tcp_z
+from sim.grasp import grasp_tcp_z, jaw_envelope, open_width
 
-BAND_X = (0.30, 0.52)  # base-frame x band of object centres
+BAND_X = (0.30, 0.46)  # base-frame x band of object centres
+APPROACH = 0.05  # m: a straight approach of this length along the tool axis must fit
 BAND_Y = (-0.24, 0.24)
 EDGE_MARGIN = 0.015
 GAP = 0.015
-TRIES = 4000
+
+TRIES = 400  # random draws per object before the deterministic scan
+SCAN_STEP = 0.015
 
 
 def _corners(x: float, y: float, yaw: float, sx: float, sy: float) -> np.ndarray:
@@ -53,37 +57,58 @@ def _inside(table, pts: np.ndarray, margin: float) -> bool:
     return True
 
 
+def _candidates(rng: np.random.Generator):
+    """Random (bx, by, byaw) draws, then a deterministic scan of the band, nearest first."""
+    for _ in range(TRIES):
+        # Long axis pointing away (the jaw closes across the arm's plane) or across.
+        byaw = rng.uniform(-0.35, 0.35) + (math.pi / 2 if rng.random() < 0.5 else 0.0)
+        yield rng.uniform(*BAND_X), rng.uniform(*BAND_Y), byaw
+    xs = np.arange(BAND_X[0], BAND_X[1] + 1e-9, SCAN_STEP)
+    ys = sorted(np.arange(BAND_Y[0], BAND_Y[1] + 1e-9, SCAN_STEP), key=abs)
+    for bx in xs:
+        for by in ys:
+            for byaw in (0.0, math.pi / 2, 0.3, -0.3, math.pi / 2 + 0.3, math.pi / 2 - 0.3):
+                yield float(bx), float(by), byaw
+
+
+def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray]):
+    """(world pose, padded footprint) if an object of type t fits at this base-frame pose."""
+    table = place.table
+    c, s = math.cos(place.theta), math.sin(place.theta)
+    sx, sy, sz = t.size
+    z = table.height + sz / 2
+    wx, wy = place.x + c * bx - s * by, place.y + s * bx + c * by
+    wyaw = math.atan2(math.sin(place.theta + byaw), math.cos(place.theta + byaw))
+    if not _inside(table, _corners(wx, wy, wyaw, sx, sy), EDGE_MARGIN):
+        return None
+    # Keep room for the open fingers beside a graspable object.
+    width = sy if t.container else jaw_envelope(sy)
+    pts = _corners(wx, wy, wyaw, sx + GAP, width + GAP)
+    if any(_overlap(pts, q) for q in taken):
+        return None
+    if not t.container:
+        tz = grasp_tcp_z(z, sz, table.height)
+        pre, at = ik.solve_approach(bx, by, tz, byaw, APPROACH, table.height, open_width(sy))
+        if not (pre.ok and at.ok and abs(pre.pitch - at.pitch) < 1e-9):
+            return None
+    return (wx, wy, z, wyaw), pts
+
+
 def table_poses(place, types: list, rng: np.random.Generator,
                 taken: list[np.ndarray] | None = None) -> list[tuple[float, float, float, float]]:
     """World (x, y, z, yaw) of each object of `types` (ObjectType list) on the place's table."""
-    table = place.table
-    if table is None:
+    if place.table is None:
         raise SimError(f"place {place.name!r} has no table to put objects on")
     taken = list(taken or [])
-    c, s = math.cos(place.theta), math.sin(place.theta)
     order = sorted(range(len(types)), key=lambda i: -types[i].size[0] * types[i].size[1])
     out: dict[int, tuple[float, float, float, float]] = {}
     for i in order:
-        t = types[i]
-        sx, sy, sz = t.size
-        z = table.height + sz / 2
-        for _ in range(TRIES):
-            bx, by = rng.uniform(*BAND_X), rng.uniform(*BAND_Y)
-            byaw = math.pi / 2 + rng.uniform(-0.35, 0.35)
-            wx, wy = place.x + c * bx - s * by, place.y + s * bx + c * by
-            wyaw = math.atan2(math.sin(place.theta + byaw), math.cos(place.theta + byaw))
-            pts = _corners(wx, wy, wyaw, sx + GAP, sy + GAP)
-            if not _inside(table, _corners(wx, wy, wyaw, sx, sy), EDGE_MARGIN):
-                continue
-            if any(_overlap(pts, q) for q in taken):
-                continue
-            if not t.container:
-                tz = grasp_tcp_z(z, sz, table.height)
-                if not ik.solve(bx, by, tz, byaw, min_z=table.height).ok:
-                    continue
-            taken.append(pts)
-            out[i] = (wx, wy, z, wyaw)
-            break
+        for bx, by, byaw in _candidates(rng):
+            fit = _fits(place, types[i], bx, by, byaw, taken)
+            if fit is not None:
+                out[i] = fit[0]
+                taken.append(fit[1])
+                break
         else:
             raise SimError(f"cannot place {len(types)} objects ({', '.join(x.name for x in types)})"
                            f" within reach on the table of {place.name}")

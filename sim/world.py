@@ -163,11 +163,14 @@ class World:
         return made
 
     def _footprint(self, obj: SimObject) -> np.ndarray:
+        from sim.grasp import jaw_envelope
         from sim.placement import GAP, _corners
 
         pose = self.object_pose(obj.name)
-        sx, sy, _ = self.catalogue[obj.type].size
-        return _corners(pose.x, pose.y, pose.yaw, sx + GAP, sy + GAP)
+        otype = self.catalogue[obj.type]
+        sx, sy, _ = otype.size
+        width = sy if otype.container else jaw_envelope(sy)
+        return _corners(pose.x, pose.y, pose.yaw, sx + GAP, width + GAP)
 
     # --- stepping -----------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -234,6 +237,16 @@ class World:
         bodies = self.bodies.obstacles() + [b for b, _ in self.obstacles]
         return any(p.getClosestPoints(self.robot.body, b, 0.0, link, -1,
                                       physicsClientId=self.client) for b in bodies)
+
+    def clear_object(self, name: str) -> None:
+        """Take an object out of the arena (a referee removes it); it stays in `objects`."""
+        if name == self.gripper.holding:
+            self.gripper.break_grasp()
+        self._riders.pop(name, None)
+        body = self.objects[name].body
+        k = sorted(self.objects).index(name)
+        p.resetBasePositionAndOrientation(body, (50.0 + k, 50.0, 0.05), (0, 0, 0, 1),
+                                          physicsClientId=self.client)
 
     def obstacle_bodies(self) -> list[int]:
         """Obstacles that appeared (blocked-path fault), not part of the arena."""

@@ -12,8 +12,8 @@ from agent.catalogue import load_catalogue
 from sim import ik
 from sim import model as m
 from sim.arm import configurations
-from sim.grasp import grasp_tcp_z
-from sim.placement import table_poses
+from sim.grasp import grasp_tcp_z, open_width
+from sim.placement import APPROACH, table_poses
 
 
 def _check(res: ik.IKResult, x: float, y: float, z: float, yaw: float) -> None:
@@ -31,13 +31,28 @@ def _check(res: ik.IKResult, x: float, y: float, z: float, yaw: float) -> None:
 
 
 @pytest.mark.parametrize("height", [0.0, 0.05, 0.10, 0.15])
-def test_reaches_a_grid_in_front_of_the_robot_at_every_table_height(height):
-    # Nav poses stand 0.35 m from the table edge: objects lie 0.37 .. 0.47 m ahead.
-    for x in np.linspace(0.37, 0.47, 6):
-        for y in np.linspace(-0.15, 0.15, 7):
-            for yaw in (-1.2, 0.0, 0.7, math.pi / 2):
-                z = grasp_tcp_z(height + 0.01, 0.02, height)
+def test_reaches_graspable_poses_in_front_at_every_table_height(height):
+    # Nav poses stand 0.35 m from the table edge. Any gripper yaw near the edge ...
+    z = grasp_tcp_z(height + 0.01, 0.02, height)
+    for x in np.linspace(0.37, 0.41, 5):
+        for y in np.linspace(-0.12, 0.12, 7):
+            for yaw in np.linspace(-math.pi, math.pi, 13):
                 _check(ik.solve(x, y, z, yaw, min_z=height), x, y, z, yaw)
+    # ... and deeper into the table with the yaws objects are laid out with.
+    for x in np.linspace(0.37, 0.42, 6):
+        for y in np.linspace(-0.10, 0.10, 5):
+            for yaw in np.linspace(-0.35, 0.35, 5):
+                _check(ik.solve(x, y, z, yaw, min_z=height), x, y, z, yaw)
+
+
+def test_fingertips_stay_above_the_support():
+    # Tilted approaches are rejected where an open fingertip would dig into the table.
+    for height in (0.0, 0.15):
+        for x in np.linspace(0.37, 0.5, 8):
+            res = ik.solve(x, 0.1, height + 0.012, 1.2, min_z=height)
+            if res.ok:
+                tips = ik.chain(res.q)[5] @ ik._TIPS
+                assert tips[2].min() >= height + ik.TIP_MARGIN - 1e-9
 
 
 def test_reaches_every_seeded_object_pose_on_every_service_area():
@@ -47,12 +62,15 @@ def test_reaches_every_seeded_object_pose_on_every_service_area():
     for place in arena.places.values():
         if place.table is None:
             continue
-        for x, y, z, yaw in table_poses(place, types, rng):
+        for t, (x, y, z, yaw) in zip(types, table_poses(place, types, rng), strict=True):
             c, s = math.cos(place.theta), math.sin(place.theta)
             bx, by = c * (x - place.x) + s * (y - place.y), -s * (x - place.x) + c * (y - place.y)
             byaw = yaw - place.theta
-            tz = grasp_tcp_z(z, 0.02, place.table.height)
-            _check(ik.solve(bx, by, tz, byaw, min_z=place.table.height), bx, by, tz, byaw)
+            tz = grasp_tcp_z(z, t.size[2], place.table.height)
+            jaw = open_width(t.size[1])
+            pre, at = ik.solve_approach(bx, by, tz, byaw, APPROACH, place.table.height, jaw)
+            _check(at, bx, by, tz, byaw)
+            assert pre.ok and pre.pitch == at.pitch  # a straight approach along the tool axis
 
 
 def test_platform_slots_reachable():

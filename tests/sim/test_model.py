@@ -94,7 +94,7 @@ def test_fingers_stock_and_wide():
     for side in ("l", "r"):
         lim = _joint(stock, f"gripper_finger_joint_{side}").find("limit")
         assert (float(lim.get("lower")), float(lim.get("upper"))) == (0.0, 0.0115)
-    assert 2 * m.STOCK_FINGER_TRAVEL == pytest.approx(0.023)
+    assert pytest.approx(0.023) == 2 * m.STOCK_FINGER_TRAVEL
     palm = next(link for link in stock.iter("link") if link.get("name") == "gripper_palm_link")
     assert _floats(palm.find("collision/geometry/box").get("size")) == (0.05, 0.094, 0.054)
     # The default (wide custom fingers) opens wide enough for every catalogue object.
@@ -102,7 +102,7 @@ def test_fingers_stock_and_wide():
 
     cat = load_catalogue()
     widest = max(min(t.size[0], t.size[1]) for n, t in cat.items() if not t.container)
-    assert m.FINGER_GAP_CLOSED + 2 * m.FINGER_TRAVEL > widest
+    assert widest < m.FINGER_GAP_CLOSED + 2 * m.FINGER_TRAVEL
 
 
 def test_loaded_model_and_forward_kinematics_agree(robot):
@@ -115,7 +115,7 @@ def test_loaded_model_and_forward_kinematics_agree(robot):
     # Base link 0.084 above the floor; the shoulder about 0.245 above it.
     pos, _ = robot.link_pose("base_link")
     assert pos[2] == pytest.approx(0.084)
-    assert m.SHOULDER_Z == pytest.approx(0.245, abs=0.002)
+    assert pytest.approx(0.245, abs=0.002) == m.SHOULDER_Z
     rng = np.random.default_rng(0)
     for _ in range(10):
         q = [rng.uniform(lo, hi) for lo, hi in REF_LIMITS.values()]
