@@ -50,7 +50,7 @@ class EpisodeConfig:
     gui: bool = False
     out: Path | None = None
     budget_s: float = 900.0  # sim seconds
-    planner_config: str = "fast"
+    planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
 

@@ -16,6 +16,10 @@
   limit; every plan found is kept with the time it was found.
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
+- `bounded`: the anytime phases w = 5, 3, 2, 1 run once each, no repeat: the search
+  ends by itself (0.1-0.2 s up to 8 objects), so the plan does not depend on how
+  fast the machine is. Episodes use it for first plans, because a time-bounded
+  anytime search would make traces differ between identical runs.
 
 Why (measured on this machine, random BTT tasks on the 2015 arena, median of 3
 seeds, 10 s limit, `youbot-agent bench planner --configs ... --runs 3`): the first
@@ -97,8 +101,10 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
     )
 
 
-def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1)) -> tuple[str, ...]:
-    """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight."""
+def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
+                   repeat_last: bool = True) -> tuple[str, ...]:
+    """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight;
+    `repeat_last` keeps searching with the last weight until the time limit."""
     phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights)
     return (
         "--search",
@@ -107,7 +113,7 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1)) -> tuple[str, ...
         f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
         "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
         "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
-        f"reopen_closed=false),{phases}],repeat_last=true)))))",
+        f"reopen_closed=false),{phases}],repeat_last={str(repeat_last).lower()})))))",
     )
 
 
@@ -152,6 +158,10 @@ def _registry() -> dict[str, PlannerConfig]:
 CONFIGS: dict[str, PlannerConfig] = _registry()
 CONFIGS["default"] = PlannerConfig("default", "anytime-compact: " + CONFIGS["anytime"].description,
                                    anytime_search(), anytime=True, variant="compact")
+CONFIGS["bounded"] = PlannerConfig(
+    "bounded", "lama-first, then lazy w-A* w=5,3,2,1 once each, on the compact domain: "
+    "stops by itself, so its plans do not depend on machine speed (episodes use it)",
+    anytime_search((5, 3, 2, 1), repeat_last=False), variant="compact")
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 

@@ -142,9 +142,16 @@ def assign_goals(world: WorldState, costs: Costs) -> tuple[dict[int, str], dict[
     return assignment, containers
 
 
-def _locations(world: WorldState, costs: dict[tuple[str, str], int]) -> tuple[str, ...]:
-    names = {a for a, _ in costs} | {b for _, b in costs}
+def _locations(world: WorldState, costs: dict[tuple[str, str], int],
+               prune: bool = False) -> tuple[str, ...]:
+    """The problem's locations: every place in `costs`, or with `prune` only the places
+    the task touches (robot, objects, goals). Pruning is safe when the costs obey the
+    triangle inequality up to the +1 offset, as rounded shortest-path lengths do: a
+    detour through an empty place never pays. It keeps a 17-place arena from blowing
+    up the search (5 objects: 30 s -> 0.2 s for the bounded config)."""
+    names = set() if prune else {a for a, _ in costs} | {b for _, b in costs}
     names.add(pddl_name(world.robot_at))
+    names.update(pddl_name(p) for p in world.perceived)
     names.update(pddl_name(p) for p in world.on.values() if p not in world.objects)
     names.update(pddl_name(g.place) for g in world.goals)
     return tuple(sorted(names))
@@ -168,10 +175,11 @@ def _slot_facts(world: WorldState, variant: str) -> tuple[list[str], list[str]]:
 
 
 def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
-                  name: str = "atwork-task") -> ProblemText:
-    """The PDDL problem for `world` (see the module docstring)."""
+                  name: str = "atwork-task", prune_locations: bool = True) -> ProblemText:
+    """The PDDL problem for `world` (see the module docstring); `prune_locations` keeps
+    only the places the task touches (see `_locations`)."""
     norm = normalise_costs(costs)
-    locations = _locations(world, norm)
+    locations = _locations(world, norm, prune_locations)
     missing = [(a, b) for a in locations for b in locations if (a, b) not in norm]
     if missing:
         a, b = missing[0]

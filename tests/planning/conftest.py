@@ -20,5 +20,5 @@ def ref_costs() -> dict[tuple[str, str], int]:
 def ref_files(tmp_path: Path, ref_costs) -> tuple[Path, Path]:
     """(domain.pddl, problem.pddl) of the 2016 reference problem, main domain."""
     problem = tmp_path / "reference.pddl"
-    problem.write_text(write_problem(reference_world(), ref_costs).text)
+    problem.write_text(write_problem(reference_world(), ref_costs, prune_locations=False).text)
     return domain_dir() / "domain.pddl", problem
