@@ -1,6 +1,6 @@
 """`youbot-agent bench sim [--json]`: simulation steps per second in both modes, camera frame cost.
 
-The scene is the 2015 arena, the robot and 12 objects on three tables; the
+The scene is the 2015 arena, the robot and 12 objects on four tables; the
 robot drives from START towards S3 while the steps are timed (the objects rest
 and sleep). Figures are medians of several runs. Heavy imports happen inside
 `run()`, never at import.
@@ -13,9 +13,8 @@ import json
 import statistics
 import time
 
-OBJECTS = {"S1": ["R20", "M20", "F20_20_B", "S40_40_G"],
-           "S2": ["M30", "M20_100", "F20_20_G", "S40_40_B"],
-           "S4": ["R20", "M20", "F20_20_B", "M30"]}
+OBJECTS = {"S1": ["R20", "M20", "F20_20_B"], "S2": ["M30", "M20_100", "F20_20_G"],
+           "S4": ["S40_40_B", "M20", "R20"], "S5": ["F20_20_B", "S40_40_G", "M30"]}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -89,7 +89,7 @@ def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray]):
     if not t.container:
         tz = grasp_tcp_z(z, sz, table.height)
         pre, at = ik.solve_approach(bx, by, tz, byaw, APPROACH, table.height, open_width(sy))
-        if not (pre.ok and at.ok and abs(pre.pitch - at.pitch) < 1e-9):
+        if not (pre.ok and at.ok):
             return None
     return (wx, wy, z, wyaw), pts
 

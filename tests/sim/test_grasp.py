@@ -11,10 +11,10 @@ from sim.world import World
 TYPES = ["F20_20_B", "F20_20_G", "S40_40_B", "S40_40_G", "M20_100", "M20", "M30", "R20"]
 
 
-def _drive_2m(w: World, dx: float) -> None:
-    x, y, th = w.robot.base_pose()
+def _drive_2m(w: World, goal: tuple[float, float]) -> None:
+    _, _, th = w.robot.base_pose()
     start = w.odometry.distance_m
-    w.base.command_goto(x + dx, y - 0.3, th)
+    w.base.command_goto(*goal, th)
     w.run_until_idle(40)
     assert w.base.status.done, w.base.status
     assert w.odometry.distance_m - start >= 2.0
@@ -23,8 +23,9 @@ def _drive_2m(w: World, dx: float) -> None:
 @pytest.mark.parametrize("mode", ["dynamic", "kinematic"])
 def test_every_type_holds_through_a_2m_drive(mode, pick):
     with World(mode=mode, seed=5) as w:
-        w.populate({"S2": TYPES[:4], "S6": TYPES[4:]})
-        for place, dx in (("S2", -2.0), ("S6", 2.0)):
+        # Tables at 0.05 (S2, S6) and 0.15 m (S3).
+        w.populate({"S2": TYPES[:3], "S3": TYPES[3:5], "S6": TYPES[5:]})
+        for place, goal in (("S2", (0.6, -10.6)), ("S3", (-0.2, -11.0)), ("S6", (0.3, -11.3))):
             for name in sorted(n for n in w.objects if w.object_place(n) == place):
                 pl = w.arena.places[place]
                 w.robot.set_base_pose(*pl.pose)
@@ -32,7 +33,7 @@ def test_every_type_holds_through_a_2m_drive(mode, pick):
                 w.run_until_idle(10)
                 assert pick(w, name, pl.table.height), (mode, name)
                 assert w.grasp_monitor.finger_contacts() == (True, True)
-                _drive_2m(w, dx)
+                _drive_2m(w, goal)
                 assert w.grasp_monitor.holding() == name, (mode, name)
                 assert w.object_place(name) == "gripper"
                 # Let go over the floor: it lands there.
