@@ -238,6 +238,18 @@ class World:
         return any(p.getClosestPoints(self.robot.body, b, 0.0, link, -1,
                                       physicsClientId=self.client) for b in bodies)
 
+    def put_on_slot(self, name: str, slot: str) -> None:
+        """Set-up: put an object straight onto a platform slot (it rides along)."""
+        otype = self.catalogue[self.objects[name].type]
+        pose = self.robot.slot_pose(slot)
+        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
+                                   scene.rest_rotation(otype))[1]
+        p.resetBasePositionAndOrientation(self.objects[name].body,
+                                          (pose.x, pose.y, pose.z + otype.size[2] / 2 + 0.001),
+                                          orn, physicsClientId=self.client)
+        if self.mode == "kinematic":
+            self._settle(name)
+
     def clear_object(self, name: str) -> None:
         """Take an object out of the arena (a referee removes it); it stays in `objects`."""
         if name == self.gripper.holding:
