@@ -155,6 +155,7 @@ class Episode:
         self._plans_seen = 0
         self._faults_seen = 0
         self.actions = 0
+        self.waypoints_reached = 0
         self.failed_actions = 0
         self.rules_wall_s = 0.0
 
@@ -223,8 +224,28 @@ class Episode:
             self.executive.observe(observation)
 
     # ---- ground truth ----
+    def _check_waypoint(self, request: SkillRequest) -> None:
+        """Count a BNT waypoint when the real base pose is at the next one, facing its way."""
+        import math
+
+        from skills.align_base import HEADINGS
+
+        if self.waypoints_reached >= len(self.task.waypoints):
+            return
+        wp = self.task.waypoints[self.waypoints_reached]
+        if request.args[:2] != (wp.place.lower(), f"heading-{wp.orientation.lower()}"):
+            return
+        place = self.arena.places[wp.place]
+        x, y, theta = self.world.robot.base_pose()
+        turn = math.remainder(HEADINGS[wp.orientation.lower()] - theta, math.tau)
+        if math.hypot(place.x - x, place.y - y) <= 0.05 and abs(turn) <= 0.05:
+            self.waypoints_reached += 1
+
     def goals_achieved(self) -> tuple[int, int]:
-        """(achieved, total) task goals, judged on where the simulated objects really are."""
+        """(achieved, total) task goals, judged on where the simulated objects really are
+        (BNT: waypoints the base really reached, in order, facing the right way)."""
+        if self.task.test == "BNT":
+            return self.waypoints_reached, len(self.task.waypoints)
         wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
         present: Counter[tuple[str, str]] = Counter()
         for name, obj in self.world.objects.items():
@@ -268,6 +289,8 @@ class Episode:
                                start_s=round(outcome.sim_start, 6),
                                end_s=round(outcome.sim_end, 6), states=list(outcome.states),
                                wall_s=round(outcome.wall_s, 4))
+                    if outcome.succeeded and request.action == "align_base":
+                        self._check_waypoint(request)
                     if not outcome.succeeded:
                         self.progress(f"[{self.world.time:7.1f} s]   failed: "
                                       f"{outcome.reason} {outcome.message}")

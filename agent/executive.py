@@ -144,6 +144,9 @@ class Executive:
         for name, value in self.strategy.params.items():
             gw.assert_fact("strategy-param", name=name, value=value)
         assert_world(gw, world, self.costs)
+        for index, wp in enumerate(getattr(task_or_world, "waypoints", ()), start=1):
+            gw.assert_fact("task-waypoint", index=index, place=wp.place.lower(),
+                           heading=f"heading-{wp.orientation.lower()}", pause=f"pause-{wp.pause}")
         gw.assert_fact("task", kind=kind, spec=clips_string(spec))
         self._started = True
 

@@ -25,6 +25,7 @@ CORE_FILES: tuple[str, ...] = (
     "core/monitor.clp",
     "core/task.clp",
     "core/goals.clp",
+    "core/navigation.clp",
     "core/plan-execution.clp",
 )
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from agent.errors import SkillError
+from skills.align_base import AlignBase
 from skills.base import Skill
 from skills.insert import Insert
 from skills.macros import PickInsert, PickStage, UnstageInsert, UnstagePlace
@@ -28,7 +29,7 @@ if TYPE_CHECKING:
 
 SKILLS: dict[str, type[Skill]] = {cls.action: cls for cls in (
     MoveBaseSafe, PerceiveLocation, Pick, Stage, Unstage, Place, Insert,
-    PickStage, PickInsert, UnstagePlace, UnstageInsert)}
+    PickStage, PickInsert, UnstagePlace, UnstageInsert, AlignBase)}
 
 
 def actions() -> tuple[str, ...]:

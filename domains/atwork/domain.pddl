@@ -2,9 +2,11 @@
 ; One robot, one gripper, platform slots; the robot drives only with a free gripper,
 ; so every carried object is staged on the rear platform. Costs: path-length for
 ; moves, 1 for every other action; metric minimise total-cost.
+; align_base serves basic navigation (BNT): turn to a heading at a place and hold still
+; for a pause; the knowledge base's navigation rules sequence it (rules/core/navigation.clp).
 (define (domain atwork)
   (:requirements :strips :typing :negative-preconditions :action-costs)
-  (:types location robot object gripper robot-platform)
+  (:types location robot object gripper robot-platform heading pause)
   (:predicates
     (at ?r - robot ?l - location)
     (gripper-is-free ?g - gripper)
@@ -15,7 +17,8 @@
     (occupied ?rp - robot-platform)
     (container ?o - object)
     (in ?peg - object ?hole - object)
-    (heavy ?o - object))
+    (heavy ?o - object)
+    (aligned ?r - robot ?l - location ?h - heading))
   (:functions
     (path-length ?from - location ?to - location)
     (total-cost))
@@ -63,4 +66,9 @@
                        (not (gripper-is-free ?g)) (not (container ?peg)) (perceived ?l))
     :effect (and (not (holding ?g ?peg)) (gripper-is-free ?g) (in ?peg ?hole) (on ?peg ?l)
                  (heavy ?hole) (heavy ?peg) (increase (total-cost) 1)))
+
+  (:action align_base
+    :parameters (?l - location ?h - heading ?p - pause ?r - robot ?g - gripper)
+    :precondition (and (at ?r ?l) (gripper-is-free ?g))
+    :effect (and (aligned ?r ?l ?h) (increase (total-cost) 1)))
 )

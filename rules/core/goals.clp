@@ -5,9 +5,9 @@
 ;;; what follows a FAILED goal is the strategy's too (e.g. replan-on-failure.clp).
 
 (defrule goal-formulate-first
-  "The task has open task goals and no goal was formulated yet."
+  "The task has open task goals (or BNT waypoints) and no goal was formulated yet."
   (task (state RUNNING))
-  (task-goal (state OPEN))
+  (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   (not (goal))
   =>
   (formulate-goal nil))
@@ -15,7 +15,7 @@
 (defrule goal-formulate-continue
   "The last goal completed but task goals are still open (e.g. one was left unassigned)."
   (task (state RUNNING))
-  (task-goal (state OPEN))
+  (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   ?g <- (goal (id ?id) (mode EVALUATED) (outcome COMPLETED))
   (not (goal (parent ?id)))
   (test (< (goal-count) (param max-goals 10)))

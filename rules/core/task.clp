@@ -1,9 +1,12 @@
 ;;; task.clp -- task goals: achieved, unachievable, and the task's final state.
 
 (deffunction task-final-state ()
-  (if (not (any-factp ((?t task-goal)) (neq ?t:state ACHIEVED)))
+  (if (and (not (any-factp ((?t task-goal)) (neq ?t:state ACHIEVED)))
+           (not (any-factp ((?w task-waypoint)) (neq ?w:state VISITED))))
     then COMPLETED
-    else (if (any-factp ((?t task-goal)) (eq ?t:state ACHIEVED)) then PARTIAL else FAILED)))
+    else (if (or (any-factp ((?t task-goal)) (eq ?t:state ACHIEVED))
+                 (any-factp ((?w task-waypoint)) (eq ?w:state VISITED)))
+           then PARTIAL else FAILED)))
 
 ;;; The message of the most recent goal ("" if none).
 (deffunction last-goal-message ()
@@ -75,6 +78,7 @@
   ?t <- (task (state RUNNING))
   (not (goal (mode ~RETRACTED)))
   (not (task-goal (state OPEN)))
+  (not (task-waypoint (state OPEN)))
   =>
   (modify ?t (state (task-final-state))))
 
@@ -84,9 +88,8 @@
   ?t <- (task (state RUNNING))
   (goal)
   (not (goal (mode ~RETRACTED)))
-  (task-goal (state OPEN))
+  (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   =>
-  (modify ?t (state (if (any-factp ((?g task-goal)) (eq ?g:state ACHIEVED)) then PARTIAL
-                     else FAILED))
+  (modify ?t (state (task-final-state))
           (message (str-cat "no goal left to pursue while task goals are open; last goal: "
                             (last-goal-message)))))

@@ -75,6 +75,17 @@
   (slot state (type SYMBOL) (allowed-symbols OPEN ACHIEVED DROPPED UNACHIEVABLE) (default OPEN))
   (slot reason (type STRING) (default "")))
 
+;;; One waypoint of a basic navigation task (BNT), visited in index order: stand at place,
+;;; facing heading (heading-n/e/s/w), for pause (pause-1/2/3). visited-by is the align_base
+;;; plan action that visited it.
+(deftemplate task-waypoint
+  (slot index (type INTEGER))
+  (slot place (type SYMBOL))
+  (slot heading (type SYMBOL))
+  (slot pause (type SYMBOL))
+  (slot visited-by (type INTEGER SYMBOL) (default nil))
+  (slot state (type SYMBOL) (allowed-symbols OPEN VISITED) (default OPEN)))
+
 ;;; ---- strategy ----
 (deftemplate strategy
   (slot name (type SYMBOL))

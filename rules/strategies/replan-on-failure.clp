@@ -7,7 +7,7 @@
 (defrule replan-after-failed-goal
   ?g <- (goal (id ?id) (mode EVALUATED) (outcome FAILED) (message ?why))
   (task (state RUNNING))
-  (task-goal (state OPEN))
+  (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   (plan (goal-id ?id))
   (not (goal (parent ?id)))
   (test (< (goal-count) (param max-goals 10)))

@@ -14,7 +14,7 @@ from agent.pddl_facts import Literal, load_domain
 def test_atwork_domain_operators() -> None:
     model = load_domain(domain_dir() / "domain.pddl")
     assert set(model.operators) == {"move_base_safe", "perceive_location", "pick", "place",
-                                    "stage", "unstage", "insert"}
+                                    "stage", "unstage", "insert", "align_base"}
     pick = model.operators["pick"]
     assert pick.params == (("o", "object"), ("l", "location"), ("r", "robot"),
                            ("g", "gripper"))

@@ -31,7 +31,7 @@ def _domain_actions() -> dict[str, dict[str, int]]:
 def test_domain_files_are_found_and_parsed():
     domains = _domain_actions()
     assert {"domain.pddl", "domain-compact.pddl"} <= set(domains)
-    assert len(domains["domain.pddl"]) == 7
+    assert len(domains["domain.pddl"]) == 8  # the seven of the 2016 model + align_base (BNT)
     assert "pick_stage" in domains["domain-compact.pddl"]
 
 

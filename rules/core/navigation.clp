@@ -1,0 +1,64 @@
+;;; navigation.clp -- basic navigation tasks (BNT): visit the task's waypoints in order.
+;;; For every strategy, a SELECTED goal of a BNT task is expanded here (before the
+;;; planner or the rules-only expansion would take it): a plan of move_base_safe to each
+;;; OPEN waypoint's place and align_base to its heading and pause, from where the robot
+;;; is believed to be. The actions run through the same generic precondition checks,
+;;; skill requests and effects as any plan; a failed action fails the goal, and the
+;;; strategy's recovery (retry, replan) applies, the new expansion starting at the first
+;;; waypoint still OPEN. Ordered visits are not a STRIPS goal Fast Downward can take, so
+;;; the sequence is built here; each action is still checked against the PDDL model.
+
+(deffunction nav-robot ()
+  (bind ?r nil)
+  (do-for-fact ((?d domain-object)) (eq ?d:type robot) (bind ?r ?d:name))
+  ?r)
+
+(deffunction nav-gripper ()
+  (bind ?g nil)
+  (do-for-fact ((?d domain-object)) (eq ?d:type gripper) (bind ?g ?d:name))
+  ?g)
+
+(deffunction nav-robot-at (?r)
+  (bind ?l nil)
+  (do-for-fact ((?f wm-fact)) (and (eq ?f:predicate at) (eq (nth$ 1 ?f:args) ?r))
+    (bind ?l (nth$ 2 ?f:args)))
+  ?l)
+
+(defrule nav-expand-waypoints
+  (declare (salience 10))
+  (task (kind BNT) (state RUNNING))
+  ?g <- (goal (id ?id) (mode SELECTED))
+  (task-waypoint (state OPEN))
+  =>
+  (bind ?p (next-id))
+  (assert (plan (id ?p) (goal-id ?id)))
+  (bind ?r (nav-robot))
+  (bind ?gr (nav-gripper))
+  (bind ?from (nav-robot-at ?r))
+  (bind ?order 0)
+  (bind ?open (find-all-facts ((?w task-waypoint)) (eq ?w:state OPEN)))
+  (bind ?last 0)
+  (foreach ?w ?open (bind ?last (max ?last (fact-slot-value ?w index))))
+  (loop-for-count (?i 1 ?last)
+    (do-for-fact ((?w task-waypoint)) (and (eq ?w:state OPEN) (= ?w:index ?i))
+      (if (neq ?from ?w:place) then
+        (bind ?order (+ ?order 1))
+        (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
+                             (action-name move_base_safe)
+                             (param-values ?from ?w:place ?r ?gr))))
+      (bind ?order (+ ?order 1))
+      (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
+                           (action-name align_base)
+                           (param-values ?w:place ?w:heading ?w:pause ?r ?gr)))
+      (bind ?from ?w:place)))
+  (modify ?g (mode EXPANDED)))
+
+(defrule nav-waypoint-visited
+  "An align_base reached FINAL at the first OPEN waypoint's place and heading."
+  (declare (salience 20))
+  (plan-action (id ?pa) (action-name align_base) (state FINAL) (param-values ?l ?h $?))
+  ?w <- (task-waypoint (index ?i) (state OPEN) (place ?l) (heading ?h))
+  (not (task-waypoint (state OPEN) (index ?j&:(< ?j ?i))))
+  (not (task-waypoint (visited-by ?pa)))
+  =>
+  (modify ?w (state VISITED) (visited-by ?pa)))
