@@ -86,7 +86,7 @@ class Insert(ManipulationSkill):
             x, y = box.x + d * math.cos(box.yaw), box.y + d * math.sin(box.yaw)
             for yaw in (box.yaw, box.yaw + math.pi):
                 sol = self.solve_with_approach(x, y, z, yaw, min_z=table,
-                                               approach=INSERT_APPROACH_M)
+                                               approach=INSERT_APPROACH_M, jaw=w.gripper.width())
                 if sol is not None:
                     at, pre = sol
                     self.targets.update(PRE_INSERT=pre.q, LOWER=at.q, RETRACT=pre.q)

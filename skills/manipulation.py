@@ -8,23 +8,22 @@ target the skill computed (`self.targets[state]`) or to a named configuration
 (`self.configs[state]`), guarded ones for setting an object down (LOWER stops
 where the object meets the surface), and the grasp watch: while an object is carried, any
 arm state fails with GRASP_LOST the moment the grasp monitor loses it.
-IK is solved here in the base frame (`sim.ik.solve`) before anything moves, so
-an unreachable target fails with IK_UNREACHABLE without a motion.
+IK is solved (`arm.approach`) before anything moves, so an unreachable target
+fails with IK_UNREACHABLE without a motion.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from sim import ik
-from sim import model as m
+from sim.arm import configurations
+from sim.grasp import open_width
 from sim.ik import IKResult
 from skills.base import Skill
 
 APPROACH_M = 0.08  # pregrasp / pre-place distance along the tool axis
 SETTLE_S = 0.25  # s for a released object to come to rest
+FOLDED_TOL = 0.1  # rad: the arm counts as folded within this of the folded pose
 STALL_M = 0.001  # a guarded move that moves less than this ...
 STALL_S = 0.3  # ... for this long has met a surface
 
@@ -40,6 +39,7 @@ class ManipulationSkill(Skill):
         self.configs: dict[str, str] = {}
         self.held_name: str | None = None
         self.contact = False  # a guarded move stopped at a surface
+        self.open_to: float | None = None  # jaw width for opening / releasing (None: fully)
         self.bind_args(args)
 
     def bind_args(self, args: tuple[str, ...]) -> None:
@@ -63,11 +63,13 @@ class ManipulationSkill(Skill):
             self.fail("NOT_HOLDING", "the gripper holds nothing")
         else:
             self.held_name = name
+            width = self.world.catalogue[self.world.objects[name].type].size[1]
+            self.open_to = open_width(width)  # release no wider than a grasp of it opens
             self.advance()
 
     def _open_gripper(self) -> None:
         if self.entering:
-            self.world.gripper.open()
+            self.world.gripper.open(self.open_to)
             return
         self.advance_when(self.world.gripper.status, "GRASP_FAILED", "opening the gripper")
 
@@ -89,9 +91,22 @@ class ManipulationSkill(Skill):
 
     def _release(self) -> None:
         if self.entering:
-            self.world.gripper.release()
+            self.world.gripper.release(self.open_to)
             return
         self.advance_when(self.world.gripper.status, "PLACE_FAILED", "releasing")
+
+    def _unfold(self) -> None:
+        """Out of the folded pose first (to `configs["UNFOLD"]`): never fold straight into a
+        table or the platform."""
+        arm = self.world.arm
+        if self.entering:
+            folded = configurations()["folded"]
+            if max(abs(a - b) for a, b in zip(arm.joints(), folded, strict=True)) > FOLDED_TOL:
+                self.advance()
+            else:
+                arm.command_config(self.configs["UNFOLD"])
+            return
+        self.advance_when(arm.status, "ARM_FAILED", "unfolding the arm")
 
     def _settle(self) -> None:
         """Wait `SETTLE_S` for a released object to come to rest."""
@@ -146,28 +161,10 @@ class ManipulationSkill(Skill):
         return self.held_name is not None and self.held() != self.held_name
 
     # --- IK -----------------------------------------------------------------------------
-    def solve_world(self, x: float, y: float, z: float, yaw: float, pitch: float | None = None,
-                    min_z: float = 0.0) -> IKResult:
-        """IK for a world-frame TCP target (x, y, z, gripper yaw), nothing moves."""
-        robot = self.world.robot
-        bx, by, _ = robot.world_to_base(x, y)
-        return ik.solve(bx, by, z, yaw - robot.base_pose()[2], pitch, min_z)
-
     def solve_with_approach(self, x: float, y: float, z: float, yaw: float, min_z: float,
-                            approach: float = APPROACH_M) -> tuple[IKResult, IKResult] | None:
-        """IK of a target and of the point `approach` back along the tool axis (same pitch).
-
-        Falls back to a pre-pose straight above the target. None if either is unreachable.
-        """
-        at = self.solve_world(x, y, z, yaw, None, min_z)
-        if not at.ok:
-            return None
-        bx, by, _ = self.world.robot.world_to_base(x, y)
-        radial = math.atan2(by - m.ARM_J1[1], bx - m.ARM_J1[0])
-        x0, y0, _ = self.world.robot.base_to_world(
-            bx - approach * math.sin(at.pitch) * math.cos(radial),
-            by - approach * math.sin(at.pitch) * math.sin(radial))
-        pre = self.solve_world(x0, y0, z - approach * math.cos(at.pitch), yaw, at.pitch, min_z)
-        if not pre.ok:
-            pre = self.solve_world(x, y, z + approach, yaw, None, min_z)
-        return (at, pre) if pre.ok else None
+                            approach: float = APPROACH_M,
+                            jaw: float | None = None) -> tuple[IKResult, IKResult] | None:
+        """IK (at, pre) of a world-frame target and of the pose `approach` back along the tool
+        axis (`sim.ik.solve_approach`: one pitch for both); None if either is unreachable."""
+        pre, at = self.world.arm.approach(x, y, z, yaw, "world", approach, min_z, jaw)
+        return (at, pre) if pre.ok and at.ok else None

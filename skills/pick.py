@@ -1,7 +1,8 @@
 """pick ?o ?l ?r ?g: grasp an object of ?o's type from the table at ?l, top-down, and hold it.
 
-States: CHECK_GRIPPER_FREE -> OPEN_GRIPPER -> LOOKUP_OBJECT (the perception
-memory of ?l, by type: objects of one type are interchangeable) -> PREGRASP_IK
+States: CHECK_GRIPPER_FREE -> OPEN_GRIPPER (to the object's width plus clearance)
+-> LOOKUP_OBJECT (the perception memory of ?l, by type: objects of one type are
+interchangeable) -> UNFOLD (to look_at_workspace if the arm is folded) -> PREGRASP_IK
 (grasp and pregrasp IK for each candidate, the first reachable one wins) ->
 PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) -> LIFT (back to
 the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during
@@ -13,7 +14,7 @@ from __future__ import annotations
 from typing import ClassVar
 
 from agent.errors import SkillError
-from sim.grasp import grasp_tcp_z, grasp_yaw
+from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
 
@@ -28,6 +29,7 @@ class Pick(ManipulationSkill):
         "CHECK_GRIPPER_FREE": "_check_gripper_free",
         "OPEN_GRIPPER": "_open_gripper",
         "LOOKUP_OBJECT": "_lookup_object",
+        "UNFOLD": "_unfold",
         "PREGRASP_IK": "_pregrasp_ik",
         "PREGRASP": "_move_arm",
         "APPROACH": "_move_arm",
@@ -47,7 +49,8 @@ class Pick(ManipulationSkill):
             raise SkillError(f"pick: location {args[1]!r} has no table to pick from")
         self.candidates: list[Seen] = []
         self.target: Seen | None = None
-        self.configs["LIFT_TO_HOLD"] = "hold"
+        self.configs.update(LIFT_TO_HOLD="hold", UNFOLD="look_at_workspace")
+        self.open_to = open_width(self.world.catalogue[self.obj_type].size[1])
 
     def _lookup_object(self) -> None:
         loc = self.location.name.lower()
@@ -66,8 +69,8 @@ class Pick(ManipulationSkill):
         reasons = []
         for seen in self.candidates:
             z = grasp_tcp_z(seen.pose.z, otype.size[2], support)
-            sol = self.solve_with_approach(seen.pose.x, seen.pose.y, z,
-                                           grasp_yaw(seen.pose.yaw), min_z=support)
+            sol = self.solve_with_approach(seen.pose.x, seen.pose.y, z, grasp_yaw(seen.pose.yaw),
+                                           min_z=support, jaw=self.open_to)
             if sol is None:
                 reasons.append(f"({seen.pose.x:.3f}, {seen.pose.y:.3f})")
                 continue

@@ -65,7 +65,8 @@ class Place(ManipulationSkill):
             except SimError as exc:
                 self.fail("PLACE_FAILED", f"no free spot on {self.location.name}: {exc}")
                 return
-            sol = self.solve_with_approach(x, y, z, yaw, min_z=table.height)
+            sol = self.solve_with_approach(x, y, z, yaw, min_z=table.height,
+                                           jaw=w.gripper.width())
             if sol is not None:
                 at, pre = sol
                 self.targets.update(PRE_PLACE=pre.q, LOWER=at.q, RETRACT=pre.q)

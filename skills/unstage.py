@@ -1,7 +1,8 @@
 """unstage ?o ?rp ?g: take an object of ?o's type from a rear-platform slot into the gripper.
 
 States: CHECK_GRIPPER_FREE -> CHECK_SLOT (platform monitor: an object of the
-type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> GRASP_IK (top-down grasp
+type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
+arm is folded) -> GRASP_IK (top-down grasp
 over the slot centre, the jaw across the robot as stage left it) ->
 PRE_PLATFORM (`pre_platform_<slot>`) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
 LIFT (`pre_platform_<slot>`) -> LIFT_TO_HOLD (`hold`). A grasp lost while
@@ -15,10 +16,13 @@ from typing import ClassVar
 
 from sim import ik
 from sim import model as m
-from sim.grasp import grasp_tcp_z
+from sim.grasp import grasp_tcp_z, open_width
 from sim.robot import SLOTS
 from skills.base import slot_name
 from skills.manipulation import ManipulationSkill
+
+RAISE_STEP_M = 0.001
+TOP_MARGIN_M = 0.001  # the TCP stays this far below the top: the fingertips reach beyond it
 
 
 class Unstage(ManipulationSkill):
@@ -32,6 +36,7 @@ class Unstage(ManipulationSkill):
         "CHECK_GRIPPER_FREE": "_check_gripper_free",
         "CHECK_SLOT": "_check_slot",
         "OPEN_GRIPPER": "_open_gripper",
+        "UNFOLD": "_unfold",
         "GRASP_IK": "_grasp_ik",
         "PRE_PLATFORM": "_move_arm",
         "APPROACH": "_move_arm",
@@ -46,6 +51,8 @@ class Unstage(ManipulationSkill):
     def bind_args(self, args: tuple[str, ...]) -> None:
         self.obj_type = self.object_type(args[0])
         self.slot = slot_name(args[1]) if len(args) == 3 else None
+        self.open_to = open_width(self.world.catalogue[self.obj_type].size[1])
+        self.configs["UNFOLD"] = "hold"
 
     def _check_slot(self) -> None:
         types = self.platform_types()
@@ -65,11 +72,16 @@ class Unstage(ManipulationSkill):
         self.advance()
 
     def _grasp_ik(self) -> None:
+        """A grasp over the slot centre; raised in 1 mm steps while the tilted fingertips
+        would touch the plate (the TCP stays below the object's top)."""
         height = self.world.catalogue[self.obj_type].size[2]
         plate = m.slot_height()
         sx, sy = m.SLOT_XY[self.slot]
         z = grasp_tcp_z(plate + height / 2, height, plate)
-        res = ik.solve(sx, sy, z, 0.0)
+        res = ik.solve(sx, sy, z, 0.0, None, plate, self.open_to)
+        while not res.ok and z + RAISE_STEP_M <= plate + height - TOP_MARGIN_M:
+            z += RAISE_STEP_M
+            res = ik.solve(sx, sy, z, 0.0, None, plate, self.open_to)
         if not res.ok:
             self.fail("IK_UNREACHABLE", f"grasp over {self.slot}: {res.reason}")
             return
