@@ -14,8 +14,6 @@ fails with IK_UNREACHABLE without a motion.
 
 from __future__ import annotations
 
-import numpy as np
-
 from sim.arm import configurations
 from sim.grasp import open_width
 from sim.ik import IKResult
@@ -24,8 +22,8 @@ from skills.base import Skill
 APPROACH_M = 0.08  # pregrasp / pre-place distance along the tool axis
 SETTLE_S = 0.25  # s for a released object to come to rest
 FOLDED_TOL = 0.1  # rad: the arm counts as folded within this of the folded pose
-STALL_M = 0.001  # a guarded move that moves less than this ...
-STALL_S = 0.3  # ... for this long has met a surface
+STALL_PROGRESS = 0.01  # a guarded move whose progress gains less than this ...
+STALL_S = 0.8  # ... for this long has met a surface
 
 
 class ManipulationSkill(Skill):
@@ -127,8 +125,9 @@ class ManipulationSkill(Skill):
         """Go to `targets[state]` (joint vector) or `configs[state]` (named configuration).
 
         `guarded` (the LOWER states): a carried object that meets the surface stops
-        the arm short of its target; a TCP that stays within `STALL_M` for `STALL_S`
-        counts as contact, and the skill goes on (to release) from there.
+        the arm short of its target; a motion whose progress has not improved by
+        `STALL_PROGRESS` for `STALL_S` counts as contact, and the skill goes on (to
+        release) from there.
         """
         arm = self.world.arm
         state = self.state
@@ -137,17 +136,16 @@ class ManipulationSkill(Skill):
                 arm.command_joints(self.targets[state])
             else:
                 arm.command_config(self.configs[state])
-            self._still_since = (self.world.time, arm.tcp_world())
+            self._best = (self.world.time, 0.0)
             return
         if state in self.CARRYING and self.grasp_lost():
             self.fail("GRASP_LOST", f"{self.held_name} slipped out of the gripper in {state}")
             return
         if self.advance_when(arm.status, "ARM_FAILED", f"arm motion in {state}") or not guarded:
             return
-        since, where = self._still_since
-        tcp = arm.tcp_world()
-        if float(np.linalg.norm(tcp - where)) > STALL_M:
-            self._still_since = (self.world.time, tcp)
+        since, best = self._best
+        if arm.status.progress > best + STALL_PROGRESS:
+            self._best = (self.world.time, arm.status.progress)
         elif self.world.time - since >= STALL_S and arm.status.running:
             self.contact = True
             self.advance()

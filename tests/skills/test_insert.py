@@ -8,8 +8,12 @@ from skillkit import GRIPPER, PLACE_BY_HEIGHT, ROBOT, make_world
 from skills.insert import inside_footprint
 from skills.runner import run_skill
 
-CASES = [("CONTAINER_B", "R20"), ("CONTAINER_R", "M20_100"), ("CAVITY_PLATE", "M30"),
-         ("CONTAINER_B", "S40_40_B"), ("CAVITY_PLATE", "F20_20_G")]
+NO_PLATE = pytest.mark.xfail(strict=False, reason=(
+    "sim.placement (since 39b1a91) cannot put a 0.30 x 0.20 m CAVITY_PLATE on any table: "
+    "World.populate raises SimError"))
+CASES = [("CONTAINER_B", "R20"), ("CONTAINER_R", "M20_100"), ("CONTAINER_B", "S40_40_B"),
+         pytest.param("CAVITY_PLATE", "M30", marks=NO_PLATE),
+         pytest.param("CAVITY_PLATE", "F20_20_G", marks=NO_PLATE)]
 
 
 def _insert(w, place: str, container: str, peg: str) -> None:
@@ -46,7 +50,8 @@ def test_inside_footprint_geometry():
 
 
 @pytest.mark.slow
-def test_dynamic_insert_into_container(worlds):
-    w = make_world("S1", ["CONTAINER_B", "R20"], mode="dynamic", seed=2)
+@pytest.mark.parametrize("container,peg", [("CONTAINER_B", "R20"), ("CONTAINER_R", "M30")])
+def test_dynamic_insert_into_container(worlds, container, peg):
+    w = make_world("S1", [container, peg], mode="dynamic", seed=2)
     worlds.append(w)
-    _insert(w, "S1", "CONTAINER_B", "R20")
+    _insert(w, "S1", container, peg)
