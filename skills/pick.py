@@ -3,20 +3,29 @@
 States: CHECK_GRIPPER_FREE -> OPEN_GRIPPER (to the object's width plus clearance)
 -> LOOKUP_OBJECT (the perception memory of ?l, by type: objects of one type are
 interchangeable) -> UNFOLD (to look_at_workspace if the arm is folded) -> PREGRASP_IK
-(grasp and pregrasp IK for each candidate, the first reachable one wins) ->
-PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) -> LIFT (back to
-the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during
+(grasp and pregrasp IK for each candidate, the first reachable one wins; if none
+is, ADJUST_BASE shuffles the base a few cm once, towards the first, and the IK
+runs again) -> PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) ->
+LIFT (back to the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during
 LIFT / LIFT_TO_HOLD fails with GRASP_LOST. The picked object leaves the memory.
 """
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 from agent.errors import SkillError
 from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
+
+COMFORT_X = (0.32, 0.40)  # base-frame x band of grasps with room to spare
+COMFORT_Y = 0.12
+ADJUST_FORWARD_M = 0.03  # at most this far towards the table (6 cm between bumper and table)
+ADJUST_SIDE_M = 0.15  # at most this far back or sideways
+ADJUST_LEFT_M = 0.05  # give up when the object would stay this far from the comfortable band
+ADJUST_SPEED = 0.08  # m/s
 
 
 class Pick(ManipulationSkill):
@@ -38,6 +47,7 @@ class Pick(ManipulationSkill):
         "LIFT": "_move_arm",
         "LIFT_TO_HOLD": "_move_arm",
         "DONE": "_hold_done",
+        "ADJUST_BASE": "_adjust_base",
     }
     CARRYING = frozenset({"LIFT", "LIFT_TO_HOLD", "DONE"})
 
@@ -48,6 +58,7 @@ class Pick(ManipulationSkill):
         if self.location.table is None:
             raise SkillError(f"pick: location {args[1]!r} has no table to pick from")
         self.candidates: list[Seen] = []
+        self.adjusted = False
         self.target: Seen | None = None
         self.configs.update(LIFT_TO_HOLD="hold", UNFOLD="look_at_workspace")
         self.open_to = open_width(self.world.catalogue[self.obj_type].size[1])
@@ -80,8 +91,39 @@ class Pick(ManipulationSkill):
             self.grasp_z = z
             self.advance()
             return
+        shift = None if self.adjusted else self._base_shift(self.candidates[0])
+        if shift is not None:
+            self.shift = shift
+            self.goto("ADJUST_BASE")
+            return
         self.fail("IK_UNREACHABLE", f"no grasp of a {self.obj_type} reachable at "
                   f"{', '.join(reasons)}")
+
+    def _base_shift(self, seen: Seen) -> tuple[float, float] | None:
+        """Base-frame (dx, dy) that brings `seen` into the comfortable part of the reach, or
+        None if a small move cannot (the base moves at most ADJUST_FORWARD_M towards the
+        table and ADJUST_SIDE_M along it)."""
+        bx, by, _ = self.world.robot.world_to_base(seen.pose.x, seen.pose.y)
+        want_x = min(max(bx, COMFORT_X[0]), COMFORT_X[1])
+        want_y = min(max(by, -COMFORT_Y), COMFORT_Y)
+        dx = min(max(bx - want_x, -ADJUST_SIDE_M), ADJUST_FORWARD_M)
+        dy = min(max(by - want_y, -ADJUST_SIDE_M), ADJUST_SIDE_M)
+        left = math.hypot(bx - want_x - dx, by - want_y - dy)
+        if math.hypot(dx, dy) < 0.005 or left > ADJUST_LEFT_M:
+            return None
+        return dx, dy
+
+    def _adjust_base(self) -> None:
+        """Shuffle the base a few cm (once) so the object comes within reach, then IK again."""
+        base = self.world.base
+        if self.entering:
+            self.adjusted = True
+            dx, dy = self.shift
+            duration = math.hypot(dx, dy) / ADJUST_SPEED
+            base.command_velocity(dx / duration, dy / duration, 0.0, duration)
+            return
+        self.advance_when(base.status, "NAV_BLOCKED", "adjusting the base",
+                          next_state="PREGRASP_IK")
 
     def _verify_grasp(self) -> None:
         super()._verify_grasp()

@@ -4,6 +4,7 @@ misuse of its preconditions, and says so in its observations."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import pytest
 from skillkit import GRIPPER, ROBOT, make_world
@@ -152,3 +153,21 @@ def test_platform_drop_shows_in_the_move_observations_and_unstage_fails(worlds):
     assert "platform_drop" in [e.kind for e in w.events]
     out = run_skill(w, "unstage", "r20-1", "platform-middle", GRIPPER)
     assert out.reason == "SLOT_EMPTY"
+
+
+@pytest.mark.parametrize("side,adjusts", [(0.30, True), (0.40, False)])
+def test_object_beyond_reach_adjusts_the_base_once_or_gives_up(worlds, side, adjusts):
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    x, y, th = w.robot.base_pose()
+    true = w.object_pose("r20-1")
+    by = w.robot.world_to_base(true.x, true.y)[1]
+    s = -math.copysign(side, by)  # the robot stands `side` m further along the table
+    w.robot.set_base_pose(x - math.sin(th) * s, y + math.cos(th) * s, th)
+    assert run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER).succeeded
+    out = run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)
+    if adjusts:
+        assert out.succeeded, out
+        assert out.states.count("ADJUST_BASE") == 1 and out.states.count("PREGRASP_IK") == 2
+    else:
+        assert out.reason == "IK_UNREACHABLE" and "ADJUST_BASE" not in out.states
