@@ -36,6 +36,7 @@ SLOT_XY: dict[str, tuple[float, float]] = {
     "platform-right": (-0.16, -0.105),
 }
 SLOT_HALF = (0.07, 0.05)  # half extents of a slot region (x, y)
+SLOT_LIP = (0.004, 0.012)  # thickness, height of the rims beside each slot (keep rods put)
 LASER_FRONT = (0.30, 0.0, -0.03)  # on base_link
 LASER_BACK = (-0.30, 0.0, -0.03)
 LASER_RAYS = 181

@@ -26,6 +26,9 @@ GAP = 0.015
 
 TRIES = 400  # random draws per object before the deterministic scan
 SCAN_STEP = 0.015
+CONTAINER_BAND_X = (0.30, 0.70)
+INSERT_MIN_PITCH = math.radians(150)
+CONTAINER_BAND_Y = (-0.32, 0.32)
 
 
 def _corners(x: float, y: float, yaw: float, sx: float, sy: float) -> np.ndarray:
@@ -57,21 +60,28 @@ def _inside(table, pts: np.ndarray, margin: float) -> bool:
     return True
 
 
-def _candidates(rng: np.random.Generator):
+def _candidates(rng: np.random.Generator, band_x=BAND_X, band_y=BAND_Y):
     """Random (bx, by, byaw) draws, then a deterministic scan of the band, nearest first."""
     for _ in range(TRIES):
         # Long axis pointing away (the jaw closes across the arm's plane) or across.
         byaw = rng.uniform(-0.35, 0.35) + (math.pi / 2 if rng.random() < 0.5 else 0.0)
-        yield rng.uniform(*BAND_X), rng.uniform(*BAND_Y), byaw
-    xs = np.arange(BAND_X[0], BAND_X[1] + 1e-9, SCAN_STEP)
-    ys = sorted(np.arange(BAND_Y[0], BAND_Y[1] + 1e-9, SCAN_STEP), key=abs)
+        yield rng.uniform(*band_x), rng.uniform(*band_y), byaw
+    xs = np.arange(band_x[0], band_x[1] + 1e-9, SCAN_STEP)
+    ys = sorted(np.arange(band_y[0], band_y[1] + 1e-9, SCAN_STEP), key=abs)
     for bx in xs:
         for by in ys:
             for byaw in (0.0, math.pi / 2, 0.3, -0.3, math.pi / 2 + 0.3, math.pi / 2 - 0.3):
                 yield float(bx), float(by), byaw
 
 
-def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray]):
+def _insertable(bx: float, by: float, top: float, byaw: float) -> bool:
+    """A peg can be lowered into a container's centre from nearly above (pitch >= 150 deg)."""
+    pitches = np.arange(math.pi, INSERT_MIN_PITCH - 1e-9, -ik.PITCH_STEP)
+    return any(ik.solve(bx, by, top + 0.05, byaw, float(p), top).ok for p in pitches)
+
+
+def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray],
+          reach_container: bool = True):
     """(world pose, padded footprint) if an object of type t fits at this base-frame pose."""
     table = place.table
     c, s = math.cos(place.theta), math.sin(place.theta)
@@ -91,6 +101,8 @@ def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray]):
         pre, at = ik.solve_approach(bx, by, tz, byaw, APPROACH, table.height, open_width(sy))
         if not (pre.ok and at.ok):
             return None
+    elif reach_container and not _insertable(bx, by, table.height + sz, byaw):
+        return None
     return (wx, wy, z, wyaw), pts
 
 
@@ -100,15 +112,28 @@ def table_poses(place, types: list, rng: np.random.Generator,
     if place.table is None:
         raise SimError(f"place {place.name!r} has no table to put objects on")
     taken = list(taken or [])
-    order = sorted(range(len(types)), key=lambda i: -types[i].size[0] * types[i].size[1])
+    # Graspable objects first (they need the reachable band), larger first; then
+    # containers anywhere deeper on the table, their centre in reach if possible.
+    order = sorted(range(len(types)), key=lambda i: (types[i].container,
+                                                     -types[i].size[0] * types[i].size[1]))
     out: dict[int, tuple[float, float, float, float]] = {}
     for i in order:
-        for bx, by, byaw in _candidates(rng):
-            fit = _fits(place, types[i], bx, by, byaw, taken)
+        t = types[i]
+        tries = [(BAND_X, BAND_Y, True)]
+        if t.container:
+            tries = [(CONTAINER_BAND_X, CONTAINER_BAND_Y, True),
+                     (CONTAINER_BAND_X, CONTAINER_BAND_Y, False)]
+        fit = None
+        for band_x, band_y, reach in tries:
+            for bx, by, byaw in _candidates(rng, band_x, band_y):
+                fit = _fits(place, t, bx, by, byaw, taken, reach)
+                if fit is not None:
+                    break
             if fit is not None:
-                out[i] = fit[0]
-                taken.append(fit[1])
                 break
+        if fit is not None:
+            out[i] = fit[0]
+            taken.append(fit[1])
         else:
             raise SimError(f"cannot place {len(types)} objects ({', '.join(x.name for x in types)})"
                            f" within reach on the table of {place.name}")

@@ -71,6 +71,21 @@ def _joint(name: str, kind: str, parent: str, child: str, xyz=(0.0, 0.0, 0.0),
             f'<origin xyz="{_v(xyz)}" rpy="{_v(rpy)}"/>{ax}{limit}</joint>')
 
 
+def _slot_rims() -> str:
+    """Low rims beside each platform slot (in the platform link's frame)."""
+    t, h = m.SLOT_LIP
+    hx, hy = m.SLOT_HALF
+    z = m.PLATFORM_SIZE[2] / 2 + h / 2
+    out = ""
+    for sx, sy in m.SLOT_XY.values():
+        cx = sx - m.PLATFORM_PLATE[0]
+        # Rims along x on both sides: a rod lying along x cannot roll off sideways.
+        for dx, dy, size in ((0.0, hy + t / 2, (2 * hx, t, h)),
+                             (0.0, -hy - t / 2, (2 * hx, t, h))):
+            out += _box(size, (cx + dx, sy + dy, z), rgba=GREY)
+    return out
+
+
 def youbot_urdf(finger_travel: float = m.FINGER_TRAVEL) -> str:
     """The complete URDF document as text (`finger_travel` per finger, m)."""
     tiny = _inertial(0.01, (0.01, 0.01, 0.01))
@@ -94,7 +109,7 @@ def youbot_urdf(finger_travel: float = m.FINGER_TRAVEL) -> str:
                         limit=(f'<limit effort="{m.BASE_TORQUE}" '
                                f'velocity="{m.BASE_MAX_YAW_RATE}"/>')))
     # Rear platform and sensor frames.
-    parts.append(_link("platform", _box(m.PLATFORM_SIZE, rgba=DARK),
+    parts.append(_link("platform", _box(m.PLATFORM_SIZE, rgba=DARK) + _slot_rims(),
                        _inertial(0.3, m.PLATFORM_SIZE)))
     parts.append(_joint("platform_joint", "fixed", "base_link", "platform", xyz=m.PLATFORM_PLATE))
     for name, xyz in (("laser_front", m.LASER_FRONT), ("laser_back", m.LASER_BACK)):
