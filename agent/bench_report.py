@@ -4,8 +4,8 @@ Files (in the output folder):
   results.csv   one row per episode, only what the seeds determine (status, goals,
                 sim time, distance, actions, failed actions, replans, plans, ...):
                 a rerun with the same arguments reproduces it byte for byte
-  timings.csv   the same keys with the wall-clock measurements (episode wall time,
-                setup time, planning time, rule time), which vary from run to run
+  timings.csv   the same keys with the measured times (episode wall time, setup
+                time, planning time, rule time, CPU time), which vary from run to run
   summary.md    per strategy x fault profile: success rate (Wilson 95 % CI), goal
                 share, sim time to complete, failed actions, replans (Student-t 95 %
                 CI), decision share of wall time; which differences are within the CIs
@@ -34,12 +34,12 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "plans", "fault_events", "message",
 )
 TIMING_COLUMNS: tuple[str, ...] = (
-    *KEY_COLUMNS, "wall_time_s", "setup_s", "planning_time_s", "rules_time_s",
+    *KEY_COLUMNS, "wall_time_s", "setup_s", "planning_time_s", "rules_time_s", "cpu_time_s",
 )
 INT_COLUMNS = frozenset({"task_index", "seed", "goals_total", "goals_achieved", "actions",
                          "failed_actions", "replans", "plans", "fault_events"})
 FLOAT_COLUMNS = frozenset({"sim_time_s", "distance_m", "wall_time_s", "setup_s",
-                           "planning_time_s", "rules_time_s"})
+                           "planning_time_s", "rules_time_s", "cpu_time_s"})
 RESULTS_FILE = "results.csv"
 TIMINGS_FILE = "timings.csv"
 SUMMARY_FILE = "summary.md"
@@ -289,8 +289,24 @@ def per_task_table(rows: Sequence[Row], fault_order: Sequence[str]) -> str:
     return "\n".join(lines)
 
 
+def cost_text(rows: Sequence[Row], workers: int | None = None) -> str:
+    """Mean wall and CPU seconds per episode, and what the sweep needs on idle cores."""
+    walls = [r["wall_time_s"] + r.get("setup_s", 0.0) for r in rows
+             if isinstance(r.get("wall_time_s"), float)]
+    cpus = [r["cpu_time_s"] for r in rows if isinstance(r.get("cpu_time_s"), float)]
+    if not walls or not cpus:
+        return ""
+    total = math.fsum(cpus)
+    text = (f"Cost: {mean_ci(walls).format(1)} s wall and {mean_ci(cpus).format(1)} s CPU "
+            f"per episode (setup included; CPU counts the worker and its Fast Downward "
+            f"runs); {total:.0f} CPU seconds in all")
+    if workers:
+        text += f", i.e. about {total / workers:.0f} s on {workers} idle cores"
+    return text + "."
+
+
 def render_summary(rows: Sequence[Row], fault_order: Sequence[str], header: str = "",
-                   note: str = "") -> str:
+                   note: str = "", workers: int | None = None) -> str:
     """The whole summary.md."""
     cells = summarize(rows, fault_order)
     statuses: dict[str, int] = defaultdict(int)
@@ -304,6 +320,7 @@ def render_summary(rows: Sequence[Row], fault_order: Sequence[str], header: str 
         parts += [f"**{note}**", ""]
     parts += [
         f"{len(rows)} episodes: {status_text}.", "",
+        *([cost, ""] if (cost := cost_text(rows, workers)) else []),
         "Success = share of COMPLETED episodes (Wilson 95 % CI); goals achieved = mean share "
         "of the task's goals met in the simulation's ground truth; sim time to complete = "
         "mean over the COMPLETED episodes; failed actions and replans are per-episode means; "
@@ -427,12 +444,13 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
 
 
 def write_report(out: Path, rows: Sequence[Row], fault_order: Sequence[str],
-                 header: str = "", note: str = "", plots: bool = True) -> list[Path]:
+                 header: str = "", note: str = "", plots: bool = True,
+                 workers: int | None = None) -> list[Path]:
     """results.csv, timings.csv, summary.md and (unless `plots` is False) the PNGs."""
     out.mkdir(parents=True, exist_ok=True)
     paths = write_results(out, rows, fault_order)
-    (out / SUMMARY_FILE).write_text(render_summary(rows, fault_order, header, note) + "\n",
-                                    encoding="utf-8")
+    text = render_summary(rows, fault_order, header, note, workers)
+    (out / SUMMARY_FILE).write_text(text + "\n", encoding="utf-8")
     paths.append(out / SUMMARY_FILE)
     if plots and rows:
         paths += plot_report(rows, out, fault_order)

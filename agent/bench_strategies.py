@@ -12,8 +12,9 @@ Runs every combination task x strategy x fault profile x seed as one episode
                 byte for byte, on any backend and any number of workers
                 (check with --compare A B).
   timings.csv   the same keys + wall_time_s (episode loop), setup_s (world and KB
-                build), planning_time_s and rules_time_s: wall-clock measurements,
-                kept apart because they differ on every run
+                build), planning_time_s, rules_time_s (wall clock) and cpu_time_s
+                (CPU of the worker and its Fast Downward runs for the episode: what
+                an unloaded machine needs), kept apart because they differ on every run
   episodes.jsonl  every finished episode as it arrives (completion order), flushed
   summary.md    mean and 95 % CI per strategy x fault profile (bench_report)
   success_vs_faults.png, time_to_complete.png, decision_share.png
@@ -79,7 +80,7 @@ class EpisodeJob:
 
 def run_job(job: EpisodeJob) -> dict[str, Any]:
     """Play one episode; the row of results.csv + timings.csv (an ERROR row if it raised)."""
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), _cpu_seconds()
     row: dict[str, Any] = {
         "task_index": job.task_index, "task": job.task, "strategy": job.strategy,
         "faults": job.faults, "seed": job.seed, "mode": job.mode,
@@ -98,7 +99,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                    distance_m=0.0, actions=0, failed_actions=0, replans=0, plans=0,
                    fault_events=0, message=f"{type(exc).__name__}: {exc}".replace("\n", " "),
                    wall_time_s=0.0, setup_s=round(time.perf_counter() - start, 3),
-                   planning_time_s=0.0, rules_time_s=0.0)
+                   planning_time_s=0.0, rules_time_s=0.0,
+                   cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
         return row
     total = time.perf_counter() - start
     row.update(status=summary.status, goals_total=summary.goals_total,
@@ -110,8 +112,18 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                wall_time_s=float(summary.wall_time_s),
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
                planning_time_s=float(summary.planning_time_s),
-               rules_time_s=float(summary.rules_time_s))
+               rules_time_s=float(summary.rules_time_s),
+               cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
     return row
+
+
+def _cpu_seconds() -> float:
+    """CPU seconds of this process and its finished children (the Fast Downward runs)."""
+    import resource
+
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
@@ -121,7 +133,8 @@ def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
             "goals_total": 0, "goals_achieved": 0, "sim_time_s": 0.0, "distance_m": 0.0,
             "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "fault_events": 0,
             "message": f"{type(exc).__name__}: {exc}".replace("\n", " "),
-            "wall_time_s": 0.0, "setup_s": 0.0, "planning_time_s": 0.0, "rules_time_s": 0.0}
+            "wall_time_s": 0.0, "setup_s": 0.0, "planning_time_s": 0.0, "rules_time_s": 0.0,
+            "cpu_time_s": 0.0}
 
 
 # ---- arguments ----
@@ -362,7 +375,7 @@ def run(args: argparse.Namespace) -> int:
             if interrupted else "")
     paths = bench_report.write_report(args.out, rows, order,
                                       _header(sweep, args.backend, workers, elapsed, total),
-                                      note, plots=not args.no_plots)
+                                      note, plots=not args.no_plots, workers=workers)
     (args.out / "sweep.json").write_text(json.dumps(
         {**asdict(sweep), "backend": args.backend, "workers": workers,
          "wall_time_s": round(elapsed, 1), "episodes": len(rows), "total": total,

@@ -61,7 +61,7 @@ def _row(strategy: str, faults: str, seed: int, status: str, task_index: int = 1
             "goals_total": 5, "goals_achieved": achieved, "sim_time_s": sim + seed,
             "distance_m": 12.5, "actions": 30, "failed_actions": seed % 2, "replans": 0,
             "plans": 1, "fault_events": 0, "message": "", "wall_time_s": wall,
-            "setup_s": 0.5, "planning_time_s": 1.0, "rules_time_s": 0.5}
+            "setup_s": 0.5, "planning_time_s": 1.0, "rules_time_s": 0.5, "cpu_time_s": 9.0}
 
 
 def test_csv_rows_are_sorted_by_task_strategy_fault_level_seed(tmp_path: Path) -> None:
@@ -78,7 +78,8 @@ def test_csv_rows_are_sorted_by_task_strategy_fault_level_seed(tmp_path: Path) -
     header = (tmp_path / "results.csv").read_text().splitlines()[0].split(",")
     assert "wall_time_s" not in header and "planning_time_s" not in header
     timing_header = (tmp_path / "timings.csv").read_text().splitlines()[0].split(",")
-    assert timing_header[-4:] == ["wall_time_s", "setup_s", "planning_time_s", "rules_time_s"]
+    assert timing_header[-5:] == ["wall_time_s", "setup_s", "planning_time_s", "rules_time_s",
+                                  "cpu_time_s"]
     back = bench_report.read_results(tmp_path)
     assert back[0]["wall_time_s"] == 10.0 and back[0]["seed"] == 0
 
@@ -99,6 +100,9 @@ def test_summary_says_which_differences_are_within_the_cis() -> None:
     assert cells[("beta", "harsh")].goal_share.value == pytest.approx(0.4)
     assert cells[("alpha", "none")].decision_share.value == pytest.approx(0.15)
     assert cells[("beta", "harsh")].time_to_complete.n == 0
+    assert "9.0 [9.0, 9.0] s CPU per episode" in bench_report.cost_text(close, 2)
+    assert "540 CPU seconds in all, i.e. about 270 s on 2 idle cores" in \
+        bench_report.cost_text(close + apart, 2)
     # table lines come in fault-level order: none before harsh
     assert text.index("| none | alpha |") < text.index("| harsh | alpha |")
 
@@ -260,6 +264,7 @@ def test_local_and_dask_sweeps_write_the_same_results_csv(tmp_path: Path) -> Non
     assert all(r["status"] != "ERROR" and r["actions"] > 0 for r in rows)
     assert sum(r["status"] == "COMPLETED" for r in planner) >= 3
     assert all(r["wall_time_s"] > 0 and r["plans"] >= 1 for r in planner)
+    assert all(r["cpu_time_s"] > 0 for r in rows)
     for name in (*bench_report.PLOTS, "summary.md", "timings.csv", "sweep.json"):
         assert (local / name).is_file(), name
 
