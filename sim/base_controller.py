@@ -35,6 +35,7 @@ ACCEL = 1.0  # m/s^2
 YAW_ACCEL = 2.0  # rad/s^2
 ALIGN_SPEED = 0.10  # m/s cap during fine alignment
 BLOCK_RANGE = 0.30  # m: laser return closer than this in the direction of travel
+BLOCK_SCAN_RANGE = 0.9  # m: the blocked check casts short rays (every 2nd of 181)
 MAP_MATCH = 0.06  # m: laser returns this close to a mapped wall or table are the map
 BLOCK_WAIT = 1.0  # s blocked before the command fails
 LASER_PERIOD = 12  # steps between laser checks (20 Hz)
@@ -303,7 +304,7 @@ class BaseController:
         side = abs(lx * d[1]) + abs(ly * d[0])
         points = []
         for which, (ox, oy, _) in (("front", m.LASER_FRONT), ("back", m.LASER_BACK)):
-            ranges, angles = self.world.laser.scan_with_angles(which)
+            ranges, angles = self.world.laser.scan_with_angles(which, BLOCK_SCAN_RANGE, 2)
             yaw = 0.0 if which == "front" else math.pi
             hit = ranges < self.world.laser.max_range - 1e-6
             a = angles[hit] + yaw

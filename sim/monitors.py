@@ -91,18 +91,25 @@ class Laser:
         self.angles = np.linspace(-math.pi / 2, math.pi / 2, rays)
         self.max_range = max_range
 
-    def scan_with_angles(self, which: str = "front") -> tuple[np.ndarray, np.ndarray]:
-        """Ranges (m) and their angles in the scanner frame (0 = straight ahead)."""
+    def scan_with_angles(self, which: str = "front", max_range: float | None = None,
+                         every: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """Ranges (m) and their angles in the scanner frame (0 = straight ahead).
+
+        `max_range` and `every` (use every n-th ray) make cheaper short-range scans.
+        """
         link = {"front": "laser_front", "back": "laser_back"}[which]
+        reach = self.max_range if max_range is None else max_range
+        angles = self.angles[::every]
         pos, orn = self.world.robot.link_pose(link)
         yaw = p.getEulerFromQuaternion(orn)[2]
-        dirs = np.stack([np.cos(self.angles + yaw), np.sin(self.angles + yaw),
-                         np.zeros_like(self.angles)], axis=1)
-        starts = np.repeat(pos[None, :], len(self.angles), axis=0)
-        ends = starts + dirs * self.max_range
+        dirs = np.stack([np.cos(angles + yaw), np.sin(angles + yaw), np.zeros_like(angles)],
+                        axis=1)
+        starts = np.repeat(pos[None, :], len(angles), axis=0)
+        ends = starts + dirs * reach
         hits = p.rayTestBatch(starts.tolist(), ends.tolist(), physicsClientId=self.world.client)
-        ranges = np.array([h[2] if h[0] >= 0 else 1.0 for h in hits]) * self.max_range
-        return ranges, self.angles
+        ranges = np.array([h[2] if h[0] >= 0 else 1.0 for h in hits]) * reach
+        ranges[ranges >= reach - 1e-9] = self.max_range
+        return ranges, angles
 
     def scan(self, which: str = "front") -> np.ndarray:
         """181 ranges over 180 degrees, right to left; max range where nothing was hit."""
