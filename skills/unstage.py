@@ -2,9 +2,9 @@
 
 States: CHECK_GRIPPER_FREE -> CHECK_SLOT (platform monitor: an object of the
 type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
-arm is folded) -> GRASP_IK (top-down grasp
-over the slot centre, the jaw across the robot as stage left it) ->
-PRE_PLATFORM (`pre_platform_<slot>`) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
+arm is folded) -> PRE_PLATFORM (`pre_platform_<slot>`) -> LOCATE_ON_SLOT (the
+arm camera finds the object on the slot: it may have rolled against a rim) ->
+GRASP_IK (the most top-down grasp on it where it lies) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
 LIFT (`pre_platform_<slot>`) -> LIFT_TO_HOLD (`hold`). A grasp lost while
 lifting fails with GRASP_LOST. Without a slot argument (the compact domain's
 macros) the skill takes the first slot holding an object of the type.
@@ -12,16 +12,19 @@ macros) the skill takes the first slot holding an object of the type.
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 from sim import ik
 from sim import model as m
-from sim.grasp import grasp_tcp_z, open_width
+from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from sim.robot import SLOTS
-from skills.base import slot_name
+from skills.base import slot_name, wrap
 from skills.manipulation import ManipulationSkill
 
 RAISE_STEP_M = 0.001
+ALONG_STEP_M = 0.01  # grasp points along the long axis, this far apart
+ALONG_MARGIN_M = 0.005  # a finger stays this far inside the object's end
 TOP_MARGIN_M = 0.001  # the TCP stays this far below the top: the fingertips reach beyond it
 
 
@@ -37,8 +40,9 @@ class Unstage(ManipulationSkill):
         "CHECK_SLOT": "_check_slot",
         "OPEN_GRIPPER": "_open_gripper",
         "UNFOLD": "_unfold",
-        "GRASP_IK": "_grasp_ik",
         "PRE_PLATFORM": "_move_arm",
+        "LOCATE_ON_SLOT": "_locate_on_slot",
+        "GRASP_IK": "_grasp_ik",
         "APPROACH": "_move_arm",
         "CLOSE": "_close",
         "VERIFY_GRASP": "_verify_grasp",
@@ -71,20 +75,52 @@ class Unstage(ManipulationSkill):
                             LIFT_TO_HOLD="hold")
         self.advance()
 
-    def _grasp_ik(self) -> None:
-        """A grasp over the slot centre; raised in 1 mm steps while the tilted fingertips
-        would touch the plate (the TCP stays below the object's top)."""
-        height = self.world.catalogue[self.obj_type].size[2]
-        plate = m.slot_height()
+    def _locate_on_slot(self) -> None:
+        """Look at the slot from the pre-pose: where on it does the object lie (it may have
+        rolled or slid against a rim while driving)? Unseen: the slot centre."""
+        robot = self.world.robot
         sx, sy = m.SLOT_XY[self.slot]
-        z = grasp_tcp_z(plate + height / 2, height, plate)
-        res = ik.solve(sx, sy, z, 0.0, None, plate, self.open_to)
-        while not res.ok and z + RAISE_STEP_M <= plate + height - TOP_MARGIN_M:
-            z += RAISE_STEP_M
-            res = ik.solve(sx, sy, z, 0.0, None, plate, self.open_to)
-        if not res.ok:
-            self.fail("IK_UNREACHABLE", f"grasp over {self.slot}: {res.reason}")
+        self.grasp_at = (sx, sy, 0.0)
+        seen = []
+        for r in self.world.perception.perceive():
+            bx, by, _ = robot.world_to_base(r.pose.x, r.pose.y)
+            if (r.type == self.obj_type and abs(bx - sx) <= m.SLOT_HALF[0]
+                    and abs(by - sy) <= m.SLOT_HALF[1]):
+                seen.append((math.hypot(bx - sx, by - sy), bx, by, r.pose.yaw))
+        if seen:
+            _, bx, by, yaw = min(seen)
+            self.grasp_at = (bx, by, wrap(yaw - robot.base_pose()[2]))
+        self.advance()
+
+    def _grasp_ik(self) -> None:
+        """The most top-down grasp on the object where it lies: grasp points along its long
+        axis (reaching back over the platform tilts the gripper; a point nearer the arm
+        may be reachable from straight above), each raised in 1 mm steps while the
+        fingertips would touch the plate (the TCP stays below the object's top)."""
+        otype = self.world.catalogue[self.obj_type]
+        height = otype.size[2]
+        plate = m.slot_height()
+        bx, by, yaw = self.grasp_at
+        reach = max(0.0, otype.size[0] / 2 - m.FINGER_BOX[0] / 2 - ALONG_MARGIN_M)
+        z0 = grasp_tcp_z(plate + height / 2, height, plate)
+        best = None
+        for d in sorted({min(max(k * ALONG_STEP_M, -reach), reach) for k in range(-4, 5)},
+                        key=abs):
+            x, y = bx + d * math.cos(yaw), by + d * math.sin(yaw)
+            z = z0
+            while z <= plate + height - TOP_MARGIN_M:
+                res = ik.solve(x, y, z, grasp_yaw(yaw), None, plate, self.open_to)
+                if res.ok:
+                    tilt = math.pi - abs(res.pitch)
+                    if best is None or tilt < best[0] - 1e-6:
+                        best = (tilt, res, z)
+                    break
+                z += RAISE_STEP_M
+        if best is None:
+            self.fail("IK_UNREACHABLE", f"no grasp on {self.slot} at ({bx:.3f}, {by:.3f}) in "
+                      f"the base frame")
             return
+        _, res, z = best
         self.targets["APPROACH"] = res.q
         self.grasp_offset = z - (plate + height / 2)
         self.advance()

@@ -74,13 +74,8 @@ def test_compact_macro_failure_carries_the_step_reason(worlds):
     assert out.succeeded, out
 
 
-ROLLING = pytest.mark.xfail(strict=False, reason=(
-    "sim: a round rod staged on the flat platform plate rolls off when the base accelerates "
-    "sideways (dynamic mode; no slot fixtures, rolling friction 0.001)"))
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("otype", ["M30", "S40_40_G", pytest.param("R20", marks=ROLLING)])
+@pytest.mark.parametrize("otype", ["M30", "S40_40_G", "R20"])
 def test_dynamic_carry_between_tables(worlds, otype):
     w = make_world("S1", [otype], mode="dynamic", seed=5)
     worlds.append(w)

@@ -8,12 +8,8 @@ from skillkit import GRIPPER, PLACE_BY_HEIGHT, ROBOT, make_world
 from skills.insert import inside_footprint
 from skills.runner import run_skill
 
-NO_PLATE = pytest.mark.xfail(strict=False, reason=(
-    "sim.placement (since 39b1a91) cannot put a 0.30 x 0.20 m CAVITY_PLATE on any table: "
-    "World.populate raises SimError"))
 CASES = [("CONTAINER_B", "R20"), ("CONTAINER_R", "M20_100"), ("CONTAINER_B", "S40_40_B"),
-         pytest.param("CAVITY_PLATE", "M30", marks=NO_PLATE),
-         pytest.param("CAVITY_PLATE", "F20_20_G", marks=NO_PLATE)]
+         ("CAVITY_PLATE", "M30"), ("CAVITY_PLATE", "F20_20_G")]
 
 
 def _insert(w, place: str, container: str, peg: str) -> None:
