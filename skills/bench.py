@@ -5,8 +5,7 @@
 
 Each run is one seeded carry-and-insert scenario driven by calling the skills
 directly: START -> S1 (move), perceive, pick + stage two objects, S1 -> S2,
-perceive, unstage + place one, unstage + insert the other into a container (a box
-and a nut: round rods roll off the flat platform plate in dynamic mode).
+perceive, unstage + place one, unstage + insert the other into a container.
 A skill that fails ends the run; the table counts successes and failures, and
 the medians are over successful executions only.
 """
@@ -23,18 +22,18 @@ R, G = "youbot", "gripper"
 SCENARIO: tuple[tuple[str, ...], ...] = (
     ("move_base_safe", "start", "s1", R, G),
     ("perceive_location", "s1", R, G),
-    ("pick", "s40_40_g-1", "s1", R, G),
-    ("stage", "s40_40_g-1", "platform-left", G),
-    ("pick", "m30-1", "s1", R, G),
-    ("stage", "m30-1", "platform-middle", G),
+    ("pick", "r20-1", "s1", R, G),
+    ("stage", "r20-1", "platform-left", G),
+    ("pick", "m20_100-1", "s1", R, G),
+    ("stage", "m20_100-1", "platform-middle", G),
     ("move_base_safe", "s1", "s2", R, G),
     ("perceive_location", "s2", R, G),
-    ("unstage", "s40_40_g-1", "platform-left", G),
-    ("place", "s40_40_g-1", "s2", R, G),
-    ("unstage", "m30-1", "platform-middle", G),
-    ("insert", "m30-1", "container_b-1", G, R, "s2"),
+    ("unstage", "r20-1", "platform-left", G),
+    ("place", "r20-1", "s2", R, G),
+    ("unstage", "m20_100-1", "platform-middle", G),
+    ("insert", "m20_100-1", "container_b-1", G, R, "s2"),
 )
-INITIAL = {"S1": ["S40_40_G", "M30"], "S2": ["CONTAINER_B"]}  # no rods: they roll off the plate
+INITIAL = {"S1": ["R20", "M20_100"], "S2": ["CONTAINER_B"]}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

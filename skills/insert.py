@@ -23,7 +23,7 @@ from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
 
 ALONG_M = (0.0, 0.03, -0.03, 0.06, -0.06)  # release points along the container's long axis
-INSERT_APPROACH_M = 0.11  # pre-insert distance: the held peg clears a 70 mm wall
+INSERT_APPROACH_M = 0.15  # pre-insert distance: a held peg clears a 70 mm wall with room
 NEAR_M = 0.08  # a peg seen this close to the release point is the one released
 
 

@@ -126,8 +126,9 @@ class ManipulationSkill(Skill):
 
         `guarded` (the LOWER states): a carried object that meets the surface stops
         the arm short of its target; a motion whose progress has not improved by
-        `STALL_PROGRESS` for `STALL_S` counts as contact, and the skill goes on (to
-        release) from there.
+        `STALL_PROGRESS` for `STALL_S` (or that the arm gives up on with TIMEOUT)
+        counts as contact, and the skill goes on (to release) from there; the
+        skill's VERIFY state judges the result.
         """
         arm = self.world.arm
         state = self.state
@@ -140,6 +141,10 @@ class ManipulationSkill(Skill):
             return
         if state in self.CARRYING and self.grasp_lost():
             self.fail("GRASP_LOST", f"{self.held_name} slipped out of the gripper in {state}")
+            return
+        if guarded and arm.status.failed and arm.status.reason == "TIMEOUT":
+            self.contact = True  # held up short of the target all along: blocked = contact
+            self.advance()
             return
         if self.advance_when(arm.status, "ARM_FAILED", f"arm motion in {state}") or not guarded:
             return
