@@ -3,7 +3,7 @@
 States: CHECK_HOLDING -> LOOKUP_CONTAINER (the perception memory of ?l, by the
 container's type) -> INSERT_IK (release points along the container's long axis,
 centre first, the peg's long axis along the container's; a pre-insert pose high
-enough to clear the walls) -> PRE_INSERT -> LOWER -> RELEASE -> SETTLE ->
+enough to clear the walls) -> PRE_INSERT -> LOWER (guarded) -> RELEASE -> SETTLE ->
 RETRACT -> VERIFY_INSERTED (the camera, from the retract pose, sees a peg of the
 type whose centre lies inside a container's footprint, else INSERT_FAILED). An open container's
 support is its inner bottom; a cavity plate's is its top. The peg is added to

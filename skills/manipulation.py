@@ -6,8 +6,9 @@ done): checks of the gripper (CHECK_GRIPPER_FREE, CHECK_HOLDING), gripper
 motions (OPEN_GRIPPER, CLOSE, VERIFY_GRASP, RELEASE), arm motions to a joint
 target the skill computed (`self.targets[state]`) or to a named configuration
 (`self.configs[state]`), guarded ones for setting an object down (LOWER stops
-where the object meets the surface), and the grasp watch: while an object is carried, any
-arm state fails with GRASP_LOST the moment the grasp monitor loses it.
+where the object meets the surface), and the grasp watch: while an object is
+carried, any arm state fails with GRASP_LOST the moment the grasp monitor loses
+it.
 IK is solved (`arm.approach`) before anything moves, so an unreachable target
 fails with IK_UNREACHABLE without a motion.
 """

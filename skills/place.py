@@ -1,12 +1,12 @@
 """place ?o ?l ?r ?g: set the held object down on a free spot of the table at ?l.
 
-States: CHECK_HOLDING -> CHOOSE_SPOT (candidate spots from the table geometry,
-inside the arm's reach, clear of everything the memory knows is on that table;
-the first with a reachable release and pre-place pose wins) -> PRE_PLACE ->
-LOWER -> RELEASE -> SETTLE -> RETRACT -> VERIFY_PLACED (the object rests on the
-table of ?l, else PLACE_FAILED). Spots and orientations are drawn like the
-initial placements (`sim.placement.table_poses`, seeded by the world's seed and
-step). The placed object is added to the memory.
+States: CHECK_HOLDING -> CHOOSE_SPOT (candidate spots from the table geometry, inside
+the arm's reach, clear of everything the memory knows is on that table; the first with a
+reachable release and pre-place pose wins) -> PRE_PLACE -> LOWER (guarded: stops where
+the object meets the table) -> RELEASE -> SETTLE -> RETRACT -> VERIFY_PLACED (the object
+rests on the table of ?l, else PLACE_FAILED). Spots and orientations are drawn like the
+initial placements (`sim.placement.table_poses`, seeded by the world's seed and step).
+The placed object is added to the memory.
 """
 
 from __future__ import annotations

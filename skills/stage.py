@@ -1,11 +1,11 @@
 """stage ?o ?rp ?g: put the held object on a rear-platform slot (platform-slot configurations).
 
-States: CHECK_HOLDING -> CHECK_SLOT (platform monitor: the slot must be free,
-else SLOT_OCCUPIED) -> PRE_PLATFORM (`pre_platform_<slot>`) -> LOWER
-(`platform_<slot>`) -> RELEASE -> SETTLE (a few steps for the object to come to
-rest) -> RETRACT (`pre_platform_<slot>`) -> VERIFY_STAGED (the platform monitor
-shows the object on the slot, else PLACE_FAILED). A grasp lost while carrying
-fails with GRASP_LOST. The compact domain's `stage ?o ?g ?n ?m` (no slot) takes
+States: CHECK_HOLDING -> CHECK_SLOT (platform monitor: the slot must be free, else
+SLOT_OCCUPIED) -> PRE_PLATFORM (`pre_platform_<slot>`) -> LOWER (`platform_<slot>`,
+guarded: stops where the object meets the plate) -> RELEASE -> SETTLE (a few steps for
+the object to come to rest) -> RETRACT (`pre_platform_<slot>`) -> VERIFY_STAGED (the
+platform monitor shows the object on the slot, else PLACE_FAILED). A grasp lost while
+carrying fails with GRASP_LOST. The compact domain's `stage ?o ?g ?n ?m` (no slot) takes
 the first free slot in slot order, as `planning.compact` expands it.
 """
 
