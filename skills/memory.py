@@ -89,9 +89,11 @@ _MEMORIES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def memory_for(world: object) -> PerceptionMemory:
-    """The perception memory shared by every skill on one world (made on first use)."""
-    mem = _MEMORIES.get(world)
-    if mem is None:
-        mem = PerceptionMemory()
-        _MEMORIES[world] = mem
-    return mem
+    """The perception memory shared by every skill on one world (made on first use, and
+    made afresh after `world.rebuild()`: a rebuilt world has new arena bodies)."""
+    build = getattr(world, "bodies", None)
+    entry = _MEMORIES.get(world)
+    if entry is None or entry[0] is not build:
+        entry = (build, PerceptionMemory())
+        _MEMORIES[world] = entry
+    return entry[1]

@@ -47,3 +47,6 @@ def test_skills_share_the_world_memory_and_a_move_forgets(worlds):
     other = make_world("S1", ["R20"])
     worlds.append(other)
     assert memory_for(other) is not mem
+    assert run_skill(w, "perceive_location", "s2", ROBOT, GRIPPER).succeeded
+    w.rebuild()  # a rebuilt world starts with an empty memory
+    assert memory_for(w) is not mem and memory_for(w).locations() == []
