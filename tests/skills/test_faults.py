@@ -43,9 +43,9 @@ def test_pick_without_perceiving_is_object_not_perceived(worlds):
     assert out.reason == "OBJECT_NOT_PERCEIVED" and "not perceived" in out.message
 
 
-@pytest.mark.parametrize("seed", [0, 1])
-def test_grasp_slip_gives_grasp_lost(worlds, seed):
-    w = make_world("S1", ["R20"], faults=SLIP, seed=seed)
+@pytest.mark.parametrize("mode,seed", [("kinematic", 0), ("kinematic", 1), ("dynamic", 0)])
+def test_grasp_slip_gives_grasp_lost(worlds, mode, seed):
+    w = make_world("S1", ["R20"], mode=mode, faults=SLIP, seed=seed)
     worlds.append(w)
     assert run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER).succeeded
     outs = [run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)]
@@ -57,8 +57,9 @@ def test_grasp_slip_gives_grasp_lost(worlds, seed):
     assert w.object_place("r20-1") not in ("gripper", "platform-left")
 
 
-def test_blocked_path_gives_nav_blocked(worlds):
-    w = make_world("S1", ["R20"], faults=BLOCK, at="START")
+@pytest.mark.parametrize("mode", ["kinematic", "dynamic"])
+def test_blocked_path_gives_nav_blocked(worlds, mode):
+    w = make_world("S1", ["R20"], mode=mode, faults=BLOCK, at="START")
     worlds.append(w)
     memory_for(w).record("start", [])
     out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER)
