@@ -348,7 +348,8 @@ def _ordered(cells: Sequence[Cell], fault_order: Sequence[str]) -> tuple[list[st
 def _err(e: Estimate, scale: float = 1.0) -> tuple[float, float]:
     if not e.has_interval:
         return 0.0, 0.0
-    return (e.value - e.low) * scale, (e.high - e.value) * scale
+    # max(): a Wilson bound can miss its share by a rounding error (p = 1: high = 1 - 1e-16)
+    return max(0.0, e.value - e.low) * scale, max(0.0, e.high - e.value) * scale
 
 
 def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> list[Path]:

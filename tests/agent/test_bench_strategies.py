@@ -37,6 +37,10 @@ def test_wilson_matches_the_textbook_values() -> None:
     none = wilson(0, 4)
     assert none.low == 0.0 and none.high == pytest.approx(0.4899, abs=1e-4)
     assert wilson(4, 4).high == 1.0 and wilson(4, 4).low == pytest.approx(0.5101, abs=1e-4)
+    for n in range(1, 60):  # the interval always contains the share (no rounding escape)
+        for k in (0, n // 3, n - 1, n):
+            est = wilson(k, n)
+            assert est.low <= est.value <= est.high
     assert not wilson(0, 0).known
     with pytest.raises(ValueError):
         wilson(5, 4)
