@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 import signal
+import uuid
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, Protocol
 
@@ -131,10 +132,11 @@ class DaskBackend:
                                          processes=True, dashboard_address=None)
             self._client = Client(self._cluster)
         self._pending: dict[Any, int] = {}
+        self._token = uuid.uuid4().hex[:12]  # task keys unique to this sweep on a shared scheduler
 
     def submit(self, fn: JobFn, jobs: Sequence[Any]) -> None:
         for index, job in enumerate(jobs):
-            future = self._client.submit(fn, job, key=f"episode-{index}-{os.getpid()}",
+            future = self._client.submit(fn, job, key=f"episode-{index}-{self._token}",
                                          pure=False, retries=0)
             self._pending[future] = index
 

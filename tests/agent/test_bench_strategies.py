@@ -252,7 +252,7 @@ def _sweep(tmp_path: Path, name: str, backend: str) -> Path:
     code = main(["bench", "strategies", "--tasks", str(tasks), "--strategies",
                  "rules-only,replan-on-failure", "--faults", "moderate", "--seeds", "2",
                  "--workers", "2", "--backend", backend, "--out", str(out), "--quiet",
-                 "--budget", "300"])
+                 "--budget", "150"])
     assert code == 0
     return out
 
