@@ -70,32 +70,62 @@ class LocalBackend:
             raise ConfigError("--scheduler is for the dask backend; the local backend "
                               "runs on this machine")
         self.workers = max(1, workers)
-        self._pool = ProcessPoolExecutor(max_workers=self.workers,
-                                         mp_context=multiprocessing.get_context("spawn"),
-                                         initializer=_detach_from_terminal)
-        self._pending: dict[Any, int] = {}
+        self._new_pool = lambda: ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_detach_from_terminal)
+        self._pool = self._new_pool()
+        self._pending: dict[Any, int] = {}  # in flight: at most `workers` at a time
+        self._queue: list[tuple[int, Any]] = []  # not handed to the pool yet
+        self._jobs: dict[int, Any] = {}
+        self._retried: set[int] = set()
+        self._fn: JobFn | None = None
 
     def submit(self, fn: JobFn, jobs: Sequence[Any]) -> None:
-        for index, job in enumerate(jobs):
-            self._pending[self._pool.submit(fn, job)] = index
+        # Handed to the pool one per free worker, so that cancel() leaves exactly the
+        # running jobs (the pool cannot cancel a job it has queued for a worker).
+        self._fn = fn
+        self._jobs.update(enumerate(jobs))
+        self._queue.extend(enumerate(jobs))
+        self._top_up()
+
+    def _top_up(self) -> None:
+        from concurrent.futures.process import BrokenProcessPool
+
+        while self._queue and len(self._pending) < self.workers:
+            index, job = self._queue[0]
+            try:
+                future = self._pool.submit(self._fn, job)
+            except BrokenProcessPool:  # a worker died: carry on with a fresh pool
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()
+                continue
+            self._queue.pop(0)
+            self._pending[future] = index
 
     def results(self) -> Iterator[tuple[int, Any]]:
         from concurrent.futures import FIRST_COMPLETED, wait
+        from concurrent.futures.process import BrokenProcessPool
 
         while self._pending:
             done, _ = wait(list(self._pending), return_when=FIRST_COMPLETED)
+            finished = []
             for future in sorted(done, key=self._pending.__getitem__):
                 index = self._pending.pop(future)
-                if future.cancelled():
-                    continue
-                exc = future.exception()
-                yield index, (exc if exc is not None else future.result())
+                exc = None if future.cancelled() else future.exception()
+                if isinstance(exc, BrokenProcessPool) and index not in self._retried:
+                    # A worker died under this job or a neighbour: run it once more; a job
+                    # that kills its worker fails twice and comes back as the exception.
+                    self._retried.add(index)
+                    self._queue.insert(0, (index, self._jobs[index]))
+                elif not future.cancelled():
+                    finished.append((index, exc if exc is not None else future.result()))
+            self._top_up()  # keep the workers busy while the caller handles the results
+            yield from finished
 
     def cancel(self) -> int:
-        dropped = [f for f in self._pending if f.cancel()]
-        for future in dropped:
-            del self._pending[future]
-        return len(dropped)
+        dropped = len(self._queue) + sum(1 for f in list(self._pending) if f.cancel())
+        self._queue.clear()
+        return dropped
 
     def abort(self) -> None:
         self.cancel()

@@ -195,6 +195,38 @@ def test_bad_arguments_name_the_value(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "unknown backend 'ray'" in capsys.readouterr().err
 
 
+def test_local_backend_survives_a_worker_that_dies() -> None:
+    import functools
+    import operator
+    import os
+    from concurrent.futures.process import BrokenProcessPool
+
+    jobs = [functools.partial(abs, -1), functools.partial(os._exit, 3),
+            functools.partial(abs, -2), functools.partial(abs, -3)]
+    with bench_backends.LocalBackend(2) as backend:
+        backend.submit(operator.call, jobs)
+        got = dict(backend.results())
+    assert set(got) == {0, 1, 2, 3}
+    assert (got[0], got[2], got[3]) == (1, 2, 3)  # the neighbours ran again and finished
+    assert isinstance(got[1], BrokenProcessPool)
+
+
+def test_local_backend_cancel_leaves_only_running_jobs() -> None:
+    import functools
+    import operator
+    import time
+
+    with bench_backends.LocalBackend(1) as backend:
+        backend.submit(operator.call, [functools.partial(time.sleep, 0.4)] * 5)
+        stream = backend.results()
+        first = next(stream)
+        assert first == (0, None)
+        time.sleep(0.1)  # the free worker has taken job 1 by now
+        assert backend.cancel() == 3  # job 1 is running, 2..4 never started
+        rest = list(backend.results())
+    assert [index for index, _ in rest] == [1]
+
+
 class _InterruptedBackend:
     """Runs the first job in-process, then acts as if Ctrl-C came while job 1 ran."""
 
