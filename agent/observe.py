@@ -6,7 +6,8 @@ mapping uses the current beliefs: a platform slot that shows the type of the
 object believed staged there confirms that object; a table that shows `n`
 objects of a type confirms the first `n` instances believed there, and a seen
 object of a type not believed there stands for an instance of that type
-believed on some other table (an object someone moved).
+believed on some other table (an object someone moved), or else for a LOST
+instance of that type (found again).
 """
 
 from __future__ import annotations
@@ -29,8 +30,10 @@ def platform_observation(world: WorldState, platform: Mapping[str, str | None]) 
     return Observation.platform(*seen)
 
 
-def location_observation(world: WorldState, location: str, seen_types: list[str]) -> Observation:
-    """Instances at `location` matching the recognised types (see the module docstring)."""
+def location_observation(world: WorldState, location: str, seen_types: list[str],
+                         lost: Mapping[str, str] | None = None) -> Observation:
+    """Instances at `location` matching the recognised types (see the module docstring);
+    `lost` maps LOST instances (not in `world`) to their types."""
     wanted = Counter(seen_types)
     here = sorted(o for o, loc in world.on.items() if loc == location)
     names: list[str] = []
@@ -41,8 +44,9 @@ def location_observation(world: WorldState, location: str, seen_types: list[str]
             wanted[kind] -= 1
     elsewhere = sorted(o for o, loc in world.on.items()
                        if loc != location and o not in world.inserted)
-    for obj in elsewhere:
-        kind = _type_of(world, obj)
+    candidates = [(obj, _type_of(world, obj)) for obj in elsewhere]
+    candidates += sorted((lost or {}).items())
+    for obj, kind in candidates:
         if wanted[kind] > 0:
             names.append(obj)
             wanted[kind] -= 1

@@ -26,6 +26,7 @@ CORE_FILES: tuple[str, ...] = (
     "core/task.clp",
     "core/goals.clp",
     "core/navigation.clp",
+    "core/search.clp",
     "core/plan-execution.clp",
 )
 

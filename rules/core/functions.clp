@@ -68,3 +68,36 @@
 ;;; Formulate a new transport goal (a replan when ?parent is a goal id).
 (deffunction formulate-goal (?parent)
   (assert (goal (id (next-id)) (class TRANSPORT) (mode FORMULATED) (parent ?parent))))
+
+;;; Navigation cost between two locations (the planner's path-length; 1 if unknown).
+(deffunction path-cost (?from ?to)
+  (bind ?c 1)
+  (do-for-fact ((?p path-length)) (and (eq ?p:from ?from) (eq ?p:to ?to)) (bind ?c ?p:cost))
+  ?c)
+
+;;; The location of $?locs nearest to ?from by path cost (nil if none; ties: first listed).
+(deffunction nearest-location (?from $?locs)
+  (bind ?best nil)
+  (bind ?best-cost 0)
+  (foreach ?l ?locs
+    (bind ?c (path-cost ?from ?l))
+    (if (or (eq ?best nil) (< ?c ?best-cost)) then (bind ?best ?l) (bind ?best-cost ?c)))
+  ?best)
+
+;;; The robot and gripper objects, and where the robot is believed to be (nil if unknown).
+(deffunction robot-name ()
+  (bind ?r nil)
+  (do-for-fact ((?d domain-object)) (eq ?d:type robot) (bind ?r ?d:name))
+  ?r)
+
+(deffunction gripper-name ()
+  (bind ?g nil)
+  (do-for-fact ((?d domain-object)) (eq ?d:type gripper) (bind ?g ?d:name))
+  ?g)
+
+(deffunction robot-location ()
+  (bind ?r (robot-name))
+  (bind ?l nil)
+  (do-for-fact ((?f wm-fact)) (and (eq ?f:predicate at) (eq (nth$ 1 ?f:args) ?r))
+    (bind ?l (nth$ 2 ?f:args)))
+  ?l)

@@ -8,22 +8,6 @@
 ;;; waypoint still OPEN. Ordered visits are not a STRIPS goal Fast Downward can take, so
 ;;; the sequence is built here; each action is still checked against the PDDL model.
 
-(deffunction nav-robot ()
-  (bind ?r nil)
-  (do-for-fact ((?d domain-object)) (eq ?d:type robot) (bind ?r ?d:name))
-  ?r)
-
-(deffunction nav-gripper ()
-  (bind ?g nil)
-  (do-for-fact ((?d domain-object)) (eq ?d:type gripper) (bind ?g ?d:name))
-  ?g)
-
-(deffunction nav-robot-at (?r)
-  (bind ?l nil)
-  (do-for-fact ((?f wm-fact)) (and (eq ?f:predicate at) (eq (nth$ 1 ?f:args) ?r))
-    (bind ?l (nth$ 2 ?f:args)))
-  ?l)
-
 (defrule nav-expand-waypoints
   (declare (salience 10))
   (task (kind BNT) (state RUNNING))
@@ -32,9 +16,9 @@
   =>
   (bind ?p (next-id))
   (assert (plan (id ?p) (goal-id ?id)))
-  (bind ?r (nav-robot))
-  (bind ?gr (nav-gripper))
-  (bind ?from (nav-robot-at ?r))
+  (bind ?r (robot-name))
+  (bind ?gr (gripper-name))
+  (bind ?from (robot-location))
   (bind ?order 0)
   (bind ?open (find-all-facts ((?w task-waypoint)) (eq ?w:state OPEN)))
   (bind ?last 0)

@@ -86,6 +86,19 @@
   (slot visited-by (type INTEGER SYMBOL) (default nil))
   (slot state (type SYMBOL) (allowed-symbols OPEN VISITED) (default OPEN)))
 
+;;; A location a SEARCH goal has looked at in the current round (core/search.clp).
+(deftemplate search-visit
+  (slot location (type SYMBOL)))
+
+;;; How many search tours have been started (at most the param max-search-rounds).
+(deftemplate search-round
+  (slot n (type INTEGER) (default 0)))
+
+;;; Present while the executor has reported a skill result but not yet the sensor
+;;; readings taken after it: the rules apply the result and the action's effects, but
+;;; select no goal and dispatch no action until the readings are in (Executive.report).
+(deftemplate sensing-pending)
+
 ;;; ---- strategy ----
 (deftemplate strategy
   (slot name (type SYMBOL))

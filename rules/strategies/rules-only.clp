@@ -7,12 +7,6 @@
 ;;; leaves the plan idle again, so the rules choose afresh (give-up-after-k.clp bounds it).
 ;;; Params: max-actions (bound on actions per goal, default 200).
 
-(deffunction ro-robot-at ()
-  (bind ?l nil)
-  (do-for-fact ((?f wm-fact)) (and (eq ?f:predicate at) (eq (nth$ 1 ?f:args) youbot))
-    (bind ?l (nth$ 2 ?f:args)))
-  ?l)
-
 (deffunction ro-free-slot ()
   (bind ?slot nil)
   (do-for-fact ((?s domain-object))
@@ -47,19 +41,6 @@
                     (> (ro-goal-for (nth$ 1 ?f:args) ?l) 0))
     (bind ?o (nth$ 1 ?f:args)))
   ?o)
-
-(deffunction ro-path-cost (?from ?to)
-  (bind ?c 1)
-  (do-for-fact ((?p path-length)) (and (eq ?p:from ?from) (eq ?p:to ?to)) (bind ?c ?p:cost))
-  ?c)
-
-(deffunction ro-nearest (?from $?locs)
-  (bind ?best nil)
-  (bind ?best-cost 0)
-  (foreach ?l ?locs
-    (bind ?c (ro-path-cost ?from ?l))
-    (if (or (eq ?best nil) (< ?c ?best-cost)) then (bind ?best ?l) (bind ?best-cost ?c)))
-  ?best)
 
 (deffunction ro-source-locations (?here)
   (bind ?locs (create$))
@@ -184,8 +165,8 @@
             (> (length$ (ro-destinations ?l)) 0)))
   =>
   (bind ?sources (if (neq (ro-free-slot) nil) then (ro-source-locations ?l) else (create$)))
-  (bind ?to (if (> (length$ ?sources) 0) then (ro-nearest ?l ?sources)
-             else (ro-nearest ?l (ro-destinations ?l))))
+  (bind ?to (if (> (length$ ?sources) 0) then (nearest-location ?l ?sources)
+             else (nearest-location ?l (ro-destinations ?l))))
   (ro-add-action ?p ?g move_base_safe ?l ?to ?robot ?gripper))
 
 (defrule ro-stuck
