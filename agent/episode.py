@@ -209,19 +209,25 @@ class Episode:
         return requests
 
     # ---- sense ----
-    def _observe(self, outcome: Any) -> None:
+    def _sense(self, outcome: Any) -> list[Observation]:
+        """The skill's readings as observations, mapped onto the beliefs after its effects."""
         beliefs, _ = planning_world(self.executive.gateway)
         obs = outcome.observations
         observations: list[Observation] = []
         if obs.objects_at is not None and obs.location is not None:
+            gw = self.executive.gateway
+            lost_names = {str(f["name"]) for f in gw.facts("object-status")
+                          if str(f["status"]) == "LOST"}
+            lost = {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
+                    if str(f["name"]) in lost_names}
             observations.append(location_observation(
-                beliefs, obs.location, [seen.type for seen in obs.objects_at]))
+                beliefs, obs.location, [seen.type for seen in obs.objects_at], lost))
         if beliefs.stored or any(obs.platform.values()):
             observations.append(platform_observation(beliefs, obs.platform))
         for observation in observations:
             self._emit("observation", obs_kind=observation.kind, location=observation.location,
                        objects=list(observation.objects))
-            self.executive.observe(observation)
+        return observations
 
     # ---- ground truth ----
     def _check_waypoint(self, request: SkillRequest) -> None:
@@ -294,8 +300,8 @@ class Episode:
                     if not outcome.succeeded:
                         self.progress(f"[{self.world.time:7.1f} s]   failed: "
                                       f"{outcome.reason} {outcome.message}")
-                    self.executive.report(outcome.to_result(request.id))
-                    self._observe(outcome)
+                    self.executive.report(outcome.to_result(request.id),
+                                          sense=lambda o=outcome: self._sense(o))
                     queue.extend(self._reason())
                     if self.executive.status().done:
                         break

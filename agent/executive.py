@@ -18,7 +18,7 @@ in `events` (the trace).
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -167,13 +167,29 @@ class Executive:
                 new.append(request)
         return new
 
-    def report(self, result: SkillResult) -> None:
-        """A skill finished: its result enters the fact base (rules run at the next step)."""
+    def report(self, result: SkillResult,
+               sense: Callable[[], Iterable[Observation]] | None = None) -> None:
+        """A skill finished: its result enters the fact base (rules run at the next step).
+
+        With `sense`, the readings taken at the end of the skill are compared with the
+        beliefs *after* the action's effects: the rules run first with a barrier
+        (`sensing-pending`: no goal selected, no action dispatched) until the result and
+        effects are applied, then `sense()` is called (it may read `planning_world`)
+        and its observations enter the fact base; the next `step` goes on from there.
+        """
         if result.id not in self._issued:
             raise SkillError(f"result for unknown skill request #{result.id}")
         self._issued.pop(result.id)
-        self.gateway.assert_fact("skill-result", id=result.id, outcome=result.outcome,
-                                 reason=result.reason, message=clips_string(result.message))
+        gw = self.gateway
+        barrier = gw.assert_fact("sensing-pending") if sense is not None else None
+        gw.assert_fact("skill-result", id=result.id, outcome=result.outcome,
+                       reason=result.reason, message=clips_string(result.message))
+        if barrier is None:
+            return
+        gw.run(self.run_limit)
+        for observation in sense():
+            self.observe(observation)
+        gw.retract(barrier)
 
     def observe(self, observation: Observation) -> None:
         """A sensor reading enters the fact base (monitor rules compare it with beliefs)."""

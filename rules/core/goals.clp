@@ -24,6 +24,8 @@
   (formulate-goal ?id))
 
 (defrule goal-select
+  "One goal at a time, and not while the last action's sensor readings are still to come."
+  (not (sensing-pending))
   ?g <- (goal (mode FORMULATED))
   (not (goal (mode SELECTED|EXPANDED|COMMITTED|DISPATCHED|FINISHED)))
   =>

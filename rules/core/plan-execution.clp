@@ -20,7 +20,9 @@
           (message (str-cat "no operator " ?op " with " (length$ ?v) " parameters"))))
 
 (defrule pa-select-next
-  "Sequential selection: the PENDING action of lowest order, when none is in progress."
+  "Sequential selection: the PENDING action of lowest order, when none is in progress
+  and no sensor reading of the last action is still to come (sensing-pending)."
+  (not (sensing-pending))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g))
   ?pa <- (plan-action (plan-id ?p) (state PENDING) (order ?o) (grounded TRUE))
