@@ -127,8 +127,10 @@ class BaseController:
         self._map = world.arena.occupancy(MAP_MATCH)
 
     # --- commands ---------------------------------------------------------------------
-    def command_goto(self, x: float, y: float, theta: float) -> Control:
-        """Plan a path to (x, y) and drive it, ending at heading theta."""
+    def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
+        """Plan a path to (x, y) and drive it, ending at heading theta. `resume` marks a
+        new attempt at the same goal (after waiting for a blocked path): it is not a new
+        base goal, so the per-goal faults are not drawn again."""
         from planning.navcost import grid_path
 
         sx, sy, _ = self.robot.base_pose()
@@ -160,14 +162,14 @@ class BaseController:
         self._blocked_for = 0.0
         self._budget = 20.0 + 3.0 * self._length / m.BASE_NAV_SPEED
         self.status = Control(RUNNING, progress=0.0)
-        if self.on_path is not None:
+        if self.on_path is not None and not resume:
             self.on_path(self.path)
         return self.status
 
-    def command_place(self, name: str) -> Control:
-        """Drive to a named place's navigation pose."""
+    def command_place(self, name: str, resume: bool = False) -> Control:
+        """Drive to a named place's navigation pose (`resume`: see `command_goto`)."""
         place = self.world.arena.places[name]
-        return self.command_goto(place.x, place.y, place.theta)
+        return self.command_goto(place.x, place.y, place.theta, resume)
 
     def command_velocity(self, vx: float, vy: float, wz: float, duration: float) -> Control:
         """Base-frame velocities for `duration` seconds (short, unchecked moves)."""

@@ -7,7 +7,8 @@
 #   platform_drop_per_m  per staged object per metre driven: it falls off the platform
 #   blocked_path         per base goal: an obstacle appears on the path (removed after
 #                        blocked_duration_s sim seconds)
-#   object_moved         per base goal: someone moves one object from another table
+#   object_moved         per base goal: someone moves one object the robot has not handled
+#                        yet from another table
 profiles:
   none:
     perception_miss: 0.0

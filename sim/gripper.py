@@ -175,6 +175,7 @@ class Gripper:
 
     def _attach(self, name: str, body: int) -> None:
         client = self.world.client
+        self.world.handled.add(name)
         ppos, porn = self.robot.link_pose("gripper_palm_link")
         opos, oorn = p.getBasePositionAndOrientation(body, physicsClientId=client)
         inv = p.invertTransform(ppos, porn)

@@ -103,6 +103,7 @@ class World:
         self.obstacles: list[tuple[int, float]] = []  # (body, removal time)
         self.robot = Robot(c, self.finger_travel)
         self.objects: dict[str, SimObject] = {}
+        self.handled: set[str] = set()  # objects the gripper has held (faults leave them be)
         self._by_body: dict[int, str] = {}
         self._riders: dict[str, tuple] = {}
         self._slip: tuple[str, float, np.ndarray, float] | None = None
@@ -418,9 +419,11 @@ class World:
     def _object_moved(self, path: list[tuple[float, float]]) -> None:
         here = self._place_near(path[0])
         goal = self._place_near(path[-1])
+        # someone rearranges tables the robot has not cleared yet: objects the robot has
+        # handled (delivered ones among them) are left alone
         candidates = [n for n in sorted(self.objects)
-                      if self.object_place(n) in self.arena.tables() and
-                      self.object_place(n) not in (here, goal)]
+                      if n not in self.handled and self.object_place(n) in self.arena.tables()
+                      and self.object_place(n) not in (here, goal)]
         pick = self.faults.object_moved(len(candidates))
         if pick is None:
             return

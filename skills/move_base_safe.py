@@ -1,7 +1,10 @@
 """move_base_safe ?from ?to ?r ?g: fold the arm, drive to the goal's navigation pose, verify.
 
 States: FOLD_ARM -> DRIVE (the base controller plans over the occupancy grid,
-follows the path and fine-aligns at the goal) -> VERIFY_POSE. The perception
+follows the path and fine-aligns at the goal) -> VERIFY_POSE. When the path is
+blocked (an obstacle in front for 2 s), the skill stops and waits for it to clear
+(WAIT_FOR_CLEAR, then DRIVE again every RETRY_S) for up to PATIENCE_S sim seconds
+before it fails with NAV_BLOCKED, as a navigation stack's recovery would. The perception
 memory is forgotten as soon as the base starts to move (succeeded or not, what
 was perceived is no longer in view). Base failures map to reason codes:
 BLOCKED / COLLISION -> NAV_BLOCKED, NO_PATH -> NO_PATH, TIMEOUT -> TIMEOUT.
@@ -14,6 +17,8 @@ from typing import ClassVar
 
 from skills.base import Skill, wrap
 
+PATIENCE_S = 12.0  # how long a blocked path may stay blocked before the skill fails
+RETRY_S = 3.0  # pause between attempts to drive on
 POSE_TOL_M = 0.03
 POSE_TOL_RAD = 0.05
 BASE_REASONS = {"BLOCKED": "NAV_BLOCKED", "COLLISION": "NAV_BLOCKED", "NO_PATH": "NO_PATH",
@@ -30,6 +35,7 @@ class MoveBaseSafe(Skill):
     STATES: ClassVar[dict[str, str]] = {
         "FOLD_ARM": "_fold_arm",
         "DRIVE": "_drive",
+        "WAIT_FOR_CLEAR": "_wait_for_clear",
         "VERIFY_POSE": "_verify_pose",
     }
 
@@ -37,6 +43,7 @@ class MoveBaseSafe(Skill):
         self.source = self.place(args[0])
         self.goal = self.place(args[1])
         self.report_location(self.goal.name.lower())
+        self.blocked_since: float | None = None
 
     def _fold_arm(self) -> None:
         if self.entering:
@@ -48,7 +55,7 @@ class MoveBaseSafe(Skill):
         base = self.world.base
         if self.entering:
             self.memory.forget()
-            base.command_place(self.goal.name)
+            base.command_place(self.goal.name, resume=self.blocked_since is not None)
             if base.status.failed:
                 self._base_failed()
             return
@@ -59,9 +66,22 @@ class MoveBaseSafe(Skill):
 
     def _base_failed(self) -> None:
         status = self.world.base.status
+        if status.reason == "BLOCKED":
+            if self.blocked_since is None:
+                self.blocked_since = self.world.time
+            if self.world.time - self.blocked_since < PATIENCE_S:
+                self.goto("WAIT_FOR_CLEAR")
+                return
         reason = BASE_REASONS.get(status.reason, "BASE_FAILED")
         self.fail(reason, f"driving to {self.goal.name}: base {status.reason} "
                   f"at {status.progress:.0%} of the path")
+
+    def _wait_for_clear(self) -> None:
+        if self.entering:
+            self.world.base.stop()
+            self.retry_at = self.world.time + RETRY_S
+        elif self.world.time >= self.retry_at:
+            self.goto("DRIVE")
 
     def _verify_pose(self) -> None:
         x, y, th = self.world.robot.base_pose()

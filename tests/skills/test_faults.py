@@ -172,3 +172,23 @@ def test_object_beyond_reach_adjusts_the_base_once_or_gives_up(worlds, side, adj
         assert out.states.count("ADJUST_BASE") == 1 and out.states.count("PREGRASP_IK") == 2
     else:
         assert out.reason == "IK_UNREACHABLE" and "ADJUST_BASE" not in out.states
+
+
+def test_a_path_blocked_briefly_is_waited_out(worlds):
+    brief = FaultProfile("brief-block", blocked_path=1.0, blocked_duration_s=6.0)
+    w = make_world("S1", ["R20"], mode="kinematic", faults=brief, at="START")
+    worlds.append(w)
+    out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER)
+    assert out.succeeded, out
+    assert "WAIT_FOR_CLEAR" in out.states
+    assert [e.kind for e in w.events][:1] == ["blocked_path"]
+
+
+def test_blocked_path_fails_only_after_the_patience(worlds):
+    from skills.move_base_safe import PATIENCE_S
+
+    w = make_world("S1", ["R20"], mode="kinematic", faults=BLOCK, at="START")
+    worlds.append(w)
+    out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER)
+    assert out.reason == "NAV_BLOCKED"
+    assert out.sim_s >= PATIENCE_S
