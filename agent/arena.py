@@ -22,10 +22,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from agent.errors import ConfigError
 from agent.paths import domain_dir
+from agent.yaml_files import parse_yaml
 
 
 @dataclass(frozen=True)
@@ -222,10 +222,7 @@ def load_arena(name_or_path: str | Path = "2015") -> Arena:
     key = (str(path.resolve()), digest)
     if key in _CACHE:
         return _CACHE[key]
-    try:
-        data = yaml.safe_load(raw)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    data = parse_yaml(raw, path)
     arena = _build(data, path, digest)
     _CACHE[key] = arena
     return arena

@@ -20,10 +20,9 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from agent.errors import ConfigError
 from agent.paths import domain_dir
+from agent.yaml_files import load_yaml
 
 SHAPES = ("box", "cylinder")
 
@@ -129,12 +128,7 @@ def catalogue_path() -> Path:
 def load_catalogue(path: str | Path | None = None) -> Catalogue:
     """Load (and cache) the object catalogue; ConfigError names the file and the bad key."""
     file = Path(path) if path is not None else catalogue_path()
-    try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"cannot read object catalogue {file}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{file}: not valid YAML: {exc}") from None
+    data = load_yaml(file, "object catalogue")
     if not isinstance(data, dict) or not isinstance(data.get("types"), dict):
         raise ConfigError(f"{file}: types: missing or not a mapping")
     types = {str(n).upper(): _object_type(file, f"types.{n}", str(n).upper(), spec)

@@ -12,10 +12,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from agent.errors import ConfigError
 from agent.paths import rules_dir
+from agent.yaml_files import load_yaml
 
 # Loaded first, in this order, for every strategy (paths relative to rules/).
 CORE_FILES: tuple[str, ...] = (
@@ -64,14 +63,7 @@ def strategies_file() -> Path:
 def load_strategies(path: str | Path | None = None) -> dict[str, Strategy]:
     """Parse the registry; `ConfigError` naming the file and the entry if malformed."""
     path = Path(path) if path is not None else strategies_file()
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read strategies: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"{path}:{mark.line + 1}" if mark else str(path)
-        raise ConfigError(f"{where}: invalid YAML: {exc}") from None
+    data = load_yaml(path, "strategies")
     if not isinstance(data, dict) or not data:
         raise ConfigError(f"{path}: expected a mapping name -> strategy")
     root = path.parent

@@ -15,9 +15,9 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from agent.errors import ConfigError
+from agent.yaml_files import load_yaml
 
 KINDS = ("perception_miss", "misclassification", "pose_noise", "grasp_slip",
          "platform_drop", "blocked_path", "object_moved")
@@ -46,10 +46,7 @@ def _faults_file() -> Path:
 
 @cache
 def _profiles(path: Path) -> dict[str, FaultProfile]:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"{path}: cannot read fault profiles: {exc}") from None
+    data = load_yaml(path, "fault profiles")
     if not isinstance(data, dict) or not isinstance(data.get("profiles"), dict):
         raise ConfigError(f"{path}: expected a mapping with 'profiles'")
     known = {f.name for f in fields(FaultProfile)} - {"name"}

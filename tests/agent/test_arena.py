@@ -140,7 +140,7 @@ def test_load_by_path_and_unknown_name(tmp_path: Path) -> None:
      "places:\n  START: {x: 0.5, y: 0.5, theta: 0}\n  EXIT: {x: 0.5, y: 0.5, theta: 0}\n"
      "walls:\n  - {x: 0, y: 0, size_x: -1, size_y: 1}\n",
      r"bad\.yaml: walls\[0\]\.size_x: must be >= 0"),
-    ("name: [unclosed\n", r"bad\.yaml: not valid YAML"),
+    ("name: [unclosed\n", r"bad\.yaml:\d+:\d+: not valid YAML"),
 ])
 def test_malformed_arena_names_file_and_key(tmp_path: Path, yaml_text: str, match: str) -> None:
     bad = tmp_path / "bad.yaml"

@@ -45,7 +45,7 @@ def test_malformed_entries(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"rule file\(s\) not found: strategies/none.clp"):
         load_strategies(path)
     path.write_text("x: [1\n", encoding="utf-8")
-    with pytest.raises(ConfigError, match=rf"{path}:\d+: invalid YAML"):
+    with pytest.raises(ConfigError, match=rf"{path}:\d+:\d+: not valid YAML"):
         load_strategies(path)
 
 
