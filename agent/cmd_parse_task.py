@@ -15,7 +15,7 @@ from typing import Any
 
 from agent.arena import Arena, load_arena
 from agent.errors import TaskSpecError
-from agent.task_files import TaskLine, default_task_spec, read_task_file
+from agent.task_files import TaskLine, task_lines
 from agent.taskspec import Task, parse_task, task_world
 
 
@@ -52,11 +52,7 @@ def _parse(item: TaskLine, arena: Arena) -> Task:
 def run(args: argparse.Namespace) -> int:
     """Parse and print; TaskSpecError propagates to the CLI (exit 1, one line)."""
     arena = load_arena(args.arena)
-    if args.spec.startswith("@"):
-        lines = read_task_file(args.spec[1:])
-    else:
-        spec = default_task_spec() if args.spec == "default" else args.spec
-        lines = [TaskLine(path=None, line=0, spec=spec)]  # type: ignore[arg-type]
+    lines = task_lines(args.spec)
     tasks = [_parse(item, arena) for item in lines]  # all or nothing: errors before output
     for task in tasks:
         if args.json:

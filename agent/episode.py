@@ -106,18 +106,11 @@ class EpisodeSummary:
 
 
 def load_task(spec: str, arena: Any) -> Task:
-    """A task from a string, `default`, or `@file` / a tasks file path (first task in it)."""
-    from agent.task_files import default_task_spec, read_task_file
+    """A task from a string, `default`, or `@FILE` (its first task)."""
+    from agent.task_files import first_task_spec
     from agent.taskspec import parse_task
 
-    if spec == "default":
-        spec = default_task_spec()
-    elif spec.startswith("@") or Path(spec).is_file():
-        entries = read_task_file(spec[1:] if spec.startswith("@") else spec)
-        if not entries:
-            raise AgentError(f"task file {spec!r} holds no task")
-        spec = entries[0].spec
-    return parse_task(spec, arena)
+    return parse_task(first_task_spec(spec), arena)
 
 
 class Episode:

@@ -19,9 +19,9 @@ DEFAULT_TASKS = "default"
 
 @dataclass(frozen=True)
 class TaskLine:
-    """One spec line of a task file: where it came from and the raw string."""
+    """One spec line of a task file: where it came from (None: the command line)."""
 
-    path: Path
+    path: Path | None
     line: int
     spec: str
 
@@ -62,3 +62,20 @@ def default_task_spec() -> str:
     if not lines:
         raise ConfigError(f"{task_file_path(DEFAULT_TASKS)}: no task line")
     return lines[0].spec
+
+
+def task_lines(spec: str) -> list[TaskLine]:
+    """What a `SPEC` argument names: `default` (the built-in task), `@FILE` (every line of
+    a task file, shipped name or path), or else one literal task string."""
+    if spec.startswith("@"):
+        lines = read_task_file(spec[1:])
+        if not lines:
+            raise ConfigError(f"{task_file_path(spec[1:])}: no task line")
+        return lines
+    literal = default_task_spec() if spec == "default" else spec
+    return [TaskLine(path=None, line=0, spec=literal)]
+
+
+def first_task_spec(spec: str) -> str:
+    """The one task string a `SPEC` argument names (a task file: its first line)."""
+    return task_lines(spec)[0].spec

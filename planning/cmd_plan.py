@@ -25,7 +25,8 @@ EXIT_NOT_SOLVED = 3
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `youbot-agent plan`."""
     src = parser.add_mutually_exclusive_group()
-    src.add_argument("--task", metavar="SPEC", help="referee-box task string (BTT/BMT/PPT)")
+    src.add_argument("--task", metavar="SPEC",
+                     help="referee-box task string (BTT/BMT/PPT), 'default', or @FILE (first line)")
     src.add_argument("--domain", type=Path, metavar="D", help="PDDL domain file (with --problem)")
     parser.add_argument("--problem", type=Path, metavar="P", help="PDDL problem file")
     parser.add_argument("--arena", default=None, metavar="A",
@@ -69,10 +70,12 @@ def run(args: argparse.Namespace) -> int:
     else:
         if args.task:
             from agent.arena import load_arena
+            from agent.task_files import first_task_spec
             from agent.task_world import task_world
             from agent.taskspec import parse_task
             arena = load_arena(args.arena or "2015")
-            world, costs = task_world(parse_task(args.task, arena), arena), None
+            task = parse_task(first_task_spec(args.task), arena)
+            world, costs = task_world(task, arena), None
             args.arena = arena
         else:
             from planning.reference import load_cost_table, reference_world
