@@ -51,3 +51,12 @@ def test_list_configs(capsys):
     assert main(["plan", "--list-configs"]) == 0
     out = capsys.readouterr().out
     assert "2016-c2-w5" in out and "lazy_wastar" in out and "default" in out
+
+
+def test_task_default_and_task_file(capsys):
+    assert main(["plan", "--task", "default", "--config", "bounded", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "SOLVED" and out["valid"] and out["length"] == 19
+    assert main(["plan", "--task", "@reference", "--config", "fast", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)  # the first line: one o1 from S1 to S5
+    assert out["valid"] and out["plan"][-1] == "(place o1-1 s5 youbot gripper)"
