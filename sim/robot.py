@@ -22,6 +22,7 @@ SLOTS: tuple[str, ...] = tuple(m.SLOT_XY)
 BASE_JOINTS = ("base_x_joint", "base_y_joint", "base_yaw_joint")
 ARM_JOINT_NAMES = tuple(j.name for j in m.ARM_JOINTS)
 FINGER_JOINTS = ("gripper_finger_joint_l", "gripper_finger_joint_r")
+_ZERO_VEL = [[0.0]] * 8  # targetVelocities rows for resetJointStatesMultiDof
 
 
 @dataclass(frozen=True)
@@ -82,8 +83,11 @@ class Robot:
 
     def set_base_pose(self, x: float, y: float, theta: float) -> None:
         """Teleport the base (set-up, kinematic mode); velocities are zeroed."""
-        for j, v in zip(self.base_joints, (x, y, theta), strict=True):
-            p.resetJointState(self.body, j, v, 0.0, physicsClientId=self.client)
+        # One batched call (3x fewer pybullet round trips; same joint states as
+        # resetJointState per joint).
+        p.resetJointStatesMultiDof(self.body, self.base_joints,
+                                   targetValues=[[float(x)], [float(y)], [float(theta)]],
+                                   targetVelocities=_ZERO_VEL[:3], physicsClientId=self.client)
 
     def base_to_world(self, bx: float, by: float, bz: float = 0.0) -> tuple[float, float, float]:
         """A point in the base frame (floor under the base centre) in world coordinates."""
@@ -114,8 +118,12 @@ class Robot:
 
     def set_arm_q(self, q) -> None:
         """Set the arm joints directly (set-up, kinematic mode)."""
-        for j, v in zip(self.arm_joints, q, strict=True):
-            p.resetJointState(self.body, j, float(v), 0.0, physicsClientId=self.client)
+        values = [[float(v)] for v in q]
+        if len(values) != len(self.arm_joints):
+            raise ValueError(f"set_arm_q: {len(values)} values for {len(self.arm_joints)} joints")
+        p.resetJointStatesMultiDof(self.body, self.arm_joints, targetValues=values,
+                                   targetVelocities=_ZERO_VEL[:len(values)],
+                                   physicsClientId=self.client)
 
     def finger_q(self) -> tuple[float, float]:
         """Left and right finger positions (0 closed .. travel open)."""
