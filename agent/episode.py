@@ -26,7 +26,7 @@ from typing import Any
 from agent.errors import AgentError
 from agent.exec_interface import Observation, SkillRequest
 from agent.executive import Executive
-from agent.observe import location_observation, platform_observation
+from agent.observe import gripper_observation, location_observation, platform_observation
 from agent.snapshot import planning_world
 from agent.task import Task
 from agent.trace import TraceWriter
@@ -217,6 +217,8 @@ class Episode:
                 beliefs, obs.location, [seen.type for seen in obs.objects_at], lost))
         if beliefs.stored or any(obs.platform.values()):
             observations.append(platform_observation(beliefs, obs.platform))
+        if beliefs.holding is not None or obs.holding is not None:
+            observations.append(gripper_observation(beliefs, obs.holding))
         for observation in observations:
             self._emit("observation", obs_kind=observation.kind, location=observation.location,
                        objects=list(observation.objects))

@@ -25,7 +25,7 @@ REASONS: tuple[str, ...] = (
 )
 
 OUTCOMES: tuple[str, ...] = ("SUCCEEDED", "FAILED")
-OBSERVATION_KINDS: tuple[str, ...] = ("platform-contents", "objects-at")
+OBSERVATION_KINDS: tuple[str, ...] = ("platform-contents", "objects-at", "gripper-contents")
 
 
 @dataclass(frozen=True)
@@ -68,8 +68,9 @@ class SkillResult:
 
 @dataclass(frozen=True)
 class Observation:
-    """A sensor reading: `platform-contents` (objects now on the platform) or `objects-at`
-    (objects perception recognised at `location`)."""
+    """A sensor reading: `platform-contents` (objects now on the platform), `objects-at`
+    (objects perception recognised at `location`) or `gripper-contents` (the object the
+    grasp monitor says is held, or none)."""
 
     kind: str
     objects: tuple[str, ...]
@@ -85,6 +86,11 @@ class Observation:
     @classmethod
     def platform(cls, *objects: str) -> Observation:
         return cls("platform-contents", tuple(objects))
+
+    @classmethod
+    def gripper(cls, *objects: str) -> Observation:
+        """What the grasp monitor says the gripper holds (no object: empty)."""
+        return cls("gripper-contents", tuple(objects))
 
     @classmethod
     def seen_at(cls, location: str, *objects: str) -> Observation:

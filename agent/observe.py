@@ -51,3 +51,10 @@ def location_observation(world: WorldState, location: str, seen_types: list[str]
             names.append(obj)
             wanted[kind] -= 1
     return Observation.seen_at(location, *names)
+
+
+def gripper_observation(world: WorldState, held_type: str | None) -> Observation:
+    """The believed-held object if the grasp monitor reads its type, else an empty gripper."""
+    if world.holding is not None and held_type == _type_of(world, world.holding):
+        return Observation.gripper(world.holding)
+    return Observation.gripper()

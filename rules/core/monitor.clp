@@ -23,6 +23,19 @@
                            (goal-id (dispatched-goal))))
   (mark-lost ?o))
 
+(defrule monitor-gripper-empty
+  "The grasp monitor reads an empty gripper where the beliefs hold an object."
+  (declare (salience 20))
+  (observation (kind gripper-contents) (objects $?held))
+  ?h <- (wm-fact (predicate holding) (args ?g ?o))
+  (test (not (member$ ?o ?held)))
+  =>
+  (retract ?h)
+  (belief-add gripper-is-free ?g)
+  (assert (belief-mismatch (id (next-id)) (kind MISSING) (predicate holding) (args ?g ?o)
+                           (goal-id (dispatched-goal))))
+  (mark-lost ?o))
+
 (defrule monitor-object-not-seen
   (declare (salience 20))
   (observation (kind objects-at) (location ?l) (objects $?seen))

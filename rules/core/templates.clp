@@ -171,7 +171,7 @@
 ;;; objects-at: objects seen at location by perception.
 (deftemplate observation
   (slot id (type INTEGER))
-  (slot kind (type SYMBOL) (allowed-symbols platform-contents objects-at))
+  (slot kind (type SYMBOL) (allowed-symbols platform-contents objects-at gripper-contents))
   (slot location (type SYMBOL) (default nil))
   (multislot objects (type SYMBOL)))
 

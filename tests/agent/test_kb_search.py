@@ -65,3 +65,30 @@ def test_a_search_that_finds_nothing_ends_partial_after_two_rounds() -> None:
     classes = [str(g["class"]) for g in ex.gateway.facts("goal")]
     assert classes.count("SEARCH") == 2  # max-search-rounds
     assert requests.count("perceive_location s6 youbot gripper") == 2
+
+
+def test_an_empty_gripper_reading_drops_the_held_belief_and_replans() -> None:
+    """A place fails and the grasp monitor reads an empty gripper (the object fell):
+    the belief `holding` goes, the object is LOST (no table search: it was not on a
+    table), the replan delivers the rest and the task ends PARTIAL, without a loop of
+    place attempts the gripper cannot do."""
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    requests: list[str] = []
+    for _ in range(100):
+        new = ex.step()
+        if not new and ex.status().done:
+            break
+        for req in new:
+            requests.append(" ".join((req.action, *req.args)))
+            if req.action == "place" and req.args[0] == "o2-1":
+                ex.report(SkillResult.failure(req, "PLACE_FAILED", "fell off the table"),
+                          sense=lambda: [Observation.gripper()])
+            else:
+                ex.report(SkillResult.success(req))
+    assert ex.status().state == "PARTIAL"
+    assert requests.count("place o2-1 s5 youbot gripper") == 1
+    assert sum(r.startswith("place o1-1") or r.startswith("place o3-1") for r in requests) == 2
+    status = {str(f["name"]): str(f["status"]) for f in ex.gateway.facts("object-status")}
+    assert status == {"o2-1": "LOST"}
+    assert "SEARCH" not in [str(g["class"]) for g in ex.gateway.facts("goal")]
