@@ -224,10 +224,7 @@ class World:
             return slot
         pose = self.object_pose(name)
         for place_name, table in self.arena.tables().items():
-            c, s = math.cos(table.yaw), math.sin(table.yaw)
-            u = c * (pose.x - table.x) + s * (pose.y - table.y)
-            v = -s * (pose.x - table.x) + c * (pose.y - table.y)
-            if (abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2
+            if (self._over_table(table, pose.x, pose.y)
                     and table.height - 0.01 <= pose.z <= table.height + 0.15):
                 return place_name
         return "floor" if pose.z < 0.10 else None
@@ -342,6 +339,14 @@ class World:
         p.resetBasePositionAndOrientation(obj.body, (0, 0, -10), (0, 0, 0, 1), physicsClientId=c)
         hit = p.rayTest((pose.x, pose.y, pose.z), (pose.x, pose.y, -0.05), physicsClientId=c)[0]
         support_z = hit[3][2] if hit[0] >= 0 else 0.0
+        # A ray that starts inside a table top (the object was lowered onto it, its centre
+        # a hair below the surface) does not hit that top: a table under the object whose
+        # surface is within its height supports it all the same.
+        bottom = pose.z - otype.size[2] / 2
+        for table in self.arena.tables().values():
+            if table.height > support_z and bottom - 0.02 <= table.height <= pose.z + 0.02 \
+                    and self._over_table(table, pose.x, pose.y):
+                support_z = table.height
         z = max(support_z, 0.0) + otype.size[2] / 2
         orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
                                    scene.rest_rotation(otype))[1]
@@ -350,6 +355,14 @@ class World:
             bpos, born = self.robot.link_pose("base_link")
             inv = p.invertTransform(bpos, born)
             self._riders[name] = p.multiplyTransforms(*inv, (pose.x, pose.y, z), orn)
+
+    @staticmethod
+    def _over_table(table, x: float, y: float) -> bool:
+        """Whether (x, y) lies over the table's top."""
+        c, s = math.cos(table.yaw), math.sin(table.yaw)
+        u = c * (x - table.x) + s * (y - table.y)
+        v = -s * (x - table.x) + c * (y - table.y)
+        return abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2
 
     def _move_riders(self) -> None:
         if not self._riders:

@@ -136,3 +136,20 @@ def test_bench_measures(capsys):
     assert bench.run(argparse.Namespace(json=True, runs=1, steps=60)) == 0
     out = json.loads(capsys.readouterr().out)
     assert {"dynamic_steps_per_s", "kinematic_steps_per_s", "camera_frame_ms"} <= set(out)
+
+
+def test_kinematic_release_just_inside_a_table_top_lands_on_the_table():
+    """A guarded lower can leave the object's centre a hair below the top: the drop ray
+    then starts inside the table, and the object must still rest on it (not the floor)."""
+    import pybullet as p
+
+    with World(mode="kinematic", seed=0) as w:
+        (name,) = w.populate({"S1": ["F20_20_G"]})
+        table = w.arena.places["S1"].table
+        pose = w.object_pose(name)
+        sunk = table.height + w.catalogue["F20_20_G"].size[2] / 2 - 0.012
+        p.resetBasePositionAndOrientation(w.objects[name].body, (pose.x, pose.y, sunk),
+                                          (0, 0, 0, 1), physicsClientId=w.client)
+        w.on_release(name)
+        assert w.object_place(name) == "S1"
+        assert w.object_pose(name).z > table.height
