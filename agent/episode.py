@@ -229,6 +229,7 @@ class Episode:
         """Count a BNT waypoint when the real base pose is at the next one, facing its way."""
         import math
 
+        from sim.angles import wrap
         from skills.align_base import HEADINGS
 
         if self.waypoints_reached >= len(self.task.waypoints):
@@ -238,7 +239,7 @@ class Episode:
             return
         place = self.arena.places[wp.place]
         x, y, theta = self.world.robot.base_pose()
-        turn = math.remainder(HEADINGS[wp.orientation.lower()] - theta, math.tau)
+        turn = wrap(HEADINGS[wp.orientation.lower()] - theta)
         if math.hypot(place.x - x, place.y - y) <= 0.05 and abs(turn) <= 0.05:
             self.waypoints_reached += 1
 

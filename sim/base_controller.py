@@ -21,6 +21,7 @@ import numpy as np
 import pybullet as p
 
 from sim import model as m
+from sim.angles import wrap
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
 from sim.headings import plan_headings, resample
 
@@ -44,6 +45,17 @@ FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
 
+
+
+def grid_cells(grid, wx: np.ndarray, wy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For world coordinates (any shape): (inside the grid, occupied) per point; points
+    outside the grid read the nearest border cell's occupancy."""
+    cols = np.floor((wx - grid.origin[0]) / grid.resolution).astype(int)
+    rows = np.floor((wy - grid.origin[1]) / grid.resolution).astype(int)
+    rows_n, cols_n = grid.shape
+    inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
+    occ = grid.occupied[np.clip(rows, 0, rows_n - 1), np.clip(cols, 0, cols_n - 1)]
+    return inside, occ
 
 class Footprint:
     """The base rectangle tested against the arena's occupancy grid (2-D, cheap)."""
@@ -81,23 +93,14 @@ class Footprint:
         u, v = self.pts[:, 0][None, None, :], self.pts[:, 1][None, None, :]
         wx = pts[:, 0][:, None, None] + c * u - s * v
         wy = pts[:, 1][:, None, None] + s * u + c * v
-        g = self.grid
-        cols = np.floor((wx - g.origin[0]) / g.resolution).astype(int)
-        rows = np.floor((wy - g.origin[1]) / g.resolution).astype(int)
-        rows_n, cols_n = g.shape
-        inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
-        occ = g.occupied[np.clip(rows, 0, rows_n - 1), np.clip(cols, 0, cols_n - 1)]
+        inside, occ = grid_cells(self.grid, wx, wy)
         return np.all(inside & ~occ, axis=2)
 
     def sweep_free(self, x: float, y: float, th: float, to: float) -> bool:
         """Whether turning in place from th to `to` keeps the footprint free."""
-        delta = _wrap(to - th)
+        delta = wrap(to - th)
         n = max(1, int(abs(delta) / math.radians(10)) + 1)
         return all(self.free(x, y, th + delta * k / n) for k in range(n + 1))
-
-
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
 
 
 class BaseController:
@@ -220,7 +223,7 @@ class BaseController:
                 return self._fail("BLOCKED", dt)
         if self._phase == "align":
             err = np.array([gx - x, gy - y])
-            yaw_err = _wrap(gth - th)
+            yaw_err = wrap(gth - th)
             dist = float(np.hypot(*err))
             if dist < POS_TOL and abs(yaw_err) < YAW_TOL and np.abs(self._vel).max() < 0.02:
                 self._drive(np.zeros(3), dt)
@@ -248,7 +251,7 @@ class BaseController:
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]
             hs.append(goal_heading)
         self._samples, self._headings = pts, hs
-        self._turns = [k > 0 and abs(_wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
+        self._turns = [k > 0 and abs(wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
         n = len(pts)
         # rest[k]: path length after point k; to_stop[k]: from point k to the next turn point.
         self._rest = [0.0] * n
@@ -256,7 +259,7 @@ class BaseController:
         for k in range(n - 2, -1, -1):
             seg = math.dist(pts[k], pts[k + 1])
             self._rest[k] = self._rest[k + 1] + seg
-            turns_next = k + 1 == n - 1 or abs(_wrap(hs[k + 1] - hs[k])) > 1e-6
+            turns_next = k + 1 == n - 1 or abs(wrap(hs[k + 1] - hs[k])) > 1e-6
             self._to_stop[k] = seg + (0.0 if turns_next else self._to_stop[k + 1])
         # Driving towards point k, the next stop is to_stop[k] beyond it (0 if k turns).
         self._to_stop = [*self._to_stop[1:], 0.0] if n > 1 else [0.0]
@@ -271,7 +274,7 @@ class BaseController:
         to_target = math.dist((x, y), (tx, ty))
         remaining = to_target + self._rest[k]
         heading = hs[k - 1] if k > 0 else hs[0]
-        err = _wrap(heading - th)
+        err = wrap(heading - th)
         w = float(np.clip(2.5 * err, -m.BASE_MAX_YAW_RATE, m.BASE_MAX_YAW_RATE))
         stop = to_target + self._to_stop[k]
         if self._turns[k]:
@@ -330,12 +333,7 @@ class BaseController:
         return False
 
     def _known_map(self, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
-        g = self._map
-        cols = np.floor((wx - g.origin[0]) / g.resolution).astype(int)
-        rows = np.floor((wy - g.origin[1]) / g.resolution).astype(int)
-        rows_n, cols_n = g.shape
-        inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
-        occ = g.occupied[np.clip(rows, 0, rows_n - 1), np.clip(cols, 0, cols_n - 1)]
+        inside, occ = grid_cells(self._map, wx, wy)
         return ~inside | occ
 
     def _fail(self, reason: str, dt: float) -> Control:

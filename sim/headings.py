@@ -14,15 +14,13 @@ import heapq
 import itertools
 import math
 
+from sim.angles import wrap
+
 SAMPLE_STEP = 0.05  # m between path samples
 FINE = 72  # sweep check resolution (5 degrees)
 COARSE_EVERY = 3  # candidate headings every 15 degrees
 TURN_COST = 0.3  # cost per radian turned (metres-equivalent), plus a constant per turn
 TURN_PENALTY = 0.05
-
-
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
 
 
 def resample(path: list[tuple[float, float]],
@@ -46,7 +44,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     entry is `goal`.
     """
     fine = [-math.pi + 2 * math.pi * k / FINE for k in range(FINE)]
-    cand = [_wrap(start), _wrap(goal), *fine[::COARSE_EVERY]]
+    cand = [wrap(start), wrap(goal), *fine[::COARSE_EVERY]]
     n, n_c = len(points), len(cand)
     free_f = footprint.free_table(points, fine)
     free_c = footprint.free_table(points, cand)
@@ -54,7 +52,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
 
     def sweep(i: int, a: int, b: int) -> bool:
-        delta = _wrap(cand[b] - cand[a])
+        delta = wrap(cand[b] - cand[a])
         steps = round(abs(delta) / (2 * math.pi / FINE))
         sign = 1 if delta > 0 else -1
         idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
@@ -63,7 +61,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     neighbours = {}
     for j in range(n_c):
         near = [k for k in range(n_c) if k != j and
-                (k < 2 or abs(_wrap(cand[k] - cand[j])) <= math.radians(31))]
+                (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
         neighbours[j] = near
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}
@@ -79,7 +77,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
             steps.append((i + 1, j, 0.0))
         for k in neighbours[j]:
             if free_c[i, k] and sweep(i, j, k):
-                steps.append((i, k, TURN_COST * abs(_wrap(cand[k] - cand[j])) + TURN_PENALTY))
+                steps.append((i, k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY))
         for ni, nk, cost in steps:
             nd = d + cost
             if nd < dist.get((ni, nk), math.inf) - 1e-12:

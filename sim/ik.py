@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim import model as m
+from sim.angles import wrap
 
 LIMITS = tuple((j.lower, j.upper) for j in m.ARM_JOINTS)
 TIP_MARGIN = 0.003  # m the fingertips keep above `min_z`
@@ -117,10 +118,6 @@ def _planar(r: float, z: float, pitch: float, elbow: int) -> tuple[float, float,
     return t2, t3, t4
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
-
-
 def _roll(q4: tuple[float, ...], jaw_dir: np.ndarray) -> float | None:
     """q5 that turns the jaw axis closest to `jaw_dir`, within limits (the jaw is symmetric)."""
     base = chain((*q4, m.CANDLE[4]))[5][:3, :3]
@@ -162,7 +159,7 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     reasons: list[str] = []
     tip_pts = _TIPS if jaw is None else tips(jaw)
     # Branch 1: face the target (r > 0); branch 2: face away and reach backwards (r < 0).
-    for theta1, r, backwards in ((heading, dist, False), (_wrap(heading + math.pi), -dist, True)):
+    for theta1, r, backwards in ((heading, dist, False), (wrap(heading + math.pi), -dist, True)):
         q1 = m.CANDLE[0] - theta1
         first_fail = ""
         if not LIMITS[0][0] - 1e-9 <= q1 <= LIMITS[0][1] + 1e-9:
@@ -175,7 +172,7 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
                     first_fail = first_fail or f"out of reach at pitch {math.degrees(p):.0f} deg"
                     continue
                 t2, t3, t4 = sol
-                q4 = (q1, t2 + m.CANDLE[1], _wrap(t3) + m.CANDLE[2], _wrap(t4) + m.CANDLE[3])
+                q4 = (q1, t2 + m.CANDLE[1], wrap(t3) + m.CANDLE[2], wrap(t4) + m.CANDLE[3])
                 bad = within_limits((*q4, m.CANDLE[4]))
                 if bad:
                     first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"

@@ -13,7 +13,8 @@ import math
 from typing import ClassVar
 
 from agent.errors import SkillError
-from skills.base import Skill, wrap
+from sim.angles import wrap
+from skills.base import Skill
 from skills.move_base_safe import BASE_REASONS, POSE_TOL_M, POSE_TOL_RAD
 
 HEADINGS: dict[str, float] = {"n": math.pi / 2, "e": 0.0, "s": -math.pi / 2, "w": math.pi}

@@ -16,7 +16,6 @@ poll the controller with `advance_when(...)`.
 
 from __future__ import annotations
 
-import math
 import re
 import time
 from collections.abc import Callable
@@ -339,6 +338,3 @@ def slot_name(arg: str) -> str:
     return arg
 
 
-def wrap(angle: float) -> float:
-    """An angle in (-pi, pi]."""
-    return math.atan2(math.sin(angle), math.cos(angle))

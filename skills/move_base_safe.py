@@ -15,7 +15,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from skills.base import Skill, wrap
+from sim.angles import wrap
+from skills.base import Skill
 
 PATIENCE_S = 12.0  # how long a blocked path may stay blocked before the skill fails
 RETRY_S = 3.0  # pause between attempts to drive on

@@ -17,9 +17,10 @@ from typing import ClassVar
 
 from sim import ik
 from sim import model as m
+from sim.angles import wrap
 from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from sim.robot import SLOTS
-from skills.base import slot_name, wrap
+from skills.base import slot_name
 from skills.manipulation import ManipulationSkill
 
 RAISE_STEP_M = 0.001
