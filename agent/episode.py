@@ -129,13 +129,12 @@ class Episode:
         self.task = load_task(config.task, self.arena)
         self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
-        initial: dict[str, list[str]] = {}
+        # One placement at a time, in task order, so the sim names instances exactly as
+        # agent.task_world does for the fact base (k counts per type across placements).
         for placement in self.task.initial:
-            initial.setdefault(placement.place, []).extend(placement.object_types)
+            self.world.populate({placement.place: list(placement.object_types)})
         if self.task.into_cavities and self.task.goal:
-            plate = self.world.catalogue.cavity_plate()
-            initial.setdefault(self.task.goal[0].place, []).append(plate)
-        self.world.populate(initial)
+            self.world.populate({self.task.goal[0].place: [self.world.catalogue.cavity_plate()]})
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
                                    time_limit_s=config.planner_time_limit_s)

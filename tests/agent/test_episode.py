@@ -98,3 +98,20 @@ def test_default_episode_dynamic_completes_under_a_minute(tmp_path: Path) -> Non
     summary = run_episode(EpisodeConfig(out=tmp_path))
     assert summary.status == "COMPLETED", summary.message
     assert summary.wall_time_s < 60.0
+
+
+def test_sim_and_fact_base_name_every_instance_alike() -> None:
+    """A place listed twice: the sim must count instances per type in task order, as
+    agent.task_world does, so r20-2 is the one on S2 in both."""
+    from agent.episode import Episode
+    from agent.task_world import task_world
+
+    spec = ("BTT<initialsituation(<S1,R20><S2,R20><S1,R20>);"
+            "goalsituation(<S5,line(R20,R20,R20)>)>")
+    episode = Episode(EpisodeConfig(task=spec, mode="kinematic"))
+    try:
+        believed = task_world(episode.task, episode.arena).on
+        actual = {n: episode.world.object_place(n).lower() for n in episode.world.objects}
+        assert actual == believed == {"r20-1": "s1", "r20-2": "s2", "r20-3": "s1"}
+    finally:
+        episode.close()
