@@ -24,6 +24,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "check-rules": ("agent.cmd_check_rules", "load .clp files into a fresh CLIPS, report errors"),
     "replay": ("agent.cmd_replay", "reconstruct the beliefs at any step of a trace"),
     "bench": ("agent.cmd_bench", "benchmarks: planner, kb, sim, strategies"),
+    "view": ("agent.cmd_view", "a local web page for a run, a trace or a bench folder"),
 }
 
 EPILOG = """examples:

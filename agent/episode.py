@@ -30,6 +30,8 @@ from agent.observe import gripper_observation, location_observation, platform_ob
 from agent.snapshot import planning_world
 from agent.task import Task
 from agent.trace import TraceWriter
+from agent.trace_world import (PoseSampler, arena_fields, pose_fields, save_camera_frame,
+                               task_goal_rows, truth_fields)
 
 STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT")
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
@@ -144,6 +146,8 @@ class Episode:
             self.trace = TraceWriter(self.out / "trace.jsonl")
             self.executive.gateway.watch(self._on_watch)
         self._skill_events: list[dict[str, Any]] = []
+        self._poses = PoseSampler()
+        self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
         self.actions = 0
@@ -186,6 +190,27 @@ class Episode:
             self._faults_seen += 1
             self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time)
 
+    def _emit_world(self, request: SkillRequest | None = None) -> None:
+        """Ground truth after a skill (and the arm-camera frame after a perception)."""
+        if self.trace is None:
+            return
+        self.trace.emit("truth", **truth_fields(self.world))
+        if request is not None and request.action == "perceive_location" and self.out:
+            frame = save_camera_frame(self.world, self.out, self.trace.events_written)
+            if frame is not None:
+                self.trace.emit("camera-frame", file=frame, location=request.args[0])
+
+    def _sample_pose(self) -> None:
+        x, y, theta = self.world.robot.base_pose()
+        if self.trace is not None and self._poses.due(x, y, theta):
+            self.trace.emit("pose", **pose_fields(self.world))
+
+    def _emit_task_goals(self) -> None:
+        rows = task_goal_rows(self.executive.gateway)
+        if rows != self._task_goals:
+            self._task_goals = rows
+            self._emit("task-goals", goals=rows)
+
     # ---- reason ----
     def _reason(self) -> list[SkillRequest]:
         start = time.perf_counter()
@@ -195,6 +220,8 @@ class Episode:
         requests = self.executive.step()
         self.rules_wall_s += time.perf_counter() - start
         self._drain_kb_events()
+        if self.trace is not None:
+            self._emit_task_goals()
         for request in requests:
             self._emit("skill-request", id=request.id, action=request.action,
                        args=list(request.args), goal=request.goal_id)
@@ -265,7 +292,11 @@ class Episode:
         cfg = self.config
         self.executive.start(self.task)
         self._emit("episode-start", task=self.task.spec, strategy=cfg.strategy,
-                   faults=cfg.faults, seed=cfg.seed, mode=cfg.mode)
+                   faults=cfg.faults, seed=cfg.seed, mode=cfg.mode, arena=cfg.arena)
+        if self.trace is not None:
+            self._emit("arena", **arena_fields(self.arena))
+            self._sample_pose()
+            self._emit_world()
         queue = self._reason()
         running: tuple[SkillRequest, Any] | None = None
         timed_out = False
@@ -290,6 +321,7 @@ class Episode:
                                start_s=round(outcome.sim_start, 6),
                                end_s=round(outcome.sim_end, 6), states=list(outcome.states),
                                wall_s=round(outcome.wall_s, 4))
+                    self._emit_world(request)
                     if outcome.succeeded and request.action == "align_base":
                         self._check_waypoint(request)
                     if not outcome.succeeded:
@@ -309,6 +341,9 @@ class Episode:
                     running[1].stop()
                 break
             self.world.step()
+            if self.trace is not None:
+                self.trace.sim_time_s = self.world.time
+                self._sample_pose()
         return self._finish(wall_start, timed_out)
 
     def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:

@@ -22,31 +22,38 @@ class Replay:
     event: dict[str, Any] | None = None
     last_seq: int = -1  # the last event in the trace (to tell the user the range)
 
+    def apply(self, event: dict[str, Any]) -> None:
+        """Advance by one event (the live viewer feeds events one at a time)."""
+        seq = int(event.get("seq", self.last_seq + 1))
+        self.last_seq = seq
+        self.seq = seq
+        self.event = event
+        self.sim_time_s = float(event.get("sim_time_s", self.sim_time_s))
+        kind = event.get("kind")
+        if kind == "tick":
+            self.changes = []
+        elif kind == "assert":
+            self.facts[event["fact"]] = event["text"]
+            self.changes.append(("+", event["fact"], event["text"]))
+        elif kind == "retract":
+            text = self.facts.pop(event["fact"], event.get("text", ""))
+            self.changes.append(("-", event["fact"], text))
+
 
 def replay(events: Iterable[dict[str, Any]], step: int | None = None) -> Replay:
     """Apply fact changes up to and including event `step` (None: the whole trace)."""
     state = Replay(seq=-1, sim_time_s=0.0)
     for event in events:
         seq = int(event.get("seq", state.last_seq + 1))
-        state.last_seq = seq
         if step is not None and seq > step:
+            state.last_seq = seq
             continue  # keep reading to report the trace's extent
-        state.seq = seq
-        state.event = event
-        state.sim_time_s = float(event.get("sim_time_s", state.sim_time_s))
-        kind = event.get("kind")
-        if kind == "tick":
-            state.changes = []
-        elif kind == "assert":
-            state.facts[event["fact"]] = event["text"]
-            state.changes.append(("+", event["fact"], event["text"]))
-        elif kind == "retract":
-            text = state.facts.pop(event["fact"], event.get("text", ""))
-            state.changes.append(("-", event["fact"], text))
+        state.apply(event)
     return state
 
 
-def _fact_number(fact_id: str) -> int:
+def fact_number(fact_id: str) -> int:
+    """The number of a fact id (`f-12` -> 12), for index order."""
     digits = fact_id.rsplit("-", 1)[-1]
     return int(digits) if digits.isdigit() else 0
 
@@ -57,7 +64,7 @@ def format_replay(state: Replay) -> str:
     if state.event is not None:
         lines.append(f"event: {state.event.get('kind')}")
     lines.append(f"beliefs ({len(state.facts)} facts):")
-    for fact_id in sorted(state.facts, key=_fact_number):
+    for fact_id in sorted(state.facts, key=fact_number):
         lines.append(f"  {fact_id:>7} {state.facts[fact_id]}")
     lines.append(f"changed since the last tick ({len(state.changes)}):")
     for sign, fact_id, text in state.changes:
