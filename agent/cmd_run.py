@@ -12,6 +12,10 @@ examples:
   youbot-agent run --task 'BTT<initialsituation(<S1,(R20,M20)>);goalsituation(<S5,line(R20,M20)>)>'
   youbot-agent run --task @reference --strategy retry-then-replan --faults moderate --seed 3
   youbot-agent run --mode kinematic --strategy rules-only --json
+  youbot-agent run --out out/live --serve --port 8765   # watch it at http://127.0.0.1:8765/
+With --serve the page of `youbot-agent view` follows the episode live (in a process of its
+own) and stays up after the episode until Ctrl-C; --serve-wait S holds the episode up to S
+seconds until a page is watching.
 Strategies: see rules/strategies.yaml (`youbot-agent run --list-strategies`).
 Exit code: 0 when the episode COMPLETED, 3 otherwise (PARTIAL, FAILED, ...), 1 on bad input.
 """
@@ -22,6 +26,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,18 +52,63 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
                         help="list the strategies and exit")
+    parser.add_argument("--serve", action="store_true",
+                        help="serve the live viewer page while the episode runs")
+    parser.add_argument("--port", type=int, default=8765, help="viewer port (default 8765)")
+    parser.add_argument("--host", default="127.0.0.1",
+                        help="viewer address (default 127.0.0.1: this machine only)")
+    parser.add_argument("--serve-wait", type=float, default=0.0, metavar="S",
+                        help="with --serve: wait up to S seconds for a page before starting")
 
 
 def run(args: argparse.Namespace) -> int:
     """Play the episode and print its summary."""
-    from agent.episode import EpisodeConfig, run_episode
-
     if args.list_strategies:
         from agent.strategies import load_strategies
 
         for name, strategy in load_strategies().items():
             print(f"{name:20} {strategy.expansion:8} {strategy.description}")
         return 0
+    viewer = None
+    if args.serve:
+        import tempfile
+
+        from agent.view.live import LiveViewer
+
+        if args.out is None:
+            args.out = Path(tempfile.mkdtemp(prefix="youbot-run-"))
+        viewer = LiveViewer(args.out, args.port, args.host)
+        print(f"live view of {args.out} at {viewer.url}", file=sys.stderr, flush=True)
+        if args.serve_wait > 0 and not viewer.wait_for_page(args.serve_wait):
+            print(f"no page connected within {args.serve_wait:g} s; starting anyway",
+                  file=sys.stderr, flush=True)
+    try:
+        code = _play(args)
+    except BaseException:
+        if viewer is not None:
+            viewer.close()
+        raise
+    if viewer is not None:
+        _linger(viewer)
+    return code
+
+
+def _linger(viewer: Any) -> None:
+    """Keep the page up after the episode until Ctrl-C, then stop the viewer."""
+    try:
+        print(f"episode over; the page stays at {viewer.url} until Ctrl-C", file=sys.stderr,
+              flush=True)
+        viewer.wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        viewer.close()
+
+
+def _play(args: argparse.Namespace) -> int:
+    """Build and play the episode, print the summary; the exit code."""
+    from agent.episode import EpisodeConfig, run_episode
+
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
                            out=args.out, budget_s=args.budget,

@@ -31,6 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"TCP port (default {DEFAULT_PORT}; 0 picks a free one)")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only)")
+    # `run --serve` starts the viewer with this: it ends when its parent's pipe closes.
+    parser.add_argument("--until-stdin-closes", action="store_true", help=argparse.SUPPRESS)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -42,6 +44,15 @@ def run(args: argparse.Namespace) -> int:
     warn_public(args.host)
     server = ViewServer(site, args.host, args.port)
     url = server.start()
+    if args.until_stdin_closes:
+        import sys
+        import threading
+
+        def watch() -> None:
+            sys.stdin.read()  # returns at EOF: the parent is gone
+            server.server.should_exit = True
+
+        threading.Thread(target=watch, daemon=True).start()
     print(f"serving {site.kind} {site.root} at {url} (Ctrl-C to stop)", flush=True)
     try:
         server.wait()

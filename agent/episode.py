@@ -30,8 +30,14 @@ from agent.observe import gripper_observation, location_observation, platform_ob
 from agent.snapshot import planning_world
 from agent.task import Task
 from agent.trace import TraceWriter
-from agent.trace_world import (PoseSampler, arena_fields, pose_fields, save_camera_frame,
-                               task_goal_rows, truth_fields)
+from agent.trace_world import (
+    PoseSampler,
+    arena_fields,
+    pose_fields,
+    save_camera_frame,
+    task_goal_rows,
+    truth_fields,
+)
 
 STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT")
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
@@ -163,6 +169,9 @@ class Episode:
             self.trace.emit(kind, **fields)
 
     def _on_watch(self, line: str) -> None:
+        # KB events (goal modes, plan-action states) go out before the next fact change,
+        # so the trace keeps them next to the rule firing that caused them.
+        self._drain_kb_events()
         match = _WATCH.match(line)
         if match:
             kind = "assert" if match.group(1) == "==>" else "retract"

@@ -141,9 +141,7 @@ def believed_places(facts: dict[str, str]) -> dict[str, str]:
     """Object -> where the beliefs put it: a place, a platform slot, or `gripper`."""
     out: dict[str, str] = {}
     for predicate, args in wm_facts(facts):
-        if predicate == "on" and len(args) == 2:
-            out[args[0]] = args[1]
-        elif predicate == "stored" and len(args) == 2:
+        if predicate in ("on", "stored") and len(args) == 2:
             out[args[0]] = args[1]
         elif predicate == "holding" and len(args) == 2:
             out[args[1]] = "gripper"

@@ -58,6 +58,7 @@ class ArmCamera:
 
     def __init__(self, world) -> None:
         self.world = world
+        self.last: Frame | None = None  # the latest rendered frame (the viewer shows it)
 
     def pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Eye position, viewing direction and image-up vector in the world."""
@@ -68,7 +69,8 @@ class ArmCamera:
     def render(self, width: int = 160, height: int = 120) -> Frame:
         """Render the arm camera's view."""
         eye, forward, up = self.pose()
-        return render(self.world.client, eye, eye + forward, up, width, height)
+        self.last = render(self.world.client, eye, eye + forward, up, width, height)
+        return self.last
 
     def save_png(self, path: Path, width: int = 320, height: int = 240) -> Path:
         """Render and write the arm camera's view."""

@@ -9,6 +9,7 @@ points, log) so no message grows without bound.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -114,14 +115,18 @@ def _objects(story: Story, facts: dict[str, str]) -> list[dict[str, Any]]:
     truth = story.truth["objects"] if story.truth else {}
     places = _place_xy(story)
     robot = story.robot_xy()
-    # Tables' centres are a little further in along the place pose: use the table outline.
-    tables = {}
+    # Believed objects go on their table's centre, spread along its long side.
+    tables: dict[str, tuple[float, float, float, float]] = {}
     if story.arena is not None:
         for pl in story.arena["places"]:
             if pl["table"]:
-                xs = [c[0] for c in pl["table"]]
-                ys = [c[1] for c in pl["table"]]
-                tables[pl["name"].lower()] = (sum(xs) / len(xs), sum(ys) / len(ys))
+                (ax, ay), (bx, by), _, (dx, dy) = pl["table"][:4]
+                cx = sum(c[0] for c in pl["table"]) / len(pl["table"])
+                cy = sum(c[1] for c in pl["table"]) / len(pl["table"])
+                ux, uy = (bx - ax, by - ay) if math.hypot(bx - ax, by - ay) >= math.hypot(
+                    dx - ax, dy - ay) else (dx - ax, dy - ay)
+                norm = math.hypot(ux, uy) or 1.0
+                tables[pl["name"].lower()] = (cx, cy, ux / norm, uy / norm)
     out = []
     seen_at: dict[str, int] = {}
     for name in sorted(set(truth) | set(believed)):
@@ -132,11 +137,14 @@ def _objects(story: Story, facts: dict[str, str]) -> list[dict[str, Any]]:
         if where in ("gripper",) or (where or "").startswith("platform"):
             xy = robot
         elif where is not None:
-            base = tables.get(where) or places.get(where)
-            if base is not None:
-                k = seen_at.get(where, 0)
-                seen_at[where] = k + 1
-                xy = [base[0] + 0.12 * (k - 1), base[1]]
+            k = seen_at.get(where, 0)
+            seen_at[where] = k + 1
+            shift = 0.12 * ((k + 1) // 2) * (1 if k % 2 else -1)
+            if where in tables:
+                cx, cy, ux, uy = tables[where]
+                xy = [round(cx + ux * shift, 3), round(cy + uy * shift, 3)]
+            elif where in places:
+                xy = [places[where][0] + shift, places[where][1]]
         same = (where is not None and true_place is not None
                 and where.lower() == str(true_place).lower())
         out.append({"name": name, "type": (true or {}).get("type"), "believed": where,

@@ -158,12 +158,13 @@ function drawMap(root, s) {
     if (o.true_xy && Math.abs(o.true_xy[0]) < 40) {
       const cx = Number(X(o.true_xy[0])), cy = Number(Y(o.true_xy[1]));
       g.appendChild(svg("rect", { x: cx - 4, y: cy - 4, width: 8, height: 8, fill: "#2e4057" }));
-      // Objects close together get their labels stacked, one line each, with a leader line.
-      const near = labelled.filter(([x, y]) => Math.hypot(x - cx, y - cy) < 40).length;
-      labelled.push([cx, cy]);
-      const ly = cy + 16 + 12 * near;
-      if (near) g.appendChild(svg("line", { x1: cx, y1: cy, x2: cx + 8, y2: ly - 4, stroke: "#2e4057", "stroke-width": 0.6 }));
-      g.appendChild(svg("text", { x: cx + 8, y: ly, "font-size": 11, fill: "#2e4057" }, o.name));
+      // Objects close together share an anchor; their labels stack under it, one line each.
+      let anchor = labelled.find((a) => Math.hypot(a.x - cx, a.y - cy) < 45);
+      if (!anchor) { anchor = { x: cx, y: cy, n: 0 }; labelled.push(anchor); }
+      const ly = anchor.y + 18 + 13 * anchor.n;
+      anchor.n += 1;
+      g.appendChild(svg("line", { x1: cx, y1: cy, x2: anchor.x + 14, y2: ly - 4, stroke: "#2e4057", "stroke-width": 0.6 }));
+      g.appendChild(svg("text", { x: anchor.x + 16, y: ly, "font-size": 12, fill: "#2e4057" }, o.name));
     }
   }
   (s.map.failures || []).forEach((f, i) => {
