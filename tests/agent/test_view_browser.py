@@ -80,7 +80,7 @@ def live_run(tmp_path_factory):
 
 
 def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
-    proc, out, url = live_run
+    _proc, out, url = live_run
     page = browser.new_page(viewport={"width": 1500, "height": 1400})
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
