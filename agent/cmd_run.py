@@ -4,8 +4,9 @@ The default is a 3-object BTT on the 2015 arena (`domains/atwork/tasks/default.t
 the planner with replan-on-failure, no faults, dynamic physics, headless. Progress
 (each dispatched action with its goal) goes to stderr, the summary to stdout.
 With --out, writes trace.jsonl (every fact change, rule firing, skill request and
-result, plan, observation; flushed per event), summary.json, scene.png (the final
-scene) and timeline.png (plans and executed actions).
+result, plan, observation; flushed per event), summary.json, map.png (a labelled
+top-down map: stations, path, objects' start and end, failures), timeline.png (skills,
+faults, plans and replans) and frames/ (arm-camera images after each perception).
 
 examples:
   youbot-agent run --out out/default

@@ -151,7 +151,6 @@ class Episode:
         if self.out is not None:
             self.trace = TraceWriter(self.out / "trace.jsonl")
             self.executive.gateway.watch(self._on_watch)
-        self._skill_events: list[dict[str, Any]] = []
         self._poses = PoseSampler()
         self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
@@ -163,8 +162,6 @@ class Episode:
 
     # ---- trace ----
     def _emit(self, kind: str, **fields: Any) -> None:
-        if kind in ("skill-result", "plan"):
-            self._skill_events.append({"kind": kind, "sim_time_s": self.world.time, **fields})
         if self.trace is not None:
             self.trace.emit(kind, **fields)
 
@@ -392,7 +389,9 @@ class Episode:
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
         import json
 
+        from agent.episode_map import plot_episode_map
         from agent.timeline import plot_timeline
+        from agent.trace import read_trace
 
         assert self.out is not None and self.trace is not None
         self._emit("episode-end", status=summary.status, goals_achieved=summary.goals_achieved,
@@ -401,11 +400,11 @@ class Episode:
         self.trace.close()
         files = {"trace": str(self.out / "trace.jsonl")}
         if self.config.pictures:
-            files["scene"] = str(self.world.snapshot(self.out / "scene.png", view="overview"))
-            files["timeline"] = str(plot_timeline(
-                self._skill_events, self.out / "timeline.png",
-                f"{self.task.test} {self.config.strategy} faults={self.config.faults} "
-                f"seed={self.config.seed}: {summary.status}"))
+            title = (f"{self.task.test} {self.config.strategy} faults={self.config.faults} "
+                     f"seed={self.config.seed}: {summary.status}")
+            events = list(read_trace(self.out / "trace.jsonl"))
+            files["map"] = str(plot_episode_map(events, self.out / "map.png", title))
+            files["timeline"] = str(plot_timeline(events, self.out / "timeline.png", title))
         summary.files = {**files, "summary": str(self.out / "summary.json")}
         data = summary.to_json()
         (self.out / "summary.json").write_text(json.dumps(data, indent=2) + "\n")

@@ -1,23 +1,55 @@
-"""A PNG timeline of one episode: plans as vertical marks, executed skills as bars.
+"""A PNG timeline of one episode: executed skills as bars, plans and replans as marked lines.
 
-Reads the trace events the episode loop writes: `skill-result` events (action,
-outcome, reason, `start_s`, `end_s` in sim seconds) and `plan` events (a new plan
-with its length, at `sim_time_s`). One row per PDDL action name; failed skills are
-drawn red and labelled with their reason code.
+Reads the trace events (via `agent.trace_story`): one row per skill that ran (in the
+order of ROWS, others after), each bar labelled with its object or destination;
+failed skills are red and numbered, a `faults` row marks fired faults, and the list
+under the plot gives each number's time and reason (the same numbers as map.png).
+Each plan is a vertical line: the first plan, then every replan named with the
+failure that caused it. A legend explains colours and lines.
 """
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-ROWS: tuple[str, ...] = ("move_base_safe", "perceive_location", "pick", "stage", "unstage",
-                         "place", "insert")
+from agent.trace_story import Story
+
+ROWS: tuple[str, ...] = ("move_base_safe", "align_base", "perceive_location", "pick", "stage",
+                         "unstage", "place", "insert")
 COLOURS: dict[str, str] = {
-    "move_base_safe": "#4c72b0", "perceive_location": "#55a868", "pick": "#c44e52",
+    "move_base_safe": "#4c72b0", "perceive_location": "#55a868", "pick": "#8c6d31",
     "stage": "#8172b2", "unstage": "#937860", "place": "#da8bc3", "insert": "#8c8c8c",
+    "align_base": "#64b5cd",
 }
+FAILED = "#d62728"
+MAX_LISTED = 12
+
+
+def bar_label(action: str, args: list[str]) -> str:
+    """What a bar says: the destination of a drive, else the first argument (object/place)."""
+    if action in ("move_base_safe",) and len(args) > 1:
+        return f"-> {args[1]}"
+    return args[0] if args else ""
+
+
+def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str, bool]]:
+    """(time, label, is_replan) per plan event."""
+    out = []
+    failed = [(float(s.get("end_s", 0.0)), k) for k, s in enumerate(story.skills)
+              if s.get("outcome") != "SUCCEEDED"]
+    for k, plan in enumerate(story.plans, start=1):
+        t = float(plan.get("sim_time_s", 0.0))
+        goal = story.goals.get(int(plan.get("goal", -1)), {})
+        if goal.get("parent") is None and k == 1:
+            out.append((t, f"plan {k}: {plan.get('length', '?')} actions", False))
+            continue
+        before = [i for end, i in failed if end <= t + 1e-6]
+        cause = f"after failure {numbers[before[-1]]}" if before else "after a change"
+        out.append((t, f"replan {k}: {plan.get('length', '?')} actions, {cause}", True))
+    return out
 
 
 def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "") -> Path:
@@ -26,39 +58,115 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
-    skills = []
-    plans = []
+    story = Story()
     for event in events:
-        if event.get("kind") == "skill-result":
-            skills.append(event)
-        elif event.get("kind") == "plan":
-            plans.append(event)
-    names = list(ROWS) + sorted({s["action"] for s in skills} - set(ROWS))
-    row = {name: i for i, name in enumerate(names)}
-    fig, ax = plt.subplots(figsize=(11, 0.45 * len(names) + 1.6))
-    for s in skills:
+        story.apply(event)
+    ran = {s["action"] for s in story.skills}
+    names = [r for r in ROWS if r in ran] + sorted(ran - set(ROWS))
+    failures = story.failures()
+    has_faults = any(f["kind"] == "fault" for f in failures)
+    rows = names + (["faults"] if has_faults else [])
+    row = {name: i for i, name in enumerate(rows)}
+    # Failure numbers shared with map.png: failed skills and faults in time order.
+    number_of_skill: dict[int, int] = {}
+    skill_failures = [k for k, s in enumerate(story.skills) if s.get("outcome") != "SUCCEEDED"]
+    fault_numbers = []
+    n_skill = 0
+    for n, failure in enumerate(failures, start=1):
+        if failure["kind"] == "skill":
+            number_of_skill[skill_failures[n_skill]] = n
+            n_skill += 1
+        else:
+            fault_numbers.append((n, failure))
+    listed = failures[:MAX_LISTED]
+    notes_lines = sum(len(_wrap(_failure_text(n, f))) for n, f in enumerate(listed, 1))
+    notes_in = 0.16 * (notes_lines + 1) + 0.1 if failures else 0.0
+    plot_in = 0.5 * max(len(rows), 1) + 0.6
+    height = plot_in + 1.25 + notes_in  # + title, legend and axis labels
+    fig = plt.figure(figsize=(12, height))
+    ax = fig.add_axes((0.12, (notes_in + 0.6) / height, 0.86, plot_in / height))
+    end_t = max([float(s.get("end_s", 0.0)) for s in story.skills] + [1.0])
+    char_w = end_t / 165  # about one 7-pt character in data units at this width
+    free_at: dict[tuple[int, int], float] = {}  # (row, slot) -> where the last label ended
+    for k, s in enumerate(story.skills):
         start, end = float(s["start_s"]), float(s["end_s"])
         failed = s.get("outcome") != "SUCCEEDED"
-        ax.barh(row[s["action"]], max(end - start, 0.05), left=start, height=0.6,
-                color="#d62728" if failed else COLOURS.get(s["action"], "#777777"),
+        y = row[s["action"]]
+        ax.barh(y, max(end - start, end_t / 400), left=start, height=0.62,
+                color=FAILED if failed else COLOURS.get(s["action"], "#777777"),
                 edgecolor="black" if failed else "none", linewidth=0.6)
+        label = bar_label(s["action"], list(s.get("args", [])))
         if failed:
-            ax.annotate(str(s.get("reason", "")), (end, row[s["action"]]), fontsize=7,
-                        xytext=(2, 4), textcoords="offset points", color="#d62728")
-    for k, p in enumerate(plans):
-        t = float(p.get("sim_time_s", 0.0))
-        ax.axvline(t, color="black", linestyle="--", linewidth=0.8)
-        ax.annotate(f"plan {k + 1}: {p.get('length', '?')} actions", (t, len(names) - 0.4),
-                    fontsize=7, rotation=90, va="top", ha="right")
-    ax.set_yticks(range(len(names)), names)
-    ax.invert_yaxis()
+            label = f"{number_of_skill[k]}: {label}"
+        width = char_w * (len(label) + 1)
+        if end - start > width:
+            ax.text(start + char_w / 2, y, label, fontsize=7, color="white", va="center",
+                    fontweight="bold" if failed else "normal")
+            continue
+        # Too short for its label: above the bar, else below, else higher up.
+        offsets = (-0.46, 0.46, -0.72)
+        slot = next((i for i in range(len(offsets)) if free_at.get((y, i), -1e9) <= start),
+                    len(offsets) - 1)
+        dy = offsets[slot]
+        free_at[(y, slot)] = start + width
+        ax.text(start, y + dy, label, fontsize=6.5, va="center",
+                color=FAILED if failed else "#333333",
+                fontweight="bold" if failed else "normal")
+    groups: list[list[Any]] = []  # faults close in time share one label: "1,3"
+    for n, fault in fault_numbers:
+        ax.plot(fault["t"], row["faults"], "X", color=FAILED, markersize=9)
+        if groups and fault["t"] - groups[-1][0] < 6 * char_w:
+            groups[-1][1].append(n)
+        else:
+            groups.append([fault["t"], [n]])
+    for t, numbers in groups:
+        ax.text(t, row["faults"] - 0.42, ",".join(map(str, numbers)), fontsize=8, color=FAILED,
+                fontweight="bold", ha="center", va="center")
+    for t, label, replan in _plan_notes(story, number_of_skill):
+        ax.axvline(t, color="#e65100" if replan else "black", linestyle="--", linewidth=1.0)
+        ax.annotate(label, (t, -0.55), fontsize=7, ha="left", va="bottom",
+                    color="#e65100" if replan else "black", xytext=(2, 0),
+                    textcoords="offset points", annotation_clip=False)
+    ax.set_yticks(range(len(rows)), rows)
+    ax.set_ylim(len(rows) - 0.5, -0.9)
+    ax.set_xlim(0, end_t * 1.02)
     ax.set_xlabel("sim time [s]")
-    ax.set_title(title or "plans and executed actions")
     ax.grid(axis="x", alpha=0.3)
-    fig.tight_layout()
+    handles = [Patch(color=COLOURS.get(n, "#777777"), label=n) for n in names]
+    handles.append(Patch(facecolor=FAILED, edgecolor="black", label="failed (numbered)"))
+    handles.append(Line2D([], [], color="black", linestyle="--", label="plan made"))
+    if any(r for _, _, r in _plan_notes(story, number_of_skill)):
+        handles.append(Line2D([], [], color="#e65100", linestyle="--", label="replan"))
+    if has_faults:
+        handles.append(Line2D([], [], color=FAILED, marker="X", linestyle="none",
+                              label="fault fired"))
+    ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=len(handles),
+              fontsize=7, frameon=False, handlelength=1.4, columnspacing=0.9)
+    fig.suptitle(title or "plans and executed actions", fontsize=10, x=0.01, ha="left",
+                 y=1 - 0.08 / height)
+    if failures:
+        lines = ["Failures and faults (numbers as on the bars and on map.png):"]
+        for n, failure in enumerate(listed, start=1):
+            lines += _wrap(_failure_text(n, failure))
+        if len(failures) > MAX_LISTED:
+            lines.append(f"... and {len(failures) - MAX_LISTED} more (see the trace)")
+        fig.text(0.01, 0.08 / height, "\n".join(lines), fontsize=7.5, family="monospace",
+                 va="bottom", color="#b71c1c")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _failure_text(n: int, failure: dict[str, Any]) -> str:
+    kind = "fault" if failure["kind"] == "fault" else "failed"
+    text = f"{n:>2}. t={failure['t']:6.1f} s  {kind} {failure['what']}: {failure['why']}"
+    return text + (f" ({failure['message']})" if failure["message"] else "")
+
+
+def _wrap(text: str) -> list[str]:
+    return textwrap.wrap(text, 150, subsequent_indent="      ")

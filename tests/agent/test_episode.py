@@ -29,7 +29,7 @@ def test_default_episode_kinematic_completes_and_writes_everything(tmp_path: Pat
     assert summary.distance_m > 5.0 and summary.sim_time_s > 30.0
     data = json.loads((tmp_path / "summary.json").read_text())
     assert set(data) >= SUMMARY_KEYS and data["status"] == "COMPLETED"
-    for name in ("scene.png", "timeline.png"):
+    for name in ("map.png", "timeline.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     events = list(read_trace(tmp_path / "trace.jsonl"))
     kinds = {e["kind"] for e in events}
