@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from agent.trace_story import Story, object_moves
+from agent.trace_story import Story, failure_lines, object_moves
 
 OBJECT_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2",
                   "#17becf", "#bcbd22", "#7f7f7f")  # red is for failures
@@ -158,7 +158,7 @@ def plot_episode_map(events: Iterable[dict[str, Any]], path: Path, title: str = 
     for fx, fy, numbers in spots:
         ax.plot(fx, fy, "X", color="#d62728", markersize=14, markeredgecolor="white",
                 zorder=8)
-        ax.annotate(_numbers(numbers), (fx, fy), xytext=(8, 6), textcoords="offset points",
+        ax.annotate(_numbers(numbers), (fx, fy), xytext=(8, -16), textcoords="offset points",
                     fontsize=10, color="#d62728", fontweight="bold", zorder=9,
                     bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
                           "alpha": 0.85})
@@ -181,18 +181,16 @@ def plot_episode_map(events: Iterable[dict[str, Any]], path: Path, title: str = 
     y -= 0.05
     if not failures:
         side.text(0, y, "none: every skill succeeded, no fault fired", fontsize=9.5, va="top")
-    for n, failure in enumerate(failures[:MAX_FAILURES_LISTED], start=1):
-        kind = "fault" if failure["kind"] == "fault" else "failed"
-        text = f"{n:>2}. t={failure['t']:6.1f} s  {kind} {failure['what']}: {failure['why']}"
-        if failure["message"]:
-            text += f" ({failure['message']})"
-        wrapped = textwrap.wrap(text, 62, subsequent_indent="      ")
+    lines = failure_lines(failures)
+    for text in lines[:MAX_FAILURES_LISTED]:
+        wrapped = textwrap.wrap(text, 64, subsequent_indent="         ")
         side.text(0, y, "\n".join(wrapped), fontsize=8.5, va="top", family="monospace",
-                  color="#b71c1c")
-        y -= 0.038 * len(wrapped) + 0.008
-    if len(failures) > MAX_FAILURES_LISTED:
-        side.text(0, y, f"... and {len(failures) - MAX_FAILURES_LISTED} more (see the trace)",
+                  color="#b71c1c", linespacing=1.15)
+        y -= 0.0215 * len(wrapped) + 0.008
+    if len(lines) > MAX_FAILURES_LISTED:
+        side.text(0, y, f"... and {len(lines) - MAX_FAILURES_LISTED} more (see the trace)",
                   fontsize=8.5, va="top")
+        y -= 0.03
     replans = [g for g in story.goals.values() if g.get("parent") is not None]
     if replans:
         y -= 0.04

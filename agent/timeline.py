@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from agent.trace_story import Story
+from agent.trace_story import Story, failure_lines
 
 ROWS: tuple[str, ...] = ("move_base_safe", "align_base", "perceive_location", "pick", "stage",
                          "unstage", "place", "insert")
@@ -35,20 +35,24 @@ def bar_label(action: str, args: list[str]) -> str:
     return args[0] if args else ""
 
 
-def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str, bool]]:
-    """(time, label, is_replan) per plan event."""
+def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str, str, bool]]:
+    """(time, short tag, explanation, is_replan) per plan event."""
     out = []
     failed = [(float(s.get("end_s", 0.0)), k) for k, s in enumerate(story.skills)
               if s.get("outcome") != "SUCCEEDED"]
     for k, plan in enumerate(story.plans, start=1):
         t = float(plan.get("sim_time_s", 0.0))
         goal = story.goals.get(int(plan.get("goal", -1)), {})
+        length = plan.get("length", "?")
+        status = "" if plan.get("status") == "solved" else f", {plan.get('status')}"
         if goal.get("parent") is None and k == 1:
-            out.append((t, f"plan {k}: {plan.get('length', '?')} actions", False))
+            out.append((t, f"P{k}", f"P{k} t={t:6.1f} s  first plan: {length} actions{status}",
+                        False))
             continue
         before = [i for end, i in failed if end <= t + 1e-6]
         cause = f"after failure {numbers[before[-1]]}" if before else "after a change"
-        out.append((t, f"replan {k}: {plan.get('length', '?')} actions, {cause}", True))
+        out.append((t, f"R{k}", f"R{k} t={t:6.1f} s  replan {cause}: {length} actions{status}",
+                    True))
     return out
 
 
@@ -81,9 +85,8 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
             n_skill += 1
         else:
             fault_numbers.append((n, failure))
-    listed = failures[:MAX_LISTED]
-    notes_lines = sum(len(_wrap(_failure_text(n, f))) for n, f in enumerate(listed, 1))
-    notes_in = 0.16 * (notes_lines + 1) + 0.1 if failures else 0.0
+    notes_text = _notes(story, failures, number_of_skill)
+    notes_in = 0.16 * len(notes_text) + 0.1
     plot_in = 0.5 * max(len(rows), 1) + 0.6
     height = plot_in + 1.25 + notes_in  # + title, legend and axis labels
     fig = plt.figure(figsize=(12, height))
@@ -125,11 +128,14 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
     for t, numbers in groups:
         ax.text(t, row["faults"] - 0.42, ",".join(map(str, numbers)), fontsize=8, color=FAILED,
                 fontweight="bold", ha="center", va="center")
-    for t, label, replan in _plan_notes(story, number_of_skill):
+    notes = _plan_notes(story, number_of_skill)
+    last_x, level = -1e9, 0
+    for t, tag, _text, replan in notes:
+        level = level + 1 if t - last_x < 3 * char_w else 0  # stagger tags that crowd
+        last_x = t
         ax.axvline(t, color="#e65100" if replan else "black", linestyle="--", linewidth=1.0)
-        ax.annotate(label, (t, -0.55), fontsize=7, ha="left", va="bottom",
-                    color="#e65100" if replan else "black", xytext=(2, 0),
-                    textcoords="offset points", annotation_clip=False)
+        ax.text(t, -0.62 - 0.3 * (level % 3), f" {tag}", fontsize=7, ha="left", va="center",
+                color="#e65100" if replan else "black", fontweight="bold")
     ax.set_yticks(range(len(rows)), rows)
     ax.set_ylim(len(rows) - 0.5, -0.9)
     ax.set_xlim(0, end_t * 1.02)
@@ -137,9 +143,9 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
     ax.grid(axis="x", alpha=0.3)
     handles = [Patch(color=COLOURS.get(n, "#777777"), label=n) for n in names]
     handles.append(Patch(facecolor=FAILED, edgecolor="black", label="failed (numbered)"))
-    handles.append(Line2D([], [], color="black", linestyle="--", label="plan made"))
-    if any(r for _, _, r in _plan_notes(story, number_of_skill)):
-        handles.append(Line2D([], [], color="#e65100", linestyle="--", label="replan"))
+    handles.append(Line2D([], [], color="black", linestyle="--", label="plan (P)"))
+    if any(n[3] for n in notes):
+        handles.append(Line2D([], [], color="#e65100", linestyle="--", label="replan (R)"))
     if has_faults:
         handles.append(Line2D([], [], color=FAILED, marker="X", linestyle="none",
                               label="fault fired"))
@@ -147,14 +153,8 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
               fontsize=7, frameon=False, handlelength=1.4, columnspacing=0.9)
     fig.suptitle(title or "plans and executed actions", fontsize=10, x=0.01, ha="left",
                  y=1 - 0.08 / height)
-    if failures:
-        lines = ["Failures and faults (numbers as on the bars and on map.png):"]
-        for n, failure in enumerate(listed, start=1):
-            lines += _wrap(_failure_text(n, failure))
-        if len(failures) > MAX_LISTED:
-            lines.append(f"... and {len(failures) - MAX_LISTED} more (see the trace)")
-        fig.text(0.01, 0.08 / height, "\n".join(lines), fontsize=7.5, family="monospace",
-                 va="bottom", color="#b71c1c")
+    fig.text(0.01, 0.08 / height, "\n".join(notes_text), fontsize=7.5, family="monospace",
+             va="bottom", color="#333333")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
@@ -162,11 +162,16 @@ def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "")
     return path
 
 
-def _failure_text(n: int, failure: dict[str, Any]) -> str:
-    kind = "fault" if failure["kind"] == "fault" else "failed"
-    text = f"{n:>2}. t={failure['t']:6.1f} s  {kind} {failure['what']}: {failure['why']}"
-    return text + (f" ({failure['message']})" if failure["message"] else "")
-
-
-def _wrap(text: str) -> list[str]:
-    return textwrap.wrap(text, 150, subsequent_indent="      ")
+def _notes(story: Story, failures: list[dict[str, Any]],
+           numbers: dict[int, int]) -> list[str]:
+    """The lines under the plot: plans and replans, then failures and faults."""
+    lines = ["Plans (dashed lines):"]
+    lines += [f"  {text}" for _, _, text, _ in _plan_notes(story, numbers)] or ["  none"]
+    if failures:
+        lines.append("Failures and faults (numbers as on the bars and on map.png):")
+        listed = failure_lines(failures)
+        for text in listed[:MAX_LISTED]:
+            lines += textwrap.wrap(text, 150, initial_indent="  ", subsequent_indent="          ")
+        if len(listed) > MAX_LISTED:
+            lines.append(f"  ... and {len(listed) - MAX_LISTED} more (see the trace)")
+    return lines

@@ -110,6 +110,31 @@ class Story:
         return sorted(out, key=lambda r: r["t"])
 
 
+def failure_lines(failures: list[dict[str, Any]]) -> list[str]:
+    """One line per run of identical consecutive failures, numbered as in `failures` (from 1).
+
+    `2-11. t= 19.8- 41.8 s  failed pick r20-1 s1 (10 times): GRASP_FAILED (message)`
+    """
+    runs: list[list[Any]] = []
+    for n, f in enumerate(failures, start=1):
+        key = (f["kind"], f["what"], f["why"], f["message"])
+        if runs and runs[-1][0] == key:
+            runs[-1][2] = n
+            runs[-1][4] = f["t"]
+        else:
+            runs.append([key, n, n, f["t"], f["t"]])
+    lines = []
+    for (kind, what, why, message), first, last, t0, t1 in runs:
+        label = "fault" if kind == "fault" else "failed"
+        count = last - first + 1
+        numbers = f"{first}" if count == 1 else f"{first}-{last}"
+        when = f"t={t0:6.1f} s" if count == 1 else f"t={t0:.1f}-{t1:.1f} s"
+        times = f" ({count} times)" if count > 1 else ""
+        text = f"{numbers:>5}. {when}  {label} {what}{times}: {why}"
+        lines.append(text + (f" ({message})" if message else ""))
+    return lines
+
+
 def wm_facts(facts: dict[str, str]) -> set[tuple[str, tuple[str, ...]]]:
     """The (predicate, args) of every `wm-fact` among the beliefs."""
     out = set()
