@@ -352,6 +352,12 @@ def _err(e: Estimate, scale: float = 1.0) -> tuple[float, float]:
     return max(0.0, e.value - e.low) * scale, max(0.0, e.high - e.value) * scale
 
 
+def _legend_below(ax: Any, entries: int) -> None:
+    """A legend under the axes, so it never covers a bar or a point."""
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2),
+              ncol=min(entries, 4), frameon=False)
+
+
 def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> list[Path]:
     """The three PNG plots into `out`."""
     import matplotlib
@@ -364,34 +370,44 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
     at = {(c.strategy, c.faults): c for c in cells}
     paths = []
 
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    single = len(faults) == 1  # one fault level: strategies along x, no legend needed
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
     for k, strategy in enumerate(strategies):
         xs, ys, lo, hi = [], [], [], []
         for i, f in enumerate(faults):
             c = at.get((strategy, f))
             if c is None or not c.success.known:
                 continue
-            xs.append(i + (k - (len(strategies) - 1) / 2) * 0.04)
+            xs.append(k if single else i + (k - (len(strategies) - 1) / 2) * 0.06)
             ys.append(c.success.value * 100)
             low, high = _err(c.success, 100.0)
             lo.append(low)
             hi.append(high)
-        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=strategy,
-                    color=f"C{k}")
-    ax.set_xticks(range(len(faults)), faults)
-    ax.set_xlabel("fault profile")
+        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=4, label=strategy,
+                    color=f"C{k}", linestyle="none" if single else "-", markersize=7)
+        for x, y in zip(xs, ys, strict=True):
+            ax.annotate(f"{y:.0f} %", (x, y), xytext=(7, 0), textcoords="offset points",
+                        fontsize=8, va="center", color=f"C{k}")
+    if single:
+        ax.set_xticks(range(len(strategies)), strategies, fontsize=8)
+        ax.set_xlim(-0.6, len(strategies) - 0.4)
+        ax.set_xlabel(f"strategy (fault profile {faults[0]})")
+    else:
+        ax.set_xticks(range(len(faults)), faults)
+        ax.set_xlim(-0.5, len(faults) - 0.5)
+        ax.set_xlabel("fault profile")
+        _legend_below(ax, len(strategies))
     ax.set_ylabel("episodes COMPLETED (%)")
     ax.set_ylim(-5, 105)
     ax.set_title("Success rate against fault level (Wilson 95 % CI)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
     fig.tight_layout()
     paths.append(out / PLOTS[0])
     fig.savefig(paths[-1], dpi=110)
     plt.close(fig)
 
-    width = 0.8 / max(1, len(strategies))
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    width = 0.6 if single else 0.8 / max(1, len(strategies))
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
     never: list[str] = []
     for k, strategy in enumerate(strategies):
         xs, ys, lo, hi = [], [], [], []
@@ -399,7 +415,7 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
             c = at.get((strategy, f))
             if c is None or not c.time_to_complete.known:
                 continue
-            xs.append(i - 0.4 + width * (k + 0.5))
+            xs.append(k if single else i - 0.4 + width * (k + 0.5))
             ys.append(c.time_to_complete.value)
             low, high = _err(c.time_to_complete)
             lo.append(low)
@@ -407,16 +423,21 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
         if not xs:
             never.append(strategy)
             continue
-        ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=strategy, color=f"C{k}")
-    ax.set_xticks(range(len(faults)), faults)
-    ax.set_xlabel("fault profile")
+        bars = ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=strategy, color=f"C{k}")
+        ax.bar_label(bars, fmt="%.0f s", label_type="center", fontsize=8, color="white")
+    if single:
+        ax.set_xticks(range(len(strategies)), strategies, fontsize=8)
+        ax.set_xlabel(f"strategy (fault profile {faults[0]})")
+    else:
+        ax.set_xticks(range(len(faults)), faults)
+        ax.set_xlabel("fault profile")
+        _legend_below(ax, len(strategies))
     ax.set_ylabel("sim time to complete (s)")
     ax.set_title("Time to complete, COMPLETED episodes (mean, t 95 % CI)")
     if never:
         ax.text(0.01, 0.98, "never COMPLETED: " + ", ".join(never), transform=ax.transAxes,
                 va="top", fontsize=8)
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=8)
     fig.tight_layout()
     paths.append(out / PLOTS[1])
     fig.savefig(paths[-1], dpi=110)
@@ -434,9 +455,12 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str]) -> l
            label="acting (simulation + skills)", color="0.8")
     ax.set_xticks(list(xs), labels, fontsize=7, rotation=30, ha="right")
     ax.set_ylabel("share of episode wall time (%)")
+    for x, p, r in zip(xs, plan, rules, strict=True):
+        ax.annotate(f"decisions {p + r:.1f} %", (x, p + r), xytext=(0, 4),
+                    textcoords="offset points", ha="center", fontsize=8)
     ax.set_ylim(0, 100)
     ax.set_title("Where the wall time goes (mean per episode)")
-    ax.legend(fontsize=8, loc="lower right")
+    _legend_below(ax, 3)
     fig.tight_layout()
     paths.append(out / PLOTS[2])
     fig.savefig(paths[-1], dpi=110)
