@@ -167,13 +167,23 @@ function drawMap(root, s) {
       g.appendChild(svg("text", { x: anchor.x + 16, y: ly, "font-size": 12, fill: "#2e4057" }, o.name));
     }
   }
+  // Failures near one spot share one marker; their lines stack above it (latest 6 shown).
+  const spots = [];
   (s.map.failures || []).forEach((f, i) => {
     if (!f.xy) return;
-    const cx = Number(X(f.xy[0])) + 10, cy = Number(Y(f.xy[1])) - 10;
-    g.appendChild(svg("text", { x: cx, y: cy, "font-size": 16, fill: "#c62828", "text-anchor": "middle" }, "\u2716"));
-    g.appendChild(svg("text", { x: cx + 9, y: cy - 6, "font-size": 11, fill: "#c62828" },
-      `${i + 1} ${f.what}: ${f.why}`));
+    const cx = Number(X(f.xy[0])), cy = Number(Y(f.xy[1]));
+    let spot = spots.find((p) => Math.hypot(p.x - cx, p.y - cy) < 35);
+    if (!spot) { spot = { x: cx, y: cy, lines: [] }; spots.push(spot); }
+    spot.lines.push(`${i + 1}. ${f.what}: ${f.why}`);
   });
+  for (const spot of spots) {
+    g.appendChild(svg("text", { x: spot.x + 10, y: spot.y - 8, "font-size": 16, fill: "#c62828",
+      "text-anchor": "middle" }, "\u2716"));
+    const shown = spot.lines.slice(-6);
+    if (spot.lines.length > shown.length) shown.unshift(`(${spot.lines.length - shown.length} earlier)`);
+    shown.forEach((line, j) => g.appendChild(svg("text", { x: spot.x + 20, y: spot.y - 12 - 13 * (shown.length - 1 - j),
+      "font-size": 11, fill: "#c62828", stroke: "#fff", "stroke-width": 3, "paint-order": "stroke" }, line)));
+  }
   const last = path.length ? path[path.length - 1] : null;
   if (last) {
     const [t, x, y, th] = last;
