@@ -23,13 +23,13 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from agent.errors import AgentError
-from agent.exec_interface import Observation, SkillRequest
-from agent.executive import Executive
-from agent.observe import gripper_observation, location_observation, platform_observation
-from agent.snapshot import planning_world
-from agent.task import Task
+from agent.kb.executive import Executive
+from agent.kb.observe import gripper_observation, location_observation, platform_observation
+from agent.kb.snapshot import planning_world
 from agent.trace import TraceWriter
+from domains.errors import AgentError
+from domains.skill_contract import Observation, SkillRequest
+from domains.task import Task
 
 STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT")
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
@@ -41,7 +41,7 @@ _FIRE = re.compile(r"^FIRE\s+(\d+)\s+([^:]+):\s*(.*)$")
 class EpisodeConfig:
     """What to run: task, arena, strategy, faults, seed, fidelity, budget, output folder."""
 
-    task: str = "default"  # a task string, `default`, or `@file` (see agent.task_files)
+    task: str = "default"  # a task string, `default`, or `@file` (see domains.task_files)
     arena: str = "2015"
     strategy: str = "replan-on-failure"
     faults: str = "none"
@@ -107,8 +107,8 @@ class EpisodeSummary:
 
 def load_task(spec: str, arena: Any) -> Task:
     """A task from a string, `default`, or `@FILE` (its first task)."""
-    from agent.task_files import first_task_spec
-    from agent.taskspec import parse_task
+    from domains.task_files import first_task_spec
+    from domains.taskspec import parse_task
 
     return parse_task(first_task_spec(spec), arena)
 
@@ -118,7 +118,7 @@ class Episode:
 
     def __init__(self, config: EpisodeConfig,
                  progress: Callable[[str], None] | None = None) -> None:
-        from agent.arena import load_arena
+        from domains.arena import load_arena
         from sim.world import World
 
         if config.mode not in MODES:
@@ -130,7 +130,7 @@ class Episode:
         self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
-        # agent.task_world does for the fact base (k counts per type across placements).
+        # domains.task_world does for the fact base (k counts per type across placements).
         for placement in self.task.initial:
             self.world.populate({placement.place: list(placement.object_types)})
         if self.task.into_cavities and self.task.goal:

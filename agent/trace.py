@@ -17,7 +17,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
-from agent.errors import AgentError
+from domains.errors import AgentError
 
 
 class TraceError(AgentError):

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
+from domains.world import WorldState
 from planning.plan import GroundAction
-from planning.world import WorldState
 
 
 class _Platform:

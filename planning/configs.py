@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 
 _LM = "landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false)"
 _LM_POS = "landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref={pref})"

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.configs import PlannerConfig
 from planning.plan import GroundAction, parse_plan_file
 

@@ -21,7 +21,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 
 Atom = tuple[str, ...]  # (predicate, arg, ...) lower-cased
 

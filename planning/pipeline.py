@@ -20,8 +20,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from agent.errors import PlanningError
-from agent.paths import domain_dir
+from domains.errors import PlanningError
+from domains.paths import domain_dir
+from domains.world import WorldState
 from planning.compact import expand_compact_plan
 from planning.configs import PlannerConfig, get_config
 from planning.fd import PlanStatus, RunResult, run_planner
@@ -36,7 +37,6 @@ from planning.pddl_model import (
 from planning.plan import GroundAction
 from planning.problem import Costs, write_problem
 from planning.validate import replay, validate_with_up
-from planning.world import WorldState
 
 log = logging.getLogger(__name__)
 
@@ -106,7 +106,7 @@ def default_domain(variant: str = "main") -> Path:
 
 def world_costs(arena: Any = None) -> dict[tuple[str, str], int]:
     """Integer navigation costs of `arena` (an Arena, a name or a YAML path; default 2015)."""
-    from agent.arena import load_arena
+    from domains.arena import load_arena
     from planning.navcost import arena_costs
 
     if arena is None or isinstance(arena, str | Path):

@@ -10,7 +10,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 
 _COST = re.compile(r";\s*cost\s*=\s*(\d+)")
 

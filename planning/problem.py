@@ -31,8 +31,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from agent.errors import PlanningError
-from planning.world import GRIPPER, ROBOT, GoalSpec, WorldState
+from domains.errors import PlanningError
+from domains.world import GRIPPER, ROBOT, GoalSpec, WorldState
 
 Costs = Mapping[tuple[str, str], int]
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import random
 
-from planning.world import GoalSpec, WorldState
+from domains.world import GoalSpec, WorldState
 
 SERVICE_AREAS: tuple[str, ...] = ("s1", "s2", "s3", "s4", "s5", "s6")
 OBJECT_TYPES: tuple[str, ...] = (

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import yaml
 
-from agent.errors import PlanningError
-from agent.paths import domain_dir
-from planning.world import GoalSpec, WorldState
+from domains.errors import PlanningError
+from domains.paths import domain_dir
+from domains.world import GoalSpec, WorldState
 
 COSTS_2016 = "costs-2016.yaml"
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.pddl_model import Atom, Domain, Literal, Problem, load_domain, load_problem
 from planning.plan import GroundAction
 

@@ -15,7 +15,7 @@ from functools import cache
 import numpy as np
 import pybullet as p
 
-from agent.errors import SimError
+from domains.errors import SimError
 from sim import ik
 from sim import model as m
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control

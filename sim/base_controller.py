@@ -1,6 +1,6 @@
 """Base controller: follow a grid path with velocity control, then fine-align to the goal pose.
 
-`command_goto(x, y, theta)` plans with `planning.navcost.grid_path` over the
+`command_goto(x, y, theta)` plans with `domains.navgraph.grid_path` over the
 arena's inflated occupancy grid (the grid the planner's navigation costs use),
 then each `update(dt)` computes a world-frame velocity: towards a look-ahead
 waypoint at up to `BASE_NAV_SPEED`, slowing for the goal, heading along the
@@ -134,7 +134,7 @@ class BaseController:
         """Plan a path to (x, y) and drive it, ending at heading theta. `resume` marks a
         new attempt at the same goal (after waiting for a blocked path): it is not a new
         base goal, so the per-goal faults are not drawn again."""
-        from planning.navcost import grid_path
+        from domains.navgraph import grid_path
 
         sx, sy, _ = self.robot.base_pose()
         arena = self.world.arena

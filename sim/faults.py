@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agent.errors import ConfigError
-from agent.yaml_files import load_yaml
+from domains.errors import ConfigError
+from domains.yaml_files import load_yaml
 
 KINDS = ("perception_miss", "misclassification", "pose_noise", "grasp_slip",
          "platform_drop", "blocked_path", "object_moved")

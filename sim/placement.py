@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from agent.errors import SimError
+from domains.errors import SimError
 from sim import ik
 from sim.grasp import grasp_tcp_z, jaw_envelope, open_width
 

@@ -10,7 +10,7 @@ import argparse
 from collections.abc import Sequence
 from pathlib import Path
 
-from agent.errors import AgentError
+from domains.errors import AgentError
 
 
 def _parse_objects(items: Sequence[str]) -> dict[str, list[str]]:

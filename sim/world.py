@@ -24,9 +24,9 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 
-from agent.arena import load_arena
-from agent.catalogue import load_catalogue
-from agent.errors import SimError
+from domains.arena import load_arena
+from domains.catalogue import load_catalogue
+from domains.errors import SimError
 from sim import camera as cam
 from sim import model as m
 from sim import scene

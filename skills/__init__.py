@@ -8,7 +8,7 @@ For the episode loop:
     while skill.update() is Status.RUNNING:      # once per sim step, never blocks
         world.step()
     out = skill.outcome                           # SkillOutcome
-    out.to_result(request.id)                     # agent.exec_interface.SkillResult
+    out.to_result(request.id)                     # domains.skill_contract.SkillResult
     out.observations.objects_at                   # perceive: (Seen(type, pose, pixels), ...)
     out.observations.holding                      # type in the gripper or None
     out.observations.platform                     # slot -> type or None

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from agent.errors import SkillError
+from domains.errors import SkillError
 from sim.angles import wrap
 from skills.base import Skill
 from skills.move_base_safe import BASE_REASONS, POSE_TOL_M, POSE_TOL_RAD

@@ -23,13 +23,13 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, ClassVar
 
-from agent.errors import SkillError
-from agent.exec_interface import REASONS as KB_REASONS
-from agent.exec_interface import SkillResult
+from domains.errors import SkillError
+from domains.skill_contract import REASONS as KB_REASONS
+from domains.skill_contract import SkillResult
 from skills.memory import PerceptionMemory, Seen, memory_for
 
 if TYPE_CHECKING:
-    from agent.arena import Place
+    from domains.arena import Place
     from sim.control import Control
     from sim.world import World
 

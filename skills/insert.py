@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from agent.errors import SkillError
+from domains.errors import SkillError
 from sim.grasp import release_tcp_z
 from sim.robot import Pose
 from sim.scene import CONTAINER_WALL

@@ -13,15 +13,20 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import ClassVar
 
-from skills.base import Skill
+from skills.base import Skill, Status
+from skills.insert import Insert
+from skills.pick import Pick
+from skills.place import Place
+from skills.stage import Stage
+from skills.unstage import Unstage
 
 ArgMap = Callable[[tuple[str, ...]], tuple[str, ...]]
 
 
 class MacroSkill(Skill):
-    """Runs `STEPS` (state name, primitive action, argument mapping) in order."""
+    """Runs `STEPS` (state name, primitive skill class, argument mapping) in order."""
 
-    STEPS: ClassVar[tuple[tuple[str, str, ArgMap], ...]] = ()
+    STEPS: ClassVar[tuple[tuple[str, type[Skill], ArgMap], ...]] = ()
 
     def __init_subclass__(cls, **kw) -> None:
         super().__init_subclass__(**kw)
@@ -29,9 +34,7 @@ class MacroSkill(Skill):
         cls.START = cls.STEPS[0][0]
 
     def __init__(self, budget_s: float | None = None) -> None:
-        from skills.registry import SKILLS
-
-        self.step_skills = {state: SKILLS[action] for state, action, _ in self.STEPS}
+        self.step_skills = {state: skill for state, skill, _ in self.STEPS}
         default = sum(s.budget_s for s in self.step_skills.values())
         super().__init__(budget_s if budget_s is not None else default)
         self.child: Skill | None = None
@@ -42,8 +45,6 @@ class MacroSkill(Skill):
         self.children = []
 
     def _run_step(self) -> None:
-        from skills.base import Status
-
         state = self.state
         if self.entering:
             _, _, argmap = next(s for s in self.STEPS if s[0] == state)
@@ -72,8 +73,8 @@ class PickStage(MacroSkill):
 
     action = "pick_stage"
     arities = (6,)
-    STEPS = (("PICK", "pick", lambda a: (a[0], a[1], a[2], a[3])),
-             ("STAGE", "stage", lambda a: (a[0], a[3], a[4], a[5])))
+    STEPS = (("PICK", Pick, lambda a: (a[0], a[1], a[2], a[3])),
+             ("STAGE", Stage, lambda a: (a[0], a[3], a[4], a[5])))
 
 
 class PickInsert(MacroSkill):
@@ -81,8 +82,8 @@ class PickInsert(MacroSkill):
 
     action = "pick_insert"
     arities = (5,)
-    STEPS = (("PICK", "pick", lambda a: (a[0], a[2], a[3], a[4])),
-             ("INSERT", "insert", lambda a: (a[0], a[1], a[4], a[3], a[2])))
+    STEPS = (("PICK", Pick, lambda a: (a[0], a[2], a[3], a[4])),
+             ("INSERT", Insert, lambda a: (a[0], a[1], a[4], a[3], a[2])))
 
 
 class UnstagePlace(MacroSkill):
@@ -90,8 +91,8 @@ class UnstagePlace(MacroSkill):
 
     action = "unstage_place"
     arities = (6,)
-    STEPS = (("UNSTAGE", "unstage", lambda a: (a[0], a[3])),
-             ("PLACE", "place", lambda a: (a[0], a[1], a[2], a[3])))
+    STEPS = (("UNSTAGE", Unstage, lambda a: (a[0], a[3])),
+             ("PLACE", Place, lambda a: (a[0], a[1], a[2], a[3])))
 
 
 class UnstageInsert(MacroSkill):
@@ -99,5 +100,5 @@ class UnstageInsert(MacroSkill):
 
     action = "unstage_insert"
     arities = (7,)
-    STEPS = (("UNSTAGE", "unstage", lambda a: (a[0], a[4])),
-             ("INSERT", "insert", lambda a: (a[0], a[1], a[4], a[3], a[2])))
+    STEPS = (("UNSTAGE", Unstage, lambda a: (a[0], a[4])),
+             ("INSERT", Insert, lambda a: (a[0], a[1], a[4], a[3], a[2])))

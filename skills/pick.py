@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from agent.errors import SkillError
+from domains.errors import SkillError
 from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from skills.manipulation import ManipulationSkill
 from skills.memory import Seen

@@ -15,7 +15,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from agent.errors import SimError, SkillError
+from domains.errors import SimError, SkillError
 from sim.grasp import release_tcp_z
 from sim.placement import GAP, _corners, table_poses
 from sim.robot import Pose

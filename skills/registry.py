@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from agent.errors import SkillError
+from domains.errors import SkillError
 from skills.align_base import AlignBase
 from skills.base import Skill
 from skills.insert import Insert

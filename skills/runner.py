@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from agent.errors import SkillError
+from domains.errors import SkillError
 from skills.base import SkillOutcome, Status
 from skills.registry import create
 

@@ -1,5 +1,5 @@
 ;;; expand-planner.clp -- expansion by the planner: a SELECTED goal is handed to Python
-;;; (plan-goal, agent/expansion.py), which snapshots the beliefs, calls Fast Downward and
+;;; (plan-goal, agent/kb/expansion.py), which snapshots the beliefs, calls Fast Downward and
 ;;; asserts the validated plan as plan / plan-action facts. Planning outcomes come back
 ;;; as values: EXPANDED, or FAILED / REJECTED with a message.
 

@@ -1,5 +1,5 @@
 ;;; functions.clp -- helpers the core and strategy rules share (loaded after templates).
-;;; Python functions (registered by agent/gateway.py, one list): next-id, plan-goal,
+;;; Python functions (registered by agent/kb/gateway.py, one list): next-id, plan-goal,
 ;;; log-info, now.
 
 ;;; Replace parameter indices in ?args by the values of ?values; keep constants.

@@ -2,7 +2,7 @@
 ;;; Vocabulary of the CLIPS Executive (Niemueller et al., ICAPS 2019): goals, plans,
 ;;; plan actions; world facts mirror PDDL atoms as generic wm-facts.
 
-;;; ---- the action model, loaded from the PDDL domain file (agent/pddl_facts.py) ----
+;;; ---- the action model, loaded from the PDDL domain file (agent/kb/pddl_facts.py) ----
 ;;; Literal args: an INTEGER k is the k-th operator parameter, a SYMBOL is a constant.
 (deftemplate domain-operator
   (slot name (type SYMBOL))
@@ -151,7 +151,7 @@
   (multislot args (type SYMBOL))
   (slot negated (type SYMBOL) (allowed-symbols FALSE TRUE)))
 
-;;; ---- the execution interface (agent/exec_interface.py) ----
+;;; ---- the execution interface (domains/skill_contract.py) ----
 ;;; Out: a skill to run. In: its result, and sensor observations.
 (deftemplate skill-request
   (slot id (type INTEGER))

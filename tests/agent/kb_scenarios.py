@@ -10,9 +10,9 @@ from typing import Any
 
 from scripted_skills import Script, ScriptedSkills, drive
 
-from agent.exec_interface import Observation
-from agent.executive import Executive
-from agent.taskspec import parse_task
+from agent.kb.executive import Executive
+from domains.skill_contract import Observation
+from domains.taskspec import parse_task
 from planning.reference import load_cost_table
 
 # The 2016 reference problem: o1 on S1, o2 on S4, o3 on S2, all to S5 (optimal cost 31).

@@ -13,8 +13,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from agent.exec_interface import Observation, SkillRequest, SkillResult
-from agent.executive import Executive
+from agent.kb.executive import Executive
+from domains.skill_contract import Observation, SkillRequest, SkillResult
 
 
 @dataclass

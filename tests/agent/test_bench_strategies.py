@@ -15,11 +15,12 @@ from typing import Any
 
 import pytest
 
-from agent import bench_backends, bench_report
-from agent.bench_stats import mean_ci, wilson
-from agent.bench_strategies import EpisodeJob, run_job
-from agent.cli import main
-from agent.task_files import read_task_file
+from agent.bench import backends as bench_backends
+from agent.bench import report as bench_report
+from agent.bench.stats import mean_ci, wilson
+from agent.bench.strategies import EpisodeJob, run_job
+from agent.cli.main import main
+from domains.task_files import read_task_file
 
 ORDER = ["none", "light", "moderate", "harsh"]
 TINY_TASKS = ("BTT<initialsituation(<S1,R20>);goalsituation(<S2,R20>)>\n"
@@ -162,8 +163,8 @@ def test_a_crashed_episode_is_an_error_row() -> None:
 
 
 def test_the_shipped_task_set_holds_five_5_object_btt_tasks() -> None:
-    from agent.catalogue import load_catalogue
-    from agent.taskspec import parse_task
+    from domains.catalogue import load_catalogue
+    from domains.taskspec import parse_task
 
     lines = read_task_file("bench-5")
     assert len(lines) == 5

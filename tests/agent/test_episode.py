@@ -14,8 +14,8 @@ import pytest
 
 from agent.episode import EpisodeConfig, run_episode
 from agent.replay import replay
-from agent.task_files import read_task_file
 from agent.trace import read_trace, strip_wall
+from domains.task_files import read_task_file
 
 SUMMARY_KEYS = {"status", "goals_total", "goals_achieved", "sim_time_s", "wall_time_s",
                 "actions", "failed_actions", "replans", "planning_time_s"}
@@ -102,9 +102,9 @@ def test_default_episode_dynamic_completes_under_a_minute(tmp_path: Path) -> Non
 
 def test_sim_and_fact_base_name_every_instance_alike() -> None:
     """A place listed twice: the sim must count instances per type in task order, as
-    agent.task_world does, so r20-2 is the one on S2 in both."""
+    domains.task_world does, so r20-2 is the one on S2 in both."""
     from agent.episode import Episode
-    from agent.task_world import task_world
+    from domains.task_world import task_world
 
     spec = ("BTT<initialsituation(<S1,R20><S2,R20><S1,R20>);"
             "goalsituation(<S5,line(R20,R20,R20)>)>")

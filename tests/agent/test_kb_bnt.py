@@ -8,9 +8,9 @@ from __future__ import annotations
 import pytest
 from scripted_skills import Script, ScriptedSkills, drive
 
-from agent.executive import Executive
-from agent.strategies import load_strategies
-from agent.taskspec import parse_task
+from agent.kb.executive import Executive
+from agent.kb.strategies import load_strategies
+from domains.taskspec import parse_task
 
 BNT = "BNT<(S5,S,3)(S6,N,3)(S7,N,3)(S3,S,3)>"
 EXPECTED = [

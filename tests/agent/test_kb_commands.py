@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from agent.bench_kb import measure
-from agent.cli import main
+from agent.bench.kb import measure
+from agent.cli.main import main
 
 
 def test_check_rules_reports_file_line_and_exits_nonzero(

@@ -6,14 +6,14 @@ from __future__ import annotations
 import pytest
 from kb_scenarios import TASK_2016
 
-from agent.bench_kb import TASK_5
-from agent.errors import RulesError, SkillError
-from agent.exec_interface import Observation, SkillResult
-from agent.executive import Executive
-from agent.snapshot import beliefs
-from agent.taskspec import parse_task
+from agent.bench.kb import TASK_5
+from agent.kb.executive import Executive
+from agent.kb.snapshot import beliefs
+from domains.errors import RulesError, SkillError
+from domains.skill_contract import Observation, SkillResult
+from domains.taskspec import parse_task
+from domains.world import GoalSpec, WorldState
 from planning.reference import load_cost_table
-from planning.world import GoalSpec, WorldState
 
 
 def _one_object(**kwargs: object) -> WorldState:

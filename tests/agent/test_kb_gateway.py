@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from agent.errors import RulesError
-from agent.gateway import PYTHON_FUNCTIONS, Gateway
-from agent.strategies import get_strategy
+from agent.kb.gateway import PYTHON_FUNCTIONS, Gateway
+from agent.kb.strategies import get_strategy
+from domains.errors import RulesError
 
 
 def _write(tmp_path: Path, name: str, text: str) -> Path:

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from agent.errors import PlanningError
-from agent.paths import domain_dir
-from agent.pddl_facts import Literal, load_domain
+from agent.kb.pddl_facts import Literal, load_domain
+from domains.errors import PlanningError
+from domains.paths import domain_dir
 
 
 def test_atwork_domain_operators() -> None:
@@ -53,7 +53,7 @@ def test_missing_domain_file(tmp_path: Path) -> None:
 
 
 def test_executive_refuses_to_start_on_a_bad_domain(tmp_path: Path) -> None:
-    from agent.executive import Executive
+    from agent.kb.executive import Executive
 
     bad = tmp_path / "cond.pddl"
     bad.write_text("(define (domain d)\n  (:requirements :strips :conditional-effects)\n"

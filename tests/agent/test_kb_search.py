@@ -11,9 +11,9 @@ from collections.abc import Mapping
 
 from kb_scenarios import TASK_2016
 
-from agent.exec_interface import Observation, SkillResult
-from agent.executive import Executive
-from agent.taskspec import parse_task
+from agent.kb.executive import Executive
+from domains.skill_contract import Observation, SkillResult
+from domains.taskspec import parse_task
 from planning.reference import load_cost_table
 
 

@@ -7,13 +7,13 @@ import json
 from kb_scenarios import TASK_2016
 from scripted_skills import ScriptedSkills
 
-from agent.exec_interface import SkillResult
-from agent.executive import Executive
-from agent.snapshot import beliefs, planning_world
-from agent.task_world import task_world
-from agent.taskspec import parse_task
+from agent.kb.executive import Executive
+from agent.kb.snapshot import beliefs, planning_world
+from domains.skill_contract import SkillResult
+from domains.task_world import task_world
+from domains.taskspec import parse_task
+from domains.world import GoalSpec, WorldState
 from planning.reference import load_cost_table
-from planning.world import GoalSpec, WorldState
 
 
 def test_world_round_trip_through_the_fact_base() -> None:

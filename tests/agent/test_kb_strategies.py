@@ -182,8 +182,8 @@ def test_rules_only_matches_the_planner_on_the_2016_task(capsys: pytest.CaptureF
 def test_rules_only_completes_other_tasks_like_the_planner(spec: str) -> None:
     from scripted_skills import ScriptedSkills, drive
 
-    from agent.executive import Executive
-    from agent.taskspec import parse_task
+    from agent.kb.executive import Executive
+    from domains.taskspec import parse_task
     from planning.reference import load_cost_table
 
     done = {}

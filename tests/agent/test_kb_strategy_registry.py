@@ -8,10 +8,10 @@ import pytest
 from kb_scenarios import TASK_2016
 from scripted_skills import ScriptedSkills, drive
 
-from agent.errors import ConfigError
-from agent.executive import Executive
-from agent.strategies import get_strategy, load_strategies
-from agent.taskspec import parse_task
+from agent.kb.executive import Executive
+from agent.kb.strategies import get_strategy, load_strategies
+from domains.errors import ConfigError
+from domains.taskspec import parse_task
 from planning.reference import load_cost_table
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from agent.cli import main
+from agent.cli.main import main
 from agent.replay import replay
 from agent.trace import TraceError, TraceWriter, read_trace, strip_wall
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from agent.paths import domain_dir
+from domains.paths import domain_dir
 from planning.problem import write_problem
 from planning.reference import load_cost_table, reference_world
 

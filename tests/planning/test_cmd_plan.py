@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from agent.cli import main
+from agent.cli.main import main
 
 
 def test_default_is_the_reference_problem(capsys):

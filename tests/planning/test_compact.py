@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from agent.errors import PlanningError
-from agent.paths import domain_dir
+from domains.errors import PlanningError
+from domains.paths import domain_dir
+from domains.world import GoalSpec, WorldState
 from planning.compact import expand_compact_plan
 from planning.configs import CONFIGS
 from planning.fd import PlanStatus, run_planner
@@ -14,7 +15,6 @@ from planning.plan import GroundAction
 from planning.problem import write_problem
 from planning.randomtask import cost_range_world, random_world, uniform_costs
 from planning.validate import replay
-from planning.world import GoalSpec, WorldState
 
 
 def _plan_compact_and_expand(world, costs, tmp_path):

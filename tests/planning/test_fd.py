@@ -6,13 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from agent.paths import domain_dir
+from domains.paths import domain_dir
+from domains.world import GoalSpec, WorldState
 from planning.configs import CONFIGS
 from planning.fd import PlanStatus, locate_planner, run_planner
 from planning.problem import write_problem
 from planning.randomtask import random_world
 from planning.validate import validate_files
-from planning.world import GoalSpec, WorldState
 
 
 def test_planner_is_found_in_the_wheel():

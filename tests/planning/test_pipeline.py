@@ -7,8 +7,8 @@ import time
 
 import pytest
 
-from agent.errors import PlanningError
-from agent.paths import domain_dir
+from domains.errors import PlanningError
+from domains.paths import domain_dir
 from planning.fd import FoundPlan, PlanStatus, RunResult
 from planning.pddl_model import load_domain, parse_problem
 from planning.pipeline import _validated, plan_files, plan_world

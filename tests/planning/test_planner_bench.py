@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 
-from agent.cli import main
+from agent.cli.main import main
 
 
 def test_tiny_bench_writes_csv_and_png(tmp_path, capsys):

@@ -6,11 +6,11 @@ import re
 
 import pytest
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
+from domains.world import GoalSpec, WorldState
 from planning.problem import assign_goals, write_problem
 from planning.randomtask import random_world
 from planning.reference import reference_world
-from planning.world import GoalSpec, WorldState
 
 
 def test_every_ordered_pair_has_a_path_length(ref_costs):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.pddl_model import parse_domain, parse_problem
 from planning.plan import GroundAction, parse_plan_text
 from planning.validate import validate_files, validate_with_up

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from agent.errors import ConfigError
+from domains.errors import ConfigError
 from sim.faults import FaultProfile, FaultSampler, load_profile, profile_names
 from sim.world import World
 

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from agent.arena import load_arena
-from agent.catalogue import load_catalogue
+from domains.arena import load_arena
+from domains.catalogue import load_catalogue
 from sim import ik
 from sim import model as m
 from sim.arm import configurations

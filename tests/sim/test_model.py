@@ -98,7 +98,7 @@ def test_fingers_stock_and_wide():
     palm = next(link for link in stock.iter("link") if link.get("name") == "gripper_palm_link")
     assert _floats(palm.find("collision/geometry/box").get("size")) == (0.05, 0.094, 0.054)
     # The default (wide custom fingers) opens wide enough for every catalogue object.
-    from agent.catalogue import load_catalogue
+    from domains.catalogue import load_catalogue
 
     cat = load_catalogue()
     widest = max(min(t.size[0], t.size[1]) for n, t in cat.items() if not t.container)

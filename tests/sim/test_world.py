@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from agent.errors import SimError
-from sim import bench
+from agent.bench import sim as bench
+from domains.errors import SimError
 from sim.world import World
 
 INITIAL = {"S1": ["R20", "M20", "R20"], "S2": ["F20_20_B", "CONTAINER_B"]}

@@ -7,8 +7,8 @@ from typing import ClassVar
 import pytest
 from skillkit import GRIPPER, ROBOT, make_world
 
-from agent.errors import SkillError
-from agent.exec_interface import SkillResult
+from domains.errors import SkillError
+from domains.skill_contract import SkillResult
 from skills.base import Skill, Status
 from skills.registry import create
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from skills import bench
+from agent.bench import skills as bench
 
 
 def test_bench_kinematic_single_run(capsys):

@@ -7,9 +7,9 @@ import re
 import pytest
 from skillkit import make_world
 
-from agent.errors import SkillError
-from agent.exec_interface import REASONS as KB_REASONS
-from agent.paths import domain_dir
+from domains.errors import SkillError
+from domains.paths import domain_dir
+from domains.skill_contract import REASONS as KB_REASONS
 from skills.base import REASONS, Skill
 from skills.registry import SKILLS, actions, create
 

@@ -1,0 +1,1 @@
+"""Every benchmark (kb, sim, skills, planner, strategies), its reports, statistics and backends."""

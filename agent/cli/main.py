@@ -1,0 +1,83 @@
+"""The `youbot-agent` command line: a registry of subcommands, each in a module of its own.
+
+A command module defines `add_arguments(parser)` and `run(args) -> int`. Only the
+chosen command's module is imported, so `youbot-agent parse-task` does not pay
+for PyBullet or unified-planning. The CLI is the only place that maps
+`AgentError` to an exit code (1); argparse usage errors exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+from collections.abc import Sequence
+
+from domains.errors import AgentError
+
+# name -> (module, one-line help). Order is the order shown by --help.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("agent.cli.run", "run one episode in PyBullet (default: a 3-object BTT, headless)"),
+    "plan": ("agent.cli.plan", "plan a task string or a PDDL domain/problem with Fast Downward"),
+    "parse-task": ("agent.cli.parse_task", "parse a referee-box task string and print it"),
+    "check-rules": ("agent.cli.check_rules", "load .clp files into a fresh CLIPS, report errors"),
+    "replay": ("agent.cli.replay", "reconstruct the beliefs at any step of a trace"),
+    "bench": ("agent.cli.bench", "benchmarks: planner, kb, sim, strategies"),
+}
+
+EPILOG = """examples:
+  youbot-agent run                                   # the default BTT episode, headless
+  youbot-agent parse-task 'BNT<(S5,S,3)(S6,N,3)>' --json
+  youbot-agent plan --task 'BTT<initialsituation(<S1,o1>);goalsituation(<S5,o1>)>'
+  youbot-agent bench planner --quick
+Run 'youbot-agent COMMAND --help' for a command's options."""
+
+
+def _root_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="youbot-agent",
+        description="A CLIPS + Fast Downward agent for a simulated KUKA youBot (RoboCup@Work).",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="more log output (-v info, -vv debug)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Parse `argv`, run the chosen command, and return its exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # Find the command word without importing every command module.
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    module = importlib.import_module(COMMANDS[chosen][0]) if chosen in COMMANDS else None
+
+    parser = _root_parser()
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (_module_name, help_text) in COMMANDS.items():
+        if name == chosen and module is not None:
+            cmd = sub.add_parser(
+                name,
+                help=help_text,
+                description=(module.__doc__ or help_text).strip(),
+                formatter_class=argparse.RawDescriptionHelpFormatter,
+            )
+            module.add_arguments(cmd)
+        else:
+            sub.add_parser(name, help=help_text)
+    args = parser.parse_args(argv)
+    if module is None:
+        parser.print_help()
+        return 2
+
+    level = {0: logging.WARNING, 1: logging.INFO}.get(args.verbose, logging.DEBUG)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(module.run(args) or 0)
+    except AgentError as exc:
+        print(f"youbot-agent {chosen}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"youbot-agent {chosen}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,1 @@
+"""The knowledge base: CLIPS gateway, executive, plan expansion, KB snapshots, strategy registry."""

@@ -1,0 +1,313 @@
+"""The one owner of the `clips.Environment`: loading, Python functions, fact changes, runs.
+
+Everything that touches CLIPS goes through `Gateway`:
+
+- `load(paths)` loads `.clp` files in the given order; a syntax error or a call
+  of an unknown function raises `RulesError("file:line: message")` (captured
+  from CLIPS' own error output by a router that also forwards to `logging`).
+- The Python functions rules may call are declared in ONE list,
+  `PYTHON_FUNCTIONS`; every name is registered before any rule file loads, so a
+  rule calling anything else fails at load time. Handlers are supplied by name.
+- `run(limit)` runs at most `limit` rule firings and returns the number fired;
+  afterwards it checks the CLIPS error state and any exception a callback
+  raised (callbacks catch, halt the engine after the current rule, and the
+  gateway re-raises as `RulesError` when the run returns).
+- `assert_fact(template, **slots)` / `retract(fact)` / `modify(...)` are the
+  fast path: cached templates, `clips.Symbol` conversion, no `assert_string`.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import time
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import clips
+
+from domains.errors import RulesError
+
+log = logging.getLogger("agent.clips")
+
+# name in CLIPS -> what it does. The only functions rules may call from Python.
+PYTHON_FUNCTIONS: dict[str, str] = {
+    "next-id": "a fresh integer id (plan actions, skill requests, goals, mismatches)",
+    "plan-goal": "expand goal ?id with the planner; returns (EXPANDED|FAILED|REJECTED message)",
+    "log-info": "log a message from the rules (logger agent.rules)",
+    "now": "seconds since the gateway was created (float)",
+    "trace-event": "record a lifecycle change (goal, plan-action, task) for the trace",
+}
+
+_ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")
+_CAPTURED = ("stdout", "stderr", "stdwrn")
+_WATCH_PREFIXES = ("==> f-", "<== f-", "FIRE ")
+
+
+@dataclass(frozen=True)
+class LoadProblem:
+    """One error CLIPS reported while loading a file."""
+
+    file: str
+    line: int | None
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line is not None else self.file
+        return f"{where}: {self.message}"
+
+
+class _CaptureRouter(clips.Router):
+    """Forwards CLIPS output to `logging` line by line and keeps recent error lines."""
+
+    def __init__(self) -> None:
+        super().__init__("youbot-agent-router", 40)
+        self._partial: dict[str, str] = {}
+        self.errors: list[str] = []
+        self.loading = False  # load errors are raised as RulesError: log them at debug
+        self.watcher: Callable[[str], None] | None = None  # gets `(watch ...)` lines
+
+    def query(self, name: str) -> bool:
+        return name in _CAPTURED
+
+    def write(self, name: str, message: str) -> None:
+        text = self._partial.get(name, "") + message
+        *lines, rest = text.split("\n")
+        self._partial[name] = rest
+        for line in lines:
+            if not line.strip():
+                continue
+            if name == "stderr":
+                self.errors.append(line)
+                (log.debug if self.loading else log.error)(line)
+            elif name == "stdwrn":
+                log.warning(line)
+            elif self.watcher is not None and line.startswith(_WATCH_PREFIXES):
+                self.watcher(line)
+            else:
+                log.info(line)
+
+    def flush(self) -> None:
+        for name, rest in list(self._partial.items()):
+            if rest.strip():
+                self.write(name, "\n")
+
+    def take_errors(self) -> list[str]:
+        self.flush()
+        out, self.errors = self.errors, []
+        return out
+
+
+class _String(str):
+    """Marks a value for a STRING slot (plain `str` values become symbols)."""
+
+
+_Symbol = clips.Symbol
+_PASS = frozenset((clips.Symbol, int, float))
+
+
+def _to_clips(value: Any) -> Any:
+    """A Python value for a CLIPS slot: str -> SYMBOL, None -> nil, bool -> TRUE/FALSE."""
+    kind = type(value)
+    if kind is str:
+        return _Symbol(value)
+    if kind in _PASS:
+        return value
+    if kind is list or kind is tuple:
+        return [_Symbol(v) if type(v) is str else _to_clips(v) for v in value]
+    if kind is _String:
+        return str(value)
+    if value is None:
+        return _Symbol("nil")
+    if kind is bool:
+        return _Symbol("TRUE" if value else "FALSE")
+    if isinstance(value, str):
+        return _Symbol(value)
+    raise TypeError(f"cannot pass {value!r} to CLIPS")
+
+
+class Gateway:
+    """A CLIPS environment with the project's loading, callback and error rules."""
+
+    def __init__(self, handlers: Mapping[str, Callable[..., Any]] | None = None) -> None:
+        handlers = dict(handlers or {})
+        unknown = sorted(set(handlers) - set(PYTHON_FUNCTIONS))
+        if unknown:
+            raise RulesError(f"handlers for undeclared functions {unknown}; "
+                             f"declared: {sorted(PYTHON_FUNCTIONS)}")
+        self.env = clips.Environment()
+        self._router = _CaptureRouter()
+        self.env.add_router(self._router)
+        self._callback_error: tuple[str, BaseException] | None = None
+        self._templates: dict[str, clips.Template] = {}
+        self._next_id = 0
+        self._t0 = time.monotonic()
+        self.loaded: list[Path] = []
+        defaults: dict[str, Callable[..., Any]] = {
+            "next-id": self.next_id,
+            "log-info": lambda *parts: logging.getLogger("agent.rules").info(
+                "".join(str(p) for p in parts)),
+            "now": lambda: time.monotonic() - self._t0,
+            "trace-event": lambda *_event: None,
+        }
+        self._handlers = {**defaults, **handlers}
+        for name in PYTHON_FUNCTIONS:
+            self.env.define_function(self._wrap(name), name=name)
+
+    # ---- callbacks ----
+    def _wrap(self, name: str) -> Callable[..., Any]:
+        def call(*args: Any) -> Any:
+            handler = self._handlers.get(name)
+            try:
+                if handler is None:
+                    raise RulesError(f"no Python handler installed for ({name})")
+                result = handler(*args)
+            except Exception as exc:
+                if self._callback_error is None:
+                    self._callback_error = (name, exc)
+                self.env.eval("(halt)")  # no further rule fires; run() then raises
+                return clips.Symbol("FALSE")
+            return _to_clips(result) if result is not None else clips.Symbol("nil")
+
+        call.__name__ = name.replace("-", "_")
+        return call
+
+    def set_handler(self, name: str, handler: Callable[..., Any]) -> None:
+        """Install the Python side of a declared function (e.g. `plan-goal`)."""
+        if name not in PYTHON_FUNCTIONS:
+            raise RulesError(f"({name}) is not a declared function; declared: "
+                             f"{sorted(PYTHON_FUNCTIONS)}")
+        self._handlers[name] = handler
+
+    def next_id(self) -> int:
+        """A fresh integer id, shared by rules and Python."""
+        self._next_id += 1
+        return self._next_id
+
+    @property
+    def id_counter(self) -> int:
+        """The last id handed out (saved with snapshots)."""
+        return self._next_id
+
+    @id_counter.setter
+    def id_counter(self, value: int) -> None:
+        self._next_id = int(value)
+
+    # ---- loading ----
+    def load(self, paths: Iterable[str | Path]) -> None:
+        """Load `.clp` files in order; raise `RulesError` naming file and line on failure."""
+        for path in paths:
+            path = Path(path)
+            if not path.is_file():
+                raise RulesError(f"{path}: rule file not found")
+            self._router.take_errors()
+            self._router.loading = True
+            try:
+                self.env.load(str(path))
+            except clips.CLIPSError as exc:
+                problems = parse_load_errors(self._router.take_errors(), str(path))
+                text = "; ".join(str(p) for p in problems) or f"{path}: {exc}"
+                raise RulesError(text) from None
+            finally:
+                self._router.loading = False
+            leftover = parse_load_errors(self._router.take_errors(), str(path))
+            if leftover:
+                raise RulesError("; ".join(str(p) for p in leftover))
+            self.loaded.append(path)
+        self._templates.clear()
+
+    def watch(self, listener: Callable[[str], None]) -> None:
+        """Send every fact change and rule firing to `listener`, one CLIPS watch line each
+        (`==> f-12 (fact)`, `<== f-12 (fact)`, `FIRE 3 rule: f-1,f-2`), for the trace."""
+        self._router.watcher = listener
+        self.env.eval("(watch facts)")
+        self.env.eval("(watch rules)")
+
+    def reset(self) -> None:
+        """`(reset)`: remove all facts (rules and templates stay)."""
+        self.env.reset()
+        self._check("reset")
+
+    # ---- facts ----
+    def template(self, name: str) -> clips.Template:
+        """A cached template; `RulesError` if no loaded file defines it."""
+        tpl = self._templates.get(name)
+        if tpl is None:
+            try:
+                tpl = self.env.find_template(name)
+            except LookupError:
+                raise RulesError(f"unknown template {name!r}") from None
+            self._templates[name] = tpl
+        return tpl
+
+    def assert_fact(self, template: str, **slots: Any) -> clips.TemplateFact:
+        """Assert a fact; str values become symbols (pass `clips_string()` for STRING slots)."""
+        conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
+        try:
+            return self.template(template).assert_fact(**conv)
+        except (TypeError, ValueError, clips.CLIPSError) as exc:
+            raise RulesError(f"cannot assert ({template} {conv}): {exc}") from None
+
+    def modify(self, fact: clips.TemplateFact, **slots: Any) -> None:
+        """Modify slots of a template fact."""
+        conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
+        fact.modify_slots(**conv)
+
+    @staticmethod
+    def retract(fact: clips.TemplateFact) -> None:
+        """Retract a fact."""
+        fact.retract()
+
+    def facts(self, template: str | None = None) -> Iterator[clips.TemplateFact]:
+        """All facts, or those of one template, in fact-index order."""
+        if template is None:
+            yield from self.env.facts()
+            return
+        yield from self.template(template).facts()
+
+    def find(self, template: str, **slots: Any) -> list[clips.TemplateFact]:
+        """Facts of `template` whose slots equal the given values."""
+        want = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
+        want = {k: tuple(v) if isinstance(v, list) else v for k, v in want.items()}
+        return [f for f in self.facts(template) if all(f[k] == v for k, v in want.items())]
+
+    # ---- running ----
+    def run(self, limit: int | None = None) -> int:
+        """Fire at most `limit` rules (None: to quiescence); return the number fired."""
+        fired = self.env.run(limit) if limit is not None else self.env.run()
+        self._check("run")
+        return fired
+
+    def _check(self, what: str) -> None:
+        pending, self._callback_error = self._callback_error, None
+        state = self.env.error_state
+        errors = self._router.take_errors()
+        if state is not None:
+            self.env.clear_error_state()
+        if pending is not None:
+            name, exc = pending
+            raise RulesError(f"({name}) raised {type(exc).__name__}: {exc}") from exc
+        if state is not None:
+            detail = "; ".join(errors) if errors else str(state)
+            raise RulesError(f"CLIPS error during {what}: {detail}")
+
+
+def clips_string(text: str) -> _String:
+    """Wrap `text` so `Gateway.assert_fact` stores it as a CLIPS string, not a symbol."""
+    return _String(text)
+
+
+def parse_load_errors(lines: list[str], default_file: str) -> list[LoadProblem]:
+    """Turn CLIPS error output into `file:line: message` problems."""
+    problems = []
+    for line in lines:
+        match = _ERROR_RE.search(line)
+        if match:
+            problems.append(LoadProblem(match["file"], int(match["line"]),
+                                        match["msg"].strip()))
+    if not problems and lines:
+        text = " ".join(line.strip() for line in lines if line.strip() != "ERROR:")
+        problems.append(LoadProblem(default_file, None, text))
+    return problems

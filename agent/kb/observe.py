@@ -1,0 +1,60 @@
+"""Turn a skill's sensor readings (by type) into knowledge-base observations (by instance).
+
+Skills report what they saw in types, because objects of one type are
+interchangeable to perception. The fact base reasons about instances. The
+mapping uses the current beliefs: a platform slot that shows the type of the
+object believed staged there confirms that object; a table that shows `n`
+objects of a type confirms the first `n` instances believed there, and a seen
+object of a type not believed there stands for an instance of that type
+believed on some other table (an object someone moved), or else for a LOST
+instance of that type (found again).
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Mapping
+
+from domains.skill_contract import Observation
+from domains.world import WorldState
+
+
+def _type_of(world: WorldState, obj: str) -> str:
+    return world.objects.get(obj, "")
+
+
+def platform_observation(world: WorldState, platform: Mapping[str, str | None]) -> Observation:
+    """The believed-staged objects that the platform monitor confirms (slot and type)."""
+    seen = [obj for obj, slot in sorted(world.stored.items())
+            if platform.get(slot) is not None and platform.get(slot) == _type_of(world, obj)]
+    return Observation.platform(*seen)
+
+
+def location_observation(world: WorldState, location: str, seen_types: list[str],
+                         lost: Mapping[str, str] | None = None) -> Observation:
+    """Instances at `location` matching the recognised types (see the module docstring);
+    `lost` maps LOST instances (not in `world`) to their types."""
+    wanted = Counter(seen_types)
+    here = sorted(o for o, loc in world.on.items() if loc == location)
+    names: list[str] = []
+    for obj in here:
+        kind = _type_of(world, obj)
+        if wanted[kind] > 0:
+            names.append(obj)
+            wanted[kind] -= 1
+    elsewhere = sorted(o for o, loc in world.on.items()
+                       if loc != location and o not in world.inserted)
+    candidates = [(obj, _type_of(world, obj)) for obj in elsewhere]
+    candidates += sorted((lost or {}).items())
+    for obj, kind in candidates:
+        if wanted[kind] > 0:
+            names.append(obj)
+            wanted[kind] -= 1
+    return Observation.seen_at(location, *names)
+
+
+def gripper_observation(world: WorldState, held_type: str | None) -> Observation:
+    """The believed-held object if the grasp monitor reads its type, else an empty gripper."""
+    if world.holding is not None and held_type == _type_of(world, world.holding):
+        return Observation.gripper(world.holding)
+    return Observation.gripper()

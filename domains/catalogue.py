@@ -1,0 +1,186 @@
+"""The object catalogue: RoboCup@Work object types with shape, size, mass, colour, grasp width.
+
+Loaded from `domains/atwork/objects.yaml` (`load_catalogue()`), a mapping from the
+canonical type name (`R20`, `S40_40_G`, `CONTAINER_B`, ...) to `ObjectType`.
+`resolve_type(token)` maps a task-string token to a canonical name: catalogue names
+case-insensitively, aliases (`V20` -> `R20`), and generic tokens matching the
+catalogue's `generic.pattern` (`o1`, `o2`, ...: the symbolic objects of the reference
+examples) which resolve to themselves in lower case and take the generic template's
+shape. `Catalogue.resolve` returns None for any other token so that callers report it
+their way (the task parser names the column); the module-level `resolve_type` raises
+ConfigError.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, replace
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from domains.errors import ConfigError
+from domains.paths import domain_dir
+from domains.yaml_files import load_yaml
+
+SHAPES = ("box", "cylinder")
+
+
+@dataclass(frozen=True)
+class ObjectType:
+    """One object type: primitive shape, bounding size (x, y, z) in m, mass, colour."""
+
+    name: str
+    shape: str
+    size: tuple[float, float, float]
+    mass_kg: float
+    rgba: tuple[float, float, float, float]
+    container: bool = False
+    cavity_plate: bool = False
+    grasp_width: float | None = None  # extent across the fingers; None for containers
+    axis: str = "z"  # cylinder axis in the resting pose: "x" (lying rod) or "z" (nut)
+    generic: bool = False  # a symbolic `o<k>` type from a task string
+
+    @property
+    def graspable(self) -> bool:
+        """Whether the planner may pick this type (containers are insertion targets)."""
+        return not self.container
+
+
+class Catalogue(Mapping[str, ObjectType]):
+    """Canonical type name -> ObjectType, with aliases and generic `o<k>` types."""
+
+    def __init__(self, types: dict[str, ObjectType], aliases: dict[str, str],
+                 generic_pattern: str | None, generic_template: ObjectType | None,
+                 jaw_m: float, stock_jaw_m: float, source: Path | None = None) -> None:
+        self._types = types
+        self.aliases = aliases
+        self._generic = re.compile(generic_pattern, re.IGNORECASE) if generic_pattern else None
+        self._template = generic_template
+        self.jaw_m = jaw_m
+        self.stock_jaw_m = stock_jaw_m
+        self.source = source
+
+    def __getitem__(self, token: str) -> ObjectType:
+        name = self.resolve(token)
+        if name is None:
+            raise KeyError(token)
+        if name in self._types:
+            return self._types[name]
+        assert self._template is not None
+        return replace(self._template, name=name)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._types)
+
+    def __len__(self) -> int:
+        return len(self._types)
+
+    def __contains__(self, token: object) -> bool:
+        return isinstance(token, str) and self.resolve(token) is not None
+
+    def resolve(self, token: str) -> str | None:
+        """Canonical type name for a token, or None if it names no type."""
+        upper = token.upper()
+        if upper in self._types:
+            return upper
+        if upper in self.aliases:
+            return self.aliases[upper]
+        if self._generic is not None and self._generic.fullmatch(token):
+            return token.lower()
+        return None
+
+    def containers(self) -> list[str]:
+        """Names of the container and cavity-plate types."""
+        return [n for n, t in self._types.items() if t.container]
+
+    def cavity_plate(self) -> str:
+        """The type used as the cavity plate of a precision-placement (PPT) task."""
+        for n, t in self._types.items():
+            if t.cavity_plate:
+                return n
+        raise ConfigError(f"{self.source}: no type has cavity_plate: true")
+
+    def standard_types(self) -> list[str]:
+        """Names of the graspable (non-container) catalogue types."""
+        return [n for n, t in self._types.items() if not t.container]
+
+
+def resolve_type(token: str) -> str:
+    """Canonical name of an object-type token (`V20` -> `R20`, `o1` -> `o1`).
+
+    Raises ConfigError for a token that names no type.
+    """
+    cat = load_catalogue()
+    name = cat.resolve(token)
+    if name is None:
+        raise ConfigError(f"unknown object type {token!r} (known: {', '.join(cat)})")
+    return name
+
+
+def catalogue_path() -> Path:
+    """The default catalogue file."""
+    return domain_dir() / "objects.yaml"
+
+
+@cache
+def load_catalogue(path: str | Path | None = None) -> Catalogue:
+    """Load (and cache) the object catalogue; ConfigError names the file and the bad key."""
+    file = Path(path) if path is not None else catalogue_path()
+    data = load_yaml(file, "object catalogue")
+    if not isinstance(data, dict) or not isinstance(data.get("types"), dict):
+        raise ConfigError(f"{file}: types: missing or not a mapping")
+    types = {str(n).upper(): _object_type(file, f"types.{n}", str(n).upper(), spec)
+             for n, spec in data["types"].items()}
+    aliases = {}
+    for alias, target in (data.get("aliases") or {}).items():
+        if str(target).upper() not in types:
+            raise ConfigError(f"{file}: aliases.{alias}: unknown type {target!r}")
+        aliases[str(alias).upper()] = str(target).upper()
+    generic = data.get("generic") or {}
+    template = None
+    if generic:
+        template = replace(
+            _object_type(file, "generic.template", "generic", generic.get("template")),
+            generic=True)
+    gripper = data.get("gripper") or {}
+    return Catalogue(types, aliases, generic.get("pattern"), template,
+                     jaw_m=float(gripper.get("jaw_m", 0.023)),
+                     stock_jaw_m=float(gripper.get("stock_jaw_m", 0.023)), source=file)
+
+
+def _object_type(file: Path, where: str, name: str, spec: Any) -> ObjectType:
+    if not isinstance(spec, dict):
+        raise ConfigError(f"{file}: {where}: expected a mapping, got {spec!r}")
+
+    def floats(key: str, n: int) -> tuple[float, ...]:
+        value = spec.get(key)
+        if (not isinstance(value, list) or len(value) != n
+                or not all(isinstance(v, int | float) and not isinstance(v, bool)
+                           for v in value)):
+            raise ConfigError(f"{file}: {where}.{key}: expected a list of {n} numbers, "
+                              f"got {value!r}")
+        return tuple(float(v) for v in value)
+
+    shape = spec.get("shape")
+    if shape not in SHAPES:
+        raise ConfigError(f"{file}: {where}.shape: expected one of {SHAPES}, got {shape!r}")
+    size = floats("size", 3)
+    if min(size) <= 0:
+        raise ConfigError(f"{file}: {where}.size: sizes must be positive, got {list(size)}")
+    mass = spec.get("mass_kg")
+    if isinstance(mass, bool) or not isinstance(mass, int | float) or mass <= 0:
+        raise ConfigError(f"{file}: {where}.mass_kg: expected a positive number, got {mass!r}")
+    container = bool(spec.get("container", False))
+    grasp = spec.get("grasp_width")
+    if not container and not isinstance(grasp, int | float):
+        raise ConfigError(f"{file}: {where}.grasp_width: missing for a graspable type")
+    axis = spec.get("axis", "z")
+    if axis not in ("x", "z"):
+        raise ConfigError(f"{file}: {where}.axis: expected 'x' or 'z', got {axis!r}")
+    return ObjectType(
+        name=name, shape=shape, size=size,  # type: ignore[arg-type]
+        mass_kg=float(mass), rgba=floats("rgba", 4),  # type: ignore[arg-type]
+        container=container, cavity_plate=bool(spec.get("cavity_plate", False)),
+        grasp_width=float(grasp) if grasp is not None else None, axis=axis)

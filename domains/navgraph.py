@@ -1,0 +1,304 @@
+"""The arena's navigation graph: shortest paths between places over the occupancy grid.
+
+One implementation serves the planner (`path_lengths` between all named places, turned
+into integer `path-length` costs by `planning.navcost`) and the simulation's base path
+planner (`grid_path`):
+
+- the grid is `arena.occupancy(inflate)` with `inflate` = the arena's robot
+  inflation (half the base width plus a margin, `robot.inflate` in the arena YAML)
+  unless given: obstacles grown by it, so the base centre may go wherever a cell
+  is free;
+- 8-connected graph over the free cells, edge weights resolution / resolution*sqrt(2)
+  (octile), no corner cutting (a diagonal step needs both orthogonal neighbours free);
+- scipy's Dijkstra from every place at once (one multi-source call);
+- the cell path is then shortened by string pulling (a point is dropped while the
+  straight segment stays in free cells), and its length measured. Grid paths are up
+  to 8 % longer than straight ones; the pulled path is what a base would drive.
+- a pose whose cell is occupied (inside the inflation) is joined to the nearest free
+  cell within `MAX_SNAP_M`.
+
+`path_lengths(arena)` is cached in-process and on disk (under the user cache dir,
+`$YOUBOT_AGENT_CACHE_DIR` or `$XDG_CACHE_HOME/youbot-agent` or `~/.cache/youbot-agent`,
+keyed by the arena file's hash, the inflation and this module's algorithm version;
+`YOUBOT_AGENT_NO_CACHE=1` turns the disk cache off).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import logging
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from domains.arena import Arena, OccupancyGrid
+from domains.errors import ConfigError
+from domains.paths import cache_dir
+
+log = logging.getLogger(__name__)
+
+ALGORITHM_VERSION = 1
+MAX_SNAP_M = 0.3
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class NavGraph:
+    """The 8-connected graph over the free cells of one inflated occupancy grid."""
+
+    grid: OccupancyGrid
+    inflate_m: float
+    index: np.ndarray  # (rows, cols) int: node index of a free cell, -1 if occupied
+    cells: np.ndarray  # (n, 2) int: (row, col) of each node
+    matrix: csr_matrix  # symmetric adjacency with metric edge weights
+
+    @property
+    def free(self) -> np.ndarray:
+        """Boolean (rows, cols): cells the base centre may occupy."""
+        return self.index >= 0
+
+    def node_of(self, x: float, y: float, max_snap_m: float = MAX_SNAP_M) -> int | None:
+        """Node of the cell at (x, y), or of the nearest free cell within max_snap_m."""
+        row, col = self.grid.world_to_cell(x, y)
+        if self.grid.in_bounds(row, col) and self.index[row, col] >= 0:
+            return int(self.index[row, col])
+        if len(self.cells) == 0:
+            return None
+        res = self.grid.resolution
+        cx = self.grid.origin[0] + (self.cells[:, 1] + 0.5) * res
+        cy = self.grid.origin[1] + (self.cells[:, 0] + 0.5) * res
+        d2 = (cx - x) ** 2 + (cy - y) ** 2
+        best = int(np.argmin(d2))
+        return best if d2[best] <= max_snap_m * max_snap_m else None
+
+    def point_of(self, node: int) -> Point:
+        """World centre of a node's cell."""
+        row, col = self.cells[node]
+        return self.grid.cell_to_world(int(row), int(col))
+
+    def segment_free(self, a: Point, b: Point) -> bool:
+        """Whether the straight segment a-b stays in free cells (sampled at res/2)."""
+        res = self.grid.resolution
+        n = max(2, math.ceil(math.dist(a, b) / (res * 0.5)) + 1)
+        t = np.linspace(0.0, 1.0, n)
+        xs = a[0] + (b[0] - a[0]) * t
+        ys = a[1] + (b[1] - a[1]) * t
+        cols = np.floor((xs - self.grid.origin[0]) / res).astype(int)
+        rows = np.floor((ys - self.grid.origin[1]) / res).astype(int)
+        rmax, cmax = self.index.shape
+        if rows.min() < 0 or cols.min() < 0 or rows.max() >= rmax or cols.max() >= cmax:
+            return False
+        return bool(np.all(self.index[rows, cols] >= 0))
+
+
+_GRAPHS: dict[tuple[str, float], NavGraph] = {}
+_LENGTHS: dict[tuple[str, float], dict[tuple[str, str], float]] = {}
+
+
+def _arena_key(arena: Arena) -> str:
+    """The arena file's hash, or a hash of the geometry for an arena built in code."""
+    if arena.source_hash:
+        return arena.source_hash
+    geometry = repr((arena.name, arena.places, arena.walls, arena.bounds, arena.resolution,
+                     arena.robot))
+    return "geometry-" + hashlib.sha256(geometry.encode()).hexdigest()
+
+
+def _where(arena: Arena) -> str:
+    return str(arena.source) if arena.source is not None else f"arena {arena.name}"
+
+
+def _inflation(arena: Arena, inflate_m: float | None) -> float:
+    return round(float(arena.robot.inflate if inflate_m is None else inflate_m), 6)
+
+
+def nav_graph(arena: Arena, inflate_m: float | None = None) -> NavGraph:
+    """The (cached) navigation graph of an arena at an inflation (default: the robot's)."""
+    inflate = _inflation(arena, inflate_m)
+    key = (_arena_key(arena), inflate)
+    graph = _GRAPHS.get(key)
+    if graph is None:
+        graph = _build_graph(arena.occupancy(inflate), inflate)
+        _GRAPHS[key] = graph
+    return graph
+
+
+def _build_graph(grid: OccupancyGrid, inflate: float) -> NavGraph:
+    free = ~grid.occupied
+    rows, cols = free.shape
+    index = np.full(free.shape, -1, dtype=np.int64)
+    cells = np.argwhere(free)
+    index[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
+    res = grid.resolution
+    src: list[np.ndarray] = []
+    dst: list[np.ndarray] = []
+    weight: list[np.ndarray] = []
+    # Half of the 8 directions; the graph is undirected.
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        r0, r1 = 0, rows - dr
+        c0, c1 = max(0, -dc), cols - max(0, dc)
+        a = free[r0:r1, c0:c1]
+        b = free[r0 + dr:r1 + dr, c0 + dc:c1 + dc]
+        ok = a & b
+        if dr and dc:  # no corner cutting
+            ok &= free[r0 + dr:r1 + dr, c0:c1] & free[r0:r1, c0 + dc:c1 + dc]
+        rr, cc = np.nonzero(ok)
+        rr, cc = rr + r0, cc + c0
+        src.append(index[rr, cc])
+        dst.append(index[rr + dr, cc + dc])
+        weight.append(np.full(len(rr), res * (math.sqrt(2.0) if dr and dc else 1.0)))
+    n = len(cells)
+    matrix = csr_matrix((np.concatenate(weight), (np.concatenate(src), np.concatenate(dst))),
+                        shape=(n, n))
+    return NavGraph(grid=grid, inflate_m=inflate, index=index, cells=cells, matrix=matrix)
+
+
+def _cell_path(graph: NavGraph, predecessors: np.ndarray, source: int, target: int) -> list[int]:
+    path = [target]
+    node = target
+    while node != source:
+        node = int(predecessors[node])
+        if node < 0:
+            return []
+        path.append(node)
+    path.reverse()
+    return path
+
+
+def _pull(graph: NavGraph, points: list[Point]) -> list[Point]:
+    """String pulling: keep a point only where the straight segment would leave free space."""
+    if len(points) <= 2:
+        return list(points)
+    out = [points[0]]
+    anchor, last_ok = 0, 1
+    for j in range(2, len(points)):
+        if graph.segment_free(points[anchor], points[j]):
+            last_ok = j
+        else:
+            out.append(points[last_ok])
+            anchor = last_ok
+            last_ok = j
+    out.append(points[-1])
+    return out
+
+
+def polyline_length(points: list[Point]) -> float:
+    """Total length of a polyline in metres."""
+    return float(sum(math.dist(a, b) for a, b in itertools.pairwise(points)))
+
+
+def _route(graph: NavGraph, predecessors: np.ndarray, source: int, target: int,
+           start_xy: Point, goal_xy: Point, smooth: bool) -> list[Point]:
+    cells = _cell_path(graph, predecessors, source, target)
+    if not cells:
+        return []
+    points = [graph.point_of(c) for c in cells]
+    points = [start_xy, *points[1:-1], goal_xy]
+    return _pull(graph, points) if smooth else points
+
+
+def grid_path(arena: Arena, start_xy: Point, goal_xy: Point, inflate_m: float | None = None,
+              smooth: bool = True) -> list[Point]:
+    """A collision-free path (list of (x, y), start and goal included) on the inflated grid.
+
+    Returns [] when no path exists (start or goal farther than MAX_SNAP_M from free
+    space, or disconnected). `smooth=False` gives every cell centre of the grid path.
+    """
+    graph = nav_graph(arena, inflate_m)
+    start_xy = (float(start_xy[0]), float(start_xy[1]))
+    goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
+    s, g = graph.node_of(*start_xy), graph.node_of(*goal_xy)
+    if s is None or g is None:
+        return []
+    if s == g:
+        return [start_xy, goal_xy]
+    dist, pred = dijkstra(graph.matrix, directed=False, indices=s, return_predecessors=True)
+    if not np.isfinite(dist[g]):
+        return []
+    return _route(graph, pred, s, g, start_xy, goal_xy, smooth)
+
+
+def _cache_file(arena: Arena, inflate: float) -> Path | None:
+    root = cache_dir()
+    if root is None or not arena.source_hash:
+        return None
+    key = hashlib.sha256(f"{arena.source_hash}:{inflate}:{ALGORITHM_VERSION}".encode())
+    return root / "navcost" / f"{key.hexdigest()[:32]}.json"
+
+
+def _read_cache(path: Path | None) -> dict[tuple[str, str], float] | None:
+    if path is None or not path.exists():
+        return None
+    try:
+        rows = json.loads(path.read_text(encoding="utf-8"))
+        return {(str(a), str(b)): float(v) for a, b, v in rows}
+    except (OSError, ValueError, TypeError) as exc:
+        log.debug("ignoring unreadable navigation-cost cache %s: %s", path, exc)
+        return None
+
+
+def _write_cache(path: Path | None, lengths: dict[tuple[str, str], float]) -> None:
+    if path is None:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump([[a, b, v] for (a, b), v in sorted(lengths.items())], fh)
+        os.replace(tmp, path)
+    except OSError as exc:
+        log.debug("cannot write navigation-cost cache %s: %s", path, exc)
+
+
+def path_lengths(arena: Arena, inflate_m: float | None = None,
+                 use_disk_cache: bool = True) -> dict[tuple[str, str], float]:
+    """Metres of the shortest path between every ordered pair of places (self pairs 0.0).
+
+    Symmetric by construction. Raises ConfigError naming a place that is not
+    reachable from the others (a broken arena).
+    """
+    inflate = _inflation(arena, inflate_m)
+    key = (_arena_key(arena), inflate)
+    if key in _LENGTHS:
+        return dict(_LENGTHS[key])
+    cache_file = _cache_file(arena, inflate) if use_disk_cache else None
+    lengths = _read_cache(cache_file)
+    if lengths is None or set(lengths) != {(a, b) for a in arena.places for b in arena.places}:
+        lengths = _compute_lengths(arena, inflate)
+        _write_cache(cache_file, lengths)
+    _LENGTHS[key] = lengths
+    return dict(lengths)
+
+
+def _compute_lengths(arena: Arena, inflate: float) -> dict[tuple[str, str], float]:
+    graph = nav_graph(arena, inflate)
+    names = list(arena.places)
+    nodes: list[int] = []
+    for name in names:
+        p = arena.places[name]
+        node = graph.node_of(p.x, p.y)
+        if node is None:
+            raise ConfigError(f"{_where(arena)}: place {name} at ({p.x:.3f}, {p.y:.3f}) is more "
+                              f"than {MAX_SNAP_M} m from free space (inflation {inflate} m)")
+        nodes.append(node)
+    dist, pred = dijkstra(graph.matrix, directed=False, indices=nodes, return_predecessors=True)
+    lengths: dict[tuple[str, str], float] = {(n, n): 0.0 for n in names}
+    for i, a in enumerate(names):
+        for j in range(i + 1, len(names)):
+            b = names[j]
+            if not np.isfinite(dist[i, nodes[j]]):
+                raise ConfigError(f"{_where(arena)}: no path from {a} to {b} in arena "
+                                  f"{arena.name} (inflation {inflate} m)")
+            pa, pb = arena.places[a], arena.places[b]
+            route = _route(graph, pred[i], nodes[i], nodes[j], (pa.x, pa.y), (pb.x, pb.y), True)
+            lengths[(a, b)] = lengths[(b, a)] = round(polyline_length(route), 4)
+    return lengths
