@@ -275,6 +275,9 @@ def path_lengths(arena: Arena, inflate_m: float | None = None,
     if lengths is None or set(lengths) != {(a, b) for a in arena.places for b in arena.places}:
         lengths = _compute_lengths(arena, inflate)
         _write_cache(cache_file, lengths)
+    # One order whatever the source (computed or read from the sorted disk cache): the fact
+    # base asserts path-length facts in this order, so traces must not depend on the cache.
+    lengths = {(a, b): lengths[(a, b)] for a in arena.places for b in arena.places}
     _LENGTHS[key] = lengths
     return dict(lengths)
 

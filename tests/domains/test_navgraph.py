@@ -129,7 +129,11 @@ def test_disk_cache_is_written_and_read(tmp_path: Path, monkeypatch) -> None:
         raise AssertionError("recomputed despite the disk cache")
 
     monkeypatch.setattr(navcost, "_compute_lengths", boom)
-    assert path_lengths(arena) == first
+    again = path_lengths(arena)
+    assert again == first
+    # the same order too: the fact base asserts path-length facts in this order
+    assert list(again) == list(first)
+    assert list(first)[:2] == [(next(iter(arena.places)),) * 2, tuple(list(arena.places)[:2])]
 
 
 def test_unreachable_place_is_named(tmp_path: Path) -> None:
