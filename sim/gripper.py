@@ -186,9 +186,14 @@ class Gripper:
                 p.setCollisionFilterPair(self.robot.body, body, link, -1, 0,
                                          physicsClientId=client)
         if self.world.mode == "dynamic":
+            # A constraint's parent frame is given in the link's centre-of-mass frame, not
+            # its URDF frame (the palm's inertial origin sits PALM_BOX[2] / 2 up the tool
+            # axis): computed in the URDF frame, the object was held that far too low.
+            cpos, corn = self.robot.link_com_pose("gripper_palm_link")
+            rel_com = p.multiplyTransforms(*p.invertTransform(cpos, corn), opos, oorn)
             self._constraint = p.createConstraint(
                 self.robot.body, self.robot.link["gripper_palm_link"], body, -1, p.JOINT_FIXED,
-                (0, 0, 0), self.rel[0], (0, 0, 0), self.rel[1], physicsClientId=client)
+                (0, 0, 0), rel_com[0], (0, 0, 0), rel_com[1], physicsClientId=client)
             p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=client)
             p.changeDynamics(body, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
                              physicsClientId=client)

@@ -141,6 +141,13 @@ class Robot:
                             physicsClientId=self.client)
         return np.array(st[4]), st[5]
 
+    def link_com_pose(self, name: str) -> tuple[np.ndarray, tuple[float, ...]]:
+        """World position and orientation of a link's centre-of-mass (inertial) frame: the
+        frame PyBullet's constraints and dynamics refer to (`link_pose` is the URDF frame)."""
+        st = p.getLinkState(self.body, self.link[name], computeForwardKinematics=True,
+                            physicsClientId=self.client)
+        return np.array(st[0]), st[1]
+
     def joint_values(self) -> list[float]:
         """Every non-fixed joint's position (for state hashes)."""
         out = []

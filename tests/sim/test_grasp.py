@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import pybullet as p
 import pytest
 
 from sim.world import World
@@ -77,3 +78,21 @@ def test_stage_on_platform_and_ride(pick):
         assert w.object_place("s40_40_g-1") == "platform-left"
         after = w.robot.world_to_base(*w.body_position(w.objects["s40_40_g-1"].body))
         assert math.dist(before[:2], after[:2]) < 0.01  # rode along without sliding
+
+
+@pytest.mark.parametrize("otype", ["S40_40_G", "M20"])
+def test_dynamic_grasp_holds_the_object_where_the_fingers_closed(otype, pick):
+    """The grasp constraint keeps the object where it was grasped, in the palm frame (it was
+    set in the palm's URDF frame where PyBullet expects the centre-of-mass frame, and the
+    object hung 27 mm further down the tool axis)."""
+    with World(mode="dynamic", seed=5) as w:
+        (name,) = w.populate({"S2": [otype]})
+        pl = w.arena.places["S2"]
+        w.robot.set_base_pose(*pl.pose)
+        assert pick(w, name, pl.table.height)
+        w.step(240)
+        palm = p.invertTransform(*w.robot.link_pose("gripper_palm_link"))
+        obj = p.getBasePositionAndOrientation(w.objects[name].body, physicsClientId=w.client)
+        held = p.multiplyTransforms(*palm, *obj)[0]
+        grasped = w.gripper.rel[0]  # the object in the palm frame at the grasp
+        assert math.dist(held, grasped) < 0.002, (held, grasped)
