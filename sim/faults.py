@@ -1,13 +1,17 @@
-"""Fault profiles (sim/faults.yaml) and the seeded sampler every fault draws from.
+"""Fault profiles (sim/faults.yaml) and the keyed sampler every fault draws from.
 
-`FaultSampler` keeps one numpy Generator per fault kind (spawned from one
-SeedSequence), so the draws of one kind never shift another's: the same seed
-gives the same faults whatever else happens. The World applies what the sampler
-decides (sim/world.py); tests check the sampler's rates directly.
+Common random numbers: every draw is keyed by what it is for, never by how many
+draws came before. `FaultSampler.rng(kind, *key)` is a numpy Generator seeded from
+a hash of (seed, kind, key...), e.g. ("grasp_slip", "r20-1", 0) for the first grasp
+of r20-1, so two strategies on the same seed meet the same fault on the same logical
+event (the 2nd grasp of r20-1, the 1st drive to S3) whatever they did before.
+Occurrence numbers count logical events per key (`occurrence`). The World applies
+what the sampler decides (sim/world.py); tests check the rates directly.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, fields
 from functools import cache
@@ -35,6 +39,7 @@ class FaultProfile:
     pose_noise_yaw: float = 0.0
     grasp_slip: float = 0.0
     platform_drop_per_m: float = 0.0
+    platform_drop_per_extra_m: float = 0.0
     blocked_path: float = 0.0
     blocked_duration_s: float = 30.0
     object_moved: float = 0.0
@@ -83,65 +88,108 @@ def load_profile(name: str, path: Path | None = None) -> FaultProfile:
     return profiles[name]
 
 
+def keyed_rng(seed: int, kind: str, *key: object) -> np.random.Generator:
+    """A Generator seeded from sha256 of (seed, kind, key...): one stream per purpose."""
+    text = "\x1f".join(str(part) for part in (int(seed), kind, *key))
+    digest = hashlib.sha256(text.encode("utf-8")).digest()
+    words = [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 32, 4)]
+    return np.random.default_rng(np.random.SeedSequence(words))
+
+
 class FaultSampler:
-    """Seeded decisions for every fault kind, one independent stream per kind."""
+    """Seeded decisions for every fault, each keyed by the logical event it belongs to."""
 
     def __init__(self, profile: FaultProfile, seed: int) -> None:
         self.profile = profile
-        streams = np.random.SeedSequence(seed).spawn(len(KINDS))
-        self.rng = {k: np.random.default_rng(s) for k, s in zip(KINDS, streams, strict=True)}
+        self.seed = int(seed)
+        self._counts: dict[tuple[str, ...], int] = {}
+        # every decision taken: (kind, event key incl. occurrence, what was decided)
+        self.decisions: list[tuple[str, tuple[str, ...], object]] = []
 
-    def _hit(self, kind: str, rate: float) -> bool:
-        return bool(self.rng[kind].random() < rate)
+    def _decided(self, kind: str, key: tuple[object, ...], value: object) -> None:
+        self.decisions.append((kind, tuple(str(k) for k in key), value))
 
-    def perception_miss(self) -> bool:
-        """Whether a visible object goes unreported."""
-        return self._hit("perception_miss", self.profile.perception_miss)
+    def occurrence(self, event: str, *key: object) -> int:
+        """0, 1, 2, ... for successive calls with the same event and key."""
+        k = (event, *(str(part) for part in key))
+        n = self._counts.get(k, 0)
+        self._counts[k] = n + 1
+        return n
 
-    def misclassify(self, true_type: str, types: list[str]) -> str:
-        """The type reported for an object of true_type (another one at the configured rate)."""
+    def rng(self, kind: str, *key: object) -> np.random.Generator:
+        """The Generator of one purpose: same seed, kind and key give the same draws."""
+        return keyed_rng(self.seed, kind, *key)
+
+    def perception(self, obj: str, place: str | None, true_type: str,
+                   types: list[str]) -> tuple[bool, str, tuple[float, float, float]]:
+        """For the next sighting of `obj` on `place`: (missed, reported type, pose noise)."""
+        n = self.occurrence("perceive", obj, place)
+        prof = self.profile
+        missed = bool(self.rng("perception_miss", obj, place, n).random() < prof.perception_miss)
+        g = self.rng("misclassification", obj, place, n)
         others = [t for t in types if t != true_type]
-        if not self._hit("misclassification", self.profile.misclassification) or not others:
-            return true_type
-        return others[int(self.rng["misclassification"].integers(len(others)))]
+        wrong = g.random() < prof.misclassification
+        reported = others[int(g.integers(len(others)))] if wrong and others else true_type
+        g = self.rng("pose_noise", obj, place, n)
+        dx, dy = g.normal(0.0, 1.0, 2) * prof.pose_noise_m
+        noise = (float(dx), float(dy), float(g.normal() * prof.pose_noise_yaw))
+        self._decided("perception", (obj, place, n), (missed, reported, noise))
+        return missed, reported, noise
 
-    def pose_noise(self) -> tuple[float, float, float]:
-        """(dx, dy, dyaw) added to a reported pose."""
-        g = self.rng["pose_noise"]
-        dx, dy = g.normal(0.0, 1.0, 2) * self.profile.pose_noise_m
-        return float(dx), float(dy), float(g.normal() * self.profile.pose_noise_yaw)
-
-    def grasp_slip(self) -> float | None:
-        """For a new grasp: the TCP travel (m) after which it slips, or None if it holds."""
-        g = self.rng["grasp_slip"]
+    def grasp_slip(self, obj: str) -> float | None:
+        """For the next grasp of `obj`: the TCP travel (m) after which it slips, or None."""
+        n = self.occurrence("grasp", obj)
+        g = self.rng("grasp_slip", obj, n)
         slip = g.random() < self.profile.grasp_slip
-        travel = float(g.uniform(*SLIP_TRAVEL))
-        return travel if slip else None
+        travel = float(g.uniform(*SLIP_TRAVEL)) if slip else None
+        self._decided("grasp_slip", (obj, n), travel)
+        return travel
 
-    def platform_drop_distance(self) -> float:
-        """For a newly staged object: metres driven until it falls off (inf if never)."""
-        rate = self.profile.platform_drop_per_m
-        u = float(self.rng["platform_drop"].random())
+    def platform_drop_budget(self, obj: str) -> float:
+        """For the next staging of `obj`: its hazard budget -ln(u) (Exp(1)); it falls off
+        once the hazard accumulated while driving (`drop_hazard` per metre) exceeds it."""
+        n = self.occurrence("stage", obj)
+        budget = -math.log(max(float(self.rng("platform_drop", obj, n).random()), 1e-300))
+        self._decided("platform_drop", (obj, n), budget)
+        return budget
+
+    def drop_hazard(self, on_platform: int) -> float:
+        """Hazard per metre driven of one staged object with `on_platform` objects aboard:
+        -ln(1 - rate), rate = platform_drop_per_m + platform_drop_per_extra_m x (others)."""
+        prof = self.profile
+        rate = prof.platform_drop_per_m + prof.platform_drop_per_extra_m * max(on_platform - 1, 0)
         if rate <= 0.0:
-            return math.inf
-        if rate >= 1.0:
             return 0.0
-        # P(survive d metres) = (1 - rate) ** d  ->  d = ln(u) / ln(1 - rate)
-        return math.log(max(u, 1e-300)) / math.log(1.0 - rate)
+        if rate >= 1.0:
+            return math.inf
+        return -math.log(1.0 - rate)
 
-    def blocked_path(self) -> tuple[bool, float]:
-        """For a base goal: whether an obstacle appears, and where along the path (0..1)."""
-        g = self.rng["blocked_path"]
-        hit = g.random() < self.profile.blocked_path
-        return bool(hit), float(g.uniform(0.35, 0.65))
+    def platform_drop_distance(self, obj: str, on_platform: int = 1) -> float:
+        """Metres driven until the next staging of `obj` falls off with a constant load
+        (inf if never): the budget over the hazard rate."""
+        budget = self.platform_drop_budget(obj)
+        hazard = self.drop_hazard(on_platform)
+        if hazard <= 0.0:
+            return math.inf
+        return 0.0 if math.isinf(hazard) else budget / hazard
 
-    def object_moved(self, n_candidates: int) -> int | None:
-        """For a base goal: the index of the object someone moves, or None."""
-        g = self.rng["object_moved"]
-        hit = g.random() < self.profile.object_moved
-        pick = int(g.integers(max(n_candidates, 1)))
-        return pick if hit and n_candidates > 0 else None
+    def blocked_path(self, goal: str) -> tuple[bool, float]:
+        """For the next base goal to `goal`: whether an obstacle appears, where (0..1)."""
+        n = self.occurrence("base_goal", goal)
+        g = self.rng("blocked_path", goal, n)
+        hit = bool(g.random() < self.profile.blocked_path)
+        where = float(g.uniform(0.35, 0.65))
+        self._decided("blocked_path", (goal, n), (hit, where))
+        return hit, where
 
-    def generator(self, kind: str) -> np.random.Generator:
-        """The stream of one fault kind (for the World's follow-up draws, e.g. new poses)."""
-        return self.rng[kind]
+    def object_moved(self, goal: str, candidates: list[str]) -> str | None:
+        """For the next base goal to `goal`: the object someone moves, or None. The object
+        is the candidate with the lowest keyed priority, so the same one is chosen
+        whenever it is a candidate, whatever the others are."""
+        n = self.occurrence("moved_goal", goal)
+        hit = self.rng("object_moved", goal, n).random() < self.profile.object_moved
+        self._decided("object_moved", (goal, n), bool(hit))
+        if not hit or not candidates:
+            return None
+        return min(candidates,
+                   key=lambda c: (self.rng("object_moved_pick", goal, n, c).random(), c))

@@ -55,14 +55,15 @@ class Perception:
         out = []
         for name, count in sorted(self.visible(width, height).items()):
             obj = self.world.objects[name]
-            if faults.perception_miss():
-                self.world.fault_event("perception_miss", name)
+            # keyed by (object, where it stands, n-th sighting there): common random numbers
+            missed, reported, (dx, dy, dyaw) = faults.perception(
+                name, self.world.object_place(name), obj.type, types)
+            if missed:
+                self.world.fault_event("perception_miss", name, obj=name)
                 continue
-            reported = faults.misclassify(obj.type, types)
             if reported != obj.type:
-                self.world.fault_event("misclassification", f"{name} as {reported}")
+                self.world.fault_event("misclassification", f"{name} as {reported}", obj=name)
             true = self.world.object_pose(name)
-            dx, dy, dyaw = faults.pose_noise()
             pose = Pose(true.x + dx, true.y + dy, true.z,
                         float(np.arctan2(np.sin(true.yaw + dyaw), np.cos(true.yaw + dyaw))))
             out.append(Recognised(reported, pose, count, name))

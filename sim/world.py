@@ -54,13 +54,23 @@ class SimObject:
     body: int
 
 
-@dataclass(frozen=True)
+LOSS_CHECK_S = 1.0  # sim s after a fault until its object is judged lost (on the floor) or not
+LOSS_KINDS = ("grasp_slip", "platform_drop")  # faults that can put their object on the floor
+
+
+@dataclass
 class FaultEvent:
-    """A fault that fired: sim time, kind, detail."""
+    """A fault that fired: sim time, kind, detail, the object it hit (or ""), the base goal
+    it hit (blocked path: the place driven to, or ""), and whether it made a goal
+    unachievable (its object on the floor or gone, judged LOSS_CHECK_S later; None until
+    then)."""
 
     time: float
     kind: str
     detail: str
+    obj: str = ""
+    goal: str = ""
+    unachievable: bool | None = None
 
 
 class World:
@@ -107,7 +117,9 @@ class World:
         self._by_body: dict[int, str] = {}
         self._riders: dict[str, tuple] = {}
         self._slip: tuple[str, float, np.ndarray, float] | None = None
-        self._drops: dict[str, float] = {}
+        self._drops: dict[str, list[float]] = {}  # staged object -> [budget, hazard so far]
+        self._drop_odometer = 0.0
+        self._loss_checks: list[tuple[float, FaultEvent]] = []
         self.base = BaseController(self)
         self.base.on_path = self._on_path
         self.arm = ArmController(self)
@@ -315,7 +327,7 @@ class World:
         """A grasp was made: forget riding, draw the slip fault."""
         self._riders.pop(name, None)
         self._drops.pop(name, None)
-        travel = self.faults.grasp_slip()
+        travel = self.faults.grasp_slip(name)
         self._slip = None
         if travel is not None:
             self._slip = (name, travel, self.arm.tcp_world(), 0.0)
@@ -326,9 +338,24 @@ class World:
         if self.mode == "kinematic":
             self._settle(name)
 
-    def fault_event(self, kind: str, detail: str) -> None:
-        """Record a fault that fired."""
-        self.events.append(FaultEvent(round(self.time, 6), kind, detail))
+    def fault_event(self, kind: str, detail: str, obj: str = "", goal: str = "") -> None:
+        """Record a fault that fired; a slip or a drop is checked for a loss later."""
+        can_lose = bool(obj) and kind in LOSS_KINDS
+        event = FaultEvent(round(self.time, 6), kind, detail, obj, goal,
+                           None if can_lose else False)
+        self.events.append(event)
+        if can_lose:
+            self._loss_checks.append((self.time + LOSS_CHECK_S, event))
+
+    def judge_fault_losses(self, now: bool = False) -> None:
+        """Mark the fault events whose check is due (all of them with `now`): unachievable
+        when their object lies on the floor or is gone from the arena."""
+        due = [(t, e) for t, e in self._loss_checks if now or t <= self.time]
+        if not due:
+            return
+        self._loss_checks = [(t, e) for t, e in self._loss_checks if not (now or t <= self.time)]
+        for _, event in due:
+            event.unachievable = self.object_place(event.obj) in ("floor", None)
 
     # --- kinematic helpers ------------------------------------------------------------
     def _settle(self, name: str) -> None:
@@ -381,7 +408,7 @@ class World:
             acc += float(np.linalg.norm(tcp - last))
             if acc >= travel and self.gripper.holding == name:
                 self.gripper.break_grasp()
-                self.fault_event("grasp_slip", name)
+                self.fault_event("grasp_slip", name, obj=name)
                 if self.mode == "kinematic":
                     self._settle(name)
                 self._slip = None
@@ -392,16 +419,27 @@ class World:
             p.removeBody(body, physicsClientId=self.client)
         if self.steps % CHECK_PERIOD == 0 and self.objects:
             self._platform_faults()
+            if self._loss_checks:
+                self.judge_fault_losses()
 
     def _platform_faults(self) -> None:
+        """Each staged object accumulates hazard per metre driven at the rate for the
+        current load (sim.faults.FaultSampler.drop_hazard) and falls off once it exceeds
+        the budget drawn for that staging."""
         contents = {n for n in self.platform.contents().values() if n is not None}
+        driven = self.base.distance_m - self._drop_odometer
+        self._drop_odometer = self.base.distance_m
         for name in list(self._drops):
             if name not in contents:
                 del self._drops[name]
+        hazard = self.faults.drop_hazard(len(contents))
         for name in sorted(contents):
             if name not in self._drops:
-                self._drops[name] = self.base.distance_m + self.faults.platform_drop_distance()
-            elif self.base.distance_m >= self._drops[name]:
+                self._drops[name] = [self.faults.platform_drop_budget(name), 0.0]
+                continue
+            if driven > 0.0 and hazard > 0.0:
+                self._drops[name][1] += math.inf if math.isinf(hazard) else driven * hazard
+            if self._drops[name][1] >= self._drops[name][0]:
                 self._drop_off_platform(name)
 
     def _drop_off_platform(self, name: str) -> None:
@@ -417,19 +455,21 @@ class World:
                                    scene.rest_rotation(otype))[1]
         p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
                                           physicsClientId=self.client)
-        self.fault_event("platform_drop", f"{name} from {slot}")
+        self.fault_event("platform_drop", f"{name} from {slot}", obj=name)
 
     def _on_path(self, path: list[tuple[float, float]]) -> None:
-        hit, where = self.faults.blocked_path()
+        goal = self._place_near(path[-1]) or f"({path[-1][0]:.2f}, {path[-1][1]:.2f})"
+        hit, where = self.faults.blocked_path(goal)
         length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
         if hit and length > 1.2:
             x, y = _point_along(path, where * length)
             body = scene.spawn_obstacle(self.client, x, y)
             self.obstacles.append((body, self.time + self.profile.blocked_duration_s))
-            self.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f})")
-        self._object_moved(path)
+            self.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f}) on the way to "
+                             f"{goal}", goal=goal)
+        self._object_moved(path, goal)
 
-    def _object_moved(self, path: list[tuple[float, float]]) -> None:
+    def _object_moved(self, path: list[tuple[float, float]], goal_key: str) -> None:
         here = self._place_near(path[0])
         goal = self._place_near(path[-1])
         # someone rearranges tables the robot has not cleared yet: objects the robot has
@@ -437,12 +477,11 @@ class World:
         candidates = [n for n in sorted(self.objects)
                       if n not in self.handled and self.object_place(n) in self.arena.tables()
                       and self.object_place(n) not in (here, goal)]
-        pick = self.faults.object_moved(len(candidates))
-        if pick is None:
+        name = self.faults.object_moved(goal_key, candidates)
+        if name is None:
             return
-        name = candidates[pick]
         src = self.object_place(name)
-        rng = self.faults.generator("object_moved")
+        rng = self.faults.rng("object_moved_to", name, self.faults.occurrence("moved", name))
         options = sorted(t for t in self.arena.tables() if t not in (src, here, goal))
         dest = options[int(rng.integers(len(options)))]
         otype = self.catalogue[self.objects[name].type]
@@ -456,7 +495,7 @@ class World:
                                    scene.rest_rotation(otype))[1]
         p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
                                           physicsClientId=self.client)
-        self.fault_event("object_moved", f"{name} from {src} to {dest}")
+        self.fault_event("object_moved", f"{name} from {src} to {dest}", obj=name)
 
     def _place_near(self, xy: tuple[float, float]) -> str | None:
         for name, place in self.arena.places.items():

@@ -13,8 +13,6 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-import numpy as np
-
 from domains.errors import SimError, SkillError
 from sim.grasp import release_tcp_z
 from sim.placement import GAP, _corners, table_poses
@@ -57,7 +55,9 @@ class Place(ManipulationSkill):
         taken = [_corners(s.pose.x, s.pose.y, s.pose.yaw, w.catalogue[s.type].size[0] + GAP,
                           w.catalogue[s.type].size[1] + GAP)
                  for s in self.memory.at(self.location.name)]
-        rng = np.random.default_rng([w.seed, w.steps])
+        # keyed by what it is for (common random numbers), not by the sim step
+        n = w.faults.occurrence("place_spot", self.held_name, self.location.name)
+        rng = w.faults.rng("place_spot", self.held_name, self.location.name, n)
         z = release_tcp_z(table.height, otype.size[2], self.memory.grasp_offset_z)
         for _ in range(SPOT_TRIES):
             try:

@@ -47,40 +47,67 @@ def test_sampler_rates(name):
     prof = load_profile(name)
     s = FaultSampler(prof, seed=11)
     types = ["A", "B", "C"]
-    assert _within(sum(s.perception_miss() for _ in range(N)), N, prof.perception_miss)
-    wrong = sum(s.misclassify("A", types) != "A" for _ in range(N))
-    assert _within(wrong, N, prof.misclassification)
-    assert _within(sum(s.grasp_slip() is not None for _ in range(N)), N, prof.grasp_slip)
-    assert _within(sum(s.blocked_path()[0] for _ in range(N)), N, prof.blocked_path)
-    assert _within(sum(s.object_moved(5) is not None for _ in range(N)), N, prof.object_moved)
+    seen = [s.perception("a-1", "S1", "A", types) for _ in range(N)]
+    assert _within(sum(miss for miss, _, _ in seen), N, prof.perception_miss)
+    assert _within(sum(t != "A" for _, t, _ in seen), N, prof.misclassification)
+    assert _within(sum(s.grasp_slip("a-1") is not None for _ in range(N)), N, prof.grasp_slip)
+    assert _within(sum(s.blocked_path("S3")[0] for _ in range(N)), N, prof.blocked_path)
+    moved = sum(s.object_moved("S3", ["a-1", "b-1"]) is not None for _ in range(N))
+    assert _within(moved, N, prof.object_moved)
     # Platform drop: P(drop within 1 m) = rate per metre; within 10 m = 1 - (1 - rate)^10.
-    d = np.array([s.platform_drop_distance() for _ in range(N)])
+    d = np.array([s.platform_drop_distance("a-1") for _ in range(N)])
     assert _within(int((d <= 1.0).sum()), N, prof.platform_drop_per_m)
     p10 = 1 - (1 - prof.platform_drop_per_m) ** 10
     assert _within(int((d <= 10.0).sum()), N, p10)
-    noise = np.array([s.pose_noise() for _ in range(N)])
+    noise = np.array([noise for _, _, noise in seen])
     assert noise[:, 0].std() == pytest.approx(prof.pose_noise_m, rel=0.05)
     assert noise[:, 2].std() == pytest.approx(prof.pose_noise_yaw, rel=0.05)
 
 
-def test_same_seed_same_faults_and_streams_are_independent():
+def test_draws_are_keyed_by_their_event_not_by_call_order():
+    """Common random numbers: the n-th grasp of an object slips or not whatever other
+    draws (other kinds, other objects, other places) came before it."""
     prof = load_profile("harsh")
     a, b = FaultSampler(prof, 3), FaultSampler(prof, 3)
-    seq_a = [a.perception_miss() for _ in range(500)]
-    # Extra draws of another kind on b must not shift its perception stream.
-    for _ in range(77):
-        b.grasp_slip()
-    assert seq_a == [b.perception_miss() for _ in range(500)]
+    seq_a = [a.grasp_slip("r20-1") for _ in range(300)]
+    seq_b = []
+    for k in range(300):
+        b.perception("r20-1", "S1", "R20", ["R20", "M20"])
+        b.grasp_slip(f"m20-{k % 3}")
+        b.blocked_path(f"S{k % 7}")
+        seq_b.append(b.grasp_slip("r20-1"))
+    assert seq_a == seq_b
+    assert any(t is not None for t in seq_a) and any(t is None for t in seq_a)
+    # another object, another seed: other draws
+    assert seq_a != [FaultSampler(prof, 3).grasp_slip("r20-2") for _ in range(1)] * 300
     c = FaultSampler(prof, 4)
-    assert seq_a != [c.perception_miss() for _ in range(500)]
+    assert seq_a != [c.grasp_slip("r20-1") for _ in range(300)]
+    # the same sighting of the same object on the same place: the same verdict
+    first = FaultSampler(prof, 9).perception("m20-1", "S2", "M20", ["M20", "R20"])
+    other = FaultSampler(prof, 9)
+    other.perception("m20-1", "S5", "M20", ["M20", "R20"])  # elsewhere: its own count
+    assert other.perception("m20-1", "S2", "M20", ["M20", "R20"]) == first
+
+
+def test_drop_hazard_grows_with_the_load():
+    prof = FaultProfile(name="load", platform_drop_per_m=0.01, platform_drop_per_extra_m=0.02)
+    s = FaultSampler(prof, 0)
+    assert s.drop_hazard(1) == pytest.approx(-math.log(0.99))
+    assert s.drop_hazard(3) == pytest.approx(-math.log(1 - 0.05))
+    assert s.drop_hazard(0) == s.drop_hazard(1)
+    # the same staging has the same budget; a heavier load spends it sooner
+    assert FaultSampler(prof, 0).platform_drop_distance("x", 3) < \
+        FaultSampler(prof, 0).platform_drop_distance("x", 1)
+    assert FaultSampler(prof, 1).platform_drop_budget("x") == \
+        FaultSampler(prof, 1).platform_drop_budget("x")
 
 
 def test_no_faults_never_fire():
     s = FaultSampler(load_profile("none"), 0)
-    assert not any(s.perception_miss() for _ in range(1000))
-    assert all(s.grasp_slip() is None for _ in range(1000))
-    assert all(math.isinf(s.platform_drop_distance()) for _ in range(100))
-    assert s.pose_noise() == (0.0, 0.0, 0.0)
+    assert not any(s.perception("a", "S1", "A", ["A", "B"])[0] for _ in range(1000))
+    assert all(s.grasp_slip("a") is None for _ in range(1000))
+    assert all(math.isinf(s.platform_drop_distance("a")) for _ in range(100))
+    assert s.perception("a", "S1", "A", ["A", "B"])[1:] == ("A", (0.0, 0.0, 0.0))
 
 
 def test_perception_miss_rate_in_sim():
@@ -126,3 +153,7 @@ def test_object_moved_and_platform_drop_in_sim(mode):
         assert [e.kind for e in w.events].count("platform_drop") == 1
         assert w.object_place("r20-1") == "floor"
         assert w.platform.contents()["platform-middle"] is None
+        w.judge_fault_losses(now=True)
+        verdicts = {e.kind: (e.obj, e.unachievable) for e in w.events}
+        assert verdicts == {"object_moved": ("m20-1", False),
+                            "platform_drop": ("r20-1", True)}
