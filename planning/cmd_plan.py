@@ -96,13 +96,15 @@ def run(args: argparse.Namespace) -> int:
     elif result.status is PlanStatus.SOLVED:
         for step in result.plan:
             print(step)
-        print(f"; status {result.status.value}, valid {result.valid}, cost {result.cost}, "
+        metric = f", metric {result.metric}" if result.metric is not None else ""
+        print(f"; status {result.status.value}, valid {result.valid}, cost {result.cost}{metric}, "
               f"length {len(result.plan)}, planning time {result.planning_time_s:.3f} s, "
               f"config {result.config}")
         if len(result.anytime) > 1:
             print("; anytime: " + ", ".join(f"{c} at {t:.2f} s" for t, c in result.anytime))
     if result.status is not PlanStatus.SOLVED:
+        log = f", log {result.log_path}" if result.log_path else ""
         print(f"youbot-agent plan: {result.status.value}: {result.reason} "
-              f"(planner exit code {result.exit_code}, log {result.log_path})", file=sys.stderr)
+              f"(planner exit code {result.exit_code}{log})", file=sys.stderr)
         return EXIT_NOT_SOLVED
     return 0

@@ -18,8 +18,14 @@ appeared. Exit codes follow the driver's table: 0 solved, 10/11/12 unsolvable (1
 an incomplete search gave up), 22/24 memory, 23 time, 30-37 errors; a run that
 wrote plans is SOLVED whatever its code (the anytime `lama` exits 23).
 
-The planner log is kept in `log_dir` when given, or in a kept temporary directory
-when the run did not solve; `RunResult.log_path` names it.
+User PDDL (`isolate=True`) is translated inside the limited child process too
+(`planning.fd_child`: translate, then exec the search), so a huge or hostile
+input cannot exhaust this process.
+
+The planner log is copied into `log_dir` when given (`RunResult.log_path`);
+otherwise an unsolved run quotes the log's last lines in its reason. The private
+temporary folder (`planning.tempdirs`) is removed on every path, and stale ones
+of killed runs are swept at the first call.
 """
 
 from __future__ import annotations
@@ -43,7 +49,9 @@ from pathlib import Path
 
 from agent.errors import PlanningError
 from planning.configs import PlannerConfig
+from planning.fd_child import translate
 from planning.plan import GroundAction, parse_plan_file
+from planning.tempdirs import planner_dir, sweep_stale
 
 
 class PlanStatus(enum.Enum):
@@ -142,26 +150,7 @@ def translate_in_process(domain: Path, problem: Path, sas_file: Path) -> tuple[i
     """Run FD's translator here; returns (exit code as the driver would give it, its output)."""
     out = io.StringIO()
     with _TRANSLATE_LOCK, contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
-        try:
-            from fast_downward.translate import main as tmain
-            from fast_downward.translate import normalize, options, pddl_parser
-            options.set_options([str(domain), str(problem), "--sas-file", str(sas_file)])
-            task = pddl_parser.open(domain_filename=str(domain), problem_filename=str(problem))
-            normalize.normalize(task)
-            sas_task = tmain.pddl_to_sas(task)
-            with open(sas_file, "w") as handle:
-                sas_task.output(handle)
-            code = 0
-        except pddl_parser.ParseError as exc:
-            print(exc)
-            code = 31
-        except SystemExit as exc:  # the translator exits on some input errors
-            code = exc.code if isinstance(exc.code, int) else 31
-        except MemoryError:
-            code = 20
-        except Exception as exc:  # a translator bug must become a value, not a crash
-            print(f"translator raised {type(exc).__name__}: {exc}")
-            code = 30
+        code = translate(str(domain), str(problem), str(sas_file))
     return code, out.getvalue()
 
 
@@ -200,10 +189,17 @@ def _watch(cmd: list[str], workdir: Path, log, stdin, wall_s: float, cpu_s: int,
     return proc.returncode, killed, seen
 
 
+def _fast_cmd(planner: Planner, config: PlannerConfig, workdir: Path) -> list[str]:
+    return [str(planner.downward), *config.search, "--internal-plan-file", str(workdir / "plan")]
+
+
 def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limit_s: float = 10.0,
                 memory_limit_mb: int = 2048, log_dir: Path | None = None,
-                mode: str = "fast") -> RunResult:
-    """Plan `problem` with `config`; every outcome but misuse is a `RunResult` value."""
+                mode: str = "fast", isolate: bool = False) -> RunResult:
+    """Plan `problem` with `config`; every outcome but misuse is a `RunResult` value.
+
+    `isolate` (user PDDL): the translator runs inside the limited child process
+    together with the search (`planning.fd_child`), not in this process."""
     if mode not in ("fast", "driver"):
         raise PlanningError(f"unknown planner mode {mode!r} (fast, driver)")
     if time_limit_s <= 0:
@@ -214,49 +210,70 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     if config.alias:
         mode = "driver"
     planner = locate_planner()
+    sweep_stale()
     start = time.perf_counter()
-    workdir = Path(tempfile.mkdtemp(prefix="youbot-fd-"))
+    workdir = planner_dir("run")
     log_file = workdir / "planner.log"
     translate_s = 0.0
+    dom, prob = str(Path(domain).resolve()), str(Path(problem).resolve())
     try:
         with open(log_file, "w") as log:
             cpu = max(1, int(time_limit_s + 1))
-            if mode == "fast":
+            if mode == "fast" and isolate:
+                mode = "isolated"
+                cmd = [sys.executable, "-m", "planning.fd_child", dom, prob,
+                       str(workdir / "output.sas"), *_fast_cmd(planner, config, workdir)]
+                exit_code, killed, seen = _watch(cmd, workdir, log, subprocess.DEVNULL,
+                                                 time_limit_s, cpu, memory_limit_mb, start)
+            elif mode == "fast":
                 sas = workdir / "output.sas"
-                code, output = translate_in_process(Path(domain).resolve(),
-                                                    Path(problem).resolve(), sas)
+                code, output = translate_in_process(Path(dom), Path(prob), sas)
                 translate_s = time.perf_counter() - start
                 log.write(output)
                 log.flush()
                 if code != 0:
                     exit_code, killed, seen = code, False, {}
                 else:
-                    cmd = [str(planner.downward), *config.search,
-                           "--internal-plan-file", str(workdir / "plan")]
                     with open(sas) as stdin:
-                        exit_code, killed, seen = _watch(cmd, workdir, log, stdin,
-                                                         time_limit_s, cpu, memory_limit_mb,
-                                                         start)
+                        exit_code, killed, seen = _watch(_fast_cmd(planner, config, workdir),
+                                                         workdir, log, stdin, time_limit_s,
+                                                         cpu, memory_limit_mb, start)
             else:
                 lead = ["--alias", config.alias] if config.alias else []
                 cmd = [sys.executable, str(planner.driver), "--plan-file", str(workdir / "plan"),
                        "--overall-time-limit", f"{max(1, int(time_limit_s))}s",
-                       "--overall-memory-limit", f"{memory_limit_mb}M", *lead,
-                       str(Path(domain).resolve()), str(Path(problem).resolve()),
+                       "--overall-memory-limit", f"{memory_limit_mb}M", *lead, dom, prob,
                        *config.search]
                 exit_code, killed, seen = _watch(cmd, workdir, log, subprocess.DEVNULL,
                                                  time_limit_s + 2, cpu + 2,
                                                  memory_limit_mb + 512, start)
         elapsed = time.perf_counter() - start
-        plans = tuple(
-            FoundPlan(*_parsed(path), seen[path])
-            for path in sorted(seen, key=_plan_order) if path.name.startswith("plan")
-            and path.stat().st_size > 0 and _complete(path))
+        plans = collect_plans(seen)
         status, reason = _status(exit_code, killed, plans)
-        log_path = _keep_log(log_file, log_dir, status)
+        log_path = _keep_log(log_file, log_dir)
+        if status is not PlanStatus.SOLVED and log_path is None:
+            reason = f"{reason}; planner log ends: {log_tail(log_file)}"
         return RunResult(status, plans, exit_code, elapsed, reason, log_path, translate_s, mode)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
+
+
+def collect_plans(seen: dict[Path, float]) -> tuple[FoundPlan, ...]:
+    """The complete plan files among `seen` (path -> time it appeared), in plan order."""
+    return tuple(
+        FoundPlan(*_parsed(path), seen[path])
+        for path in sorted(seen, key=_plan_order) if path.name.startswith("plan")
+        and path.is_file() and path.stat().st_size > 0 and _complete(path))
+
+
+def log_tail(log_file: Path, lines: int = 6) -> str:
+    """The last non-empty lines of a planner log, joined with ' | '."""
+    try:
+        text = log_file.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return "(no log)"
+    kept = [ln.strip() for ln in text.splitlines() if ln.strip()][-lines:]
+    return " | ".join(kept) or "(empty)"
 
 
 def _complete(path: Path) -> bool:
@@ -287,16 +304,13 @@ def _status(exit_code: int | None, killed: bool, plans: tuple[FoundPlan, ...]
     return status, f"{reason} (exit code {exit_code})"
 
 
-def _keep_log(log_file: Path, log_dir: Path | None, status: PlanStatus) -> Path | None:
-    if log_dir is not None:
-        log_dir = Path(log_dir)
-        log_dir.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix="planner-", suffix=".log", dir=log_dir)
-        os.close(fd)
-        shutil.copyfile(log_file, name)
-        return Path(name)
-    if status is PlanStatus.SOLVED:
+def _keep_log(log_file: Path, log_dir: Path | None) -> Path | None:
+    """Copy the log into `log_dir` when given; otherwise it goes with the temporary folder."""
+    if log_dir is None:
         return None
-    kept = Path(tempfile.mkdtemp(prefix="youbot-fd-log-")) / "planner.log"
-    shutil.copyfile(log_file, kept)
-    return kept
+    log_dir = Path(log_dir)
+    log_dir.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix="planner-", suffix=".log", dir=log_dir)
+    os.close(fd)
+    shutil.copyfile(log_file, name)
+    return Path(name)

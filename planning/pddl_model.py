@@ -1,103 +1,83 @@
-"""A small exact reader for STRIPS PDDL with typing, negative preconditions and action costs.
+"""The one PDDL reader of the project: domain and problem files as data.
 
-It reads the fragment the atwork domains and IPC-style STRIPS benchmarks with
-action costs use: `:types` (with parents), `:constants`, `:predicates`,
-`:functions`, actions whose precondition is a conjunction of atoms, negated
-atoms and `(= ?a ?b)` (or their negation), whose effect is a conjunction of
-add/delete atoms and at most one `(increase (total-cost) X)` where X is a
-non-negative integer or a function term given in `:init`. Problems: typed
-`:objects`, `:init` atoms and `(= (f a b) N)`, a conjunctive `:goal`, and the
-metric.
+It reads what Fast Downward's translator reads: `:types` (with parents),
+`:constants`, `:predicates` (`either` argument types), `:functions`, actions
+with ADL conditions (`and or not imply forall exists`, `=`, type names as
+unary predicates) and effects (`forall`, `when`, add/delete) plus at most one
+`(increase (total-cost) X)`, X a non-negative integer or a function term;
+`:derived` predicates (stratified, see `planning.axioms`). Problems: typed
+`:objects`, `:init` atoms (`(not ...)` allowed) and `(= (f a b) N)`, any
+condition as `:goal`, `(:metric minimize (total-cost))`. The conditions and
+effects are `planning.pddl_formula` data.
 
-Every node keeps the line it came from, so a malformed file is reported as
-`PlanningError("file:line: what")`. Anything outside the fragment raises
-`UnsupportedPDDL` (a `PlanningError`), which lets the validator hand such
-files to unified-planning instead of guessing.
+The validator, the problem generator's domain checks and the knowledge base's
+action model (`strips_literals`) all use this one parse. Errors name
+`file:line`; valid PDDL beyond this fragment (numeric fluents, durative
+actions, ...) raises `UnsupportedPDDL` naming the construct.
 """
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from agent.errors import PlanningError
+from planning.axioms import Axiom, stratify
+from planning.pddl_formula import (
+    And,
+    Atom,
+    EffectRule,
+    Formula,
+    Not,
+    Param,
+    Scope,
+    UnsupportedPDDL,
+    conjuncts,
+    parse_atom,
+    parse_effect,
+    parse_formula,
+    typed_list,
+)
+from planning.pddl_sexpr import Node, read_sexpr
 
-Atom = tuple[str, ...]  # (predicate, arg, ...) lower-cased
+__all__ = ["Action", "Domain", "Problem", "UnsupportedPDDL", "load_domain", "load_problem",
+           "parse_domain", "parse_problem", "read_file"]
 
-
-class UnsupportedPDDL(PlanningError):
-    """Valid PDDL that uses a feature outside the fragment this reader handles."""
-
-
-@dataclass
-class Node:
-    """An S-expression node: a token (str) or a list, with the source line."""
-
-    value: str | list[Node]
-    line: int
-
-    @property
-    def is_list(self) -> bool:
-        return isinstance(self.value, list)
-
-    def items(self) -> list[Node]:
-        assert isinstance(self.value, list)
-        return self.value
-
-    def token(self) -> str:
-        assert isinstance(self.value, str)
-        return self.value
-
-
-_TOKEN = re.compile(r"\(|\)|[^\s()]+")
-
-
-def read_sexpr(text: str, source: str) -> Node:
-    """Parse one top-level S-expression; errors name `source:line`."""
-    stack: list[list[Node]] = [[]]
-    opened: list[int] = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        line = line.split(";", 1)[0]
-        for match in _TOKEN.finditer(line):
-            tok = match.group(0)
-            if tok == "(":
-                stack.append([])
-                opened.append(lineno)
-            elif tok == ")":
-                if len(stack) == 1:
-                    raise PlanningError(f"{source}:{lineno}: unbalanced ')'")
-                items = stack.pop()
-                stack[-1].append(Node(items, opened.pop()))
-            else:
-                stack[-1].append(Node(tok.lower(), lineno))
-    if len(stack) > 1:
-        raise PlanningError(f"{source}:{opened[-1]}: '(' opened here is never closed")
-    top = stack[0]
-    if len(top) != 1 or not top[0].is_list:
-        raise PlanningError(f"{source}:1: expected exactly one (define ...) form")
-    return top[0]
-
-
-@dataclass(frozen=True)
-class Literal:
-    """An atom or its negation; `pred == "="` is equality of two terms."""
-
-    atom: Atom
-    positive: bool = True
+Cost = int | Atom | None  # constant, function term over params, or None (no increase)
 
 
 @dataclass
 class Action:
-    """An action schema: typed parameters, literal precondition, add/delete effects, cost term."""
+    """An action schema: typed parameters, precondition, flattened effects, cost term."""
 
     name: str
-    params: list[tuple[str, str]]  # (?var, type)
-    pre: list[Literal]
-    add: list[Atom]
-    delete: list[Atom]
-    cost: int | Atom | None  # constant, function term over params, or None (no increase)
+    params: list[Param]
+    pre: Formula
+    effects: list[EffectRule]
+    cost: Cost
     line: int
+
+    def strips_literals(self, source: str = "") -> tuple[list[tuple[Atom, bool]],
+                                                          list[tuple[Atom, bool]]]:
+        """(precondition, effect) as (atom, positive) lists, deletes before adds; an
+        action beyond STRIPS (disjunction, quantifier, conditional effect) raises."""
+        pre: list[tuple[Atom, bool]] = []
+        for part in conjuncts(self.pre):
+            if isinstance(part, Not) and isinstance(part.body, Atom):
+                pre.append((part.body, False))
+            elif isinstance(part, Atom):
+                pre.append((part, True))
+            else:
+                raise UnsupportedPDDL(f"{source}:{self.line}: action {self.name}: precondition "
+                                      f"{part} is not a literal (only conjunctions of literals)")
+        eff: list[tuple[Atom, bool]] = []
+        for rule in self.effects:
+            if rule.params or rule.condition != And(()):
+                raise UnsupportedPDDL(f"{source}:{self.line}: action {self.name}: conditional "
+                                      "or universal effects are not supported here")
+            eff.append((rule.atom, rule.positive))
+        eff.sort(key=lambda item: item[1])
+        return pre, eff
 
 
 @dataclass
@@ -107,20 +87,19 @@ class Domain:
     name: str
     types: dict[str, str]  # type -> parent
     constants: dict[str, str]
-    predicates: dict[str, int]  # name -> arity
+    predicates: dict[str, int]  # name -> arity ("=" excluded)
     functions: dict[str, int]
     actions: dict[str, Action]
     source: str
+    axioms: list[Axiom] = field(default_factory=list)
+    strata: list[list[Axiom]] = field(default_factory=list)
+    predicate_types: dict[str, tuple] = field(default_factory=dict)  # name -> arg types
+    lines: dict[str, int] = field(default_factory=dict)  # predicate/type -> declaring line
 
-    def is_subtype(self, sub: str, sup: str) -> bool:
-        """True when `sub` equals `sup` or descends from it."""
-        seen = set()
-        while sub not in seen:
-            if sub == sup:
-                return True
-            seen.add(sub)
-            sub = self.types.get(sub, "object")
-        return sup == "object"
+    @property
+    def derived(self) -> set[str]:
+        """Names of the derived predicates."""
+        return {a.pred for a in self.axioms}
 
 
 @dataclass
@@ -130,243 +109,273 @@ class Problem:
     name: str
     domain_name: str
     objects: dict[str, str]  # name -> type
-    init: set[Atom]
-    fluents: dict[Atom, int]
-    goal: list[Literal]
+    init: set[tuple[str, ...]]  # (pred, arg, ...)
+    fluents: dict[tuple[str, ...], int]
+    goal: Formula
     metric: bool  # (:metric minimize (total-cost)) present
     source: str
     init_cost: int = 0
-    extra: dict[str, str] = field(default_factory=dict)
 
 
 def _err(source: str, node: Node, msg: str) -> PlanningError:
     return PlanningError(f"{source}:{node.line}: {msg}")
 
 
-def _typed_list(nodes: list[Node], source: str) -> list[tuple[str, str]]:
-    """`a b - t c - u d` -> [(a,t),(b,t),(c,u),(d,object)]."""
-    out: list[tuple[str, str]] = []
-    pending: list[str] = []
-    i = 0
-    while i < len(nodes):
-        node = nodes[i]
-        if node.is_list:
-            raise UnsupportedPDDL(f"{source}:{node.line}: unsupported type expression (either?)")
-        tok = node.token()
-        if tok == "-":
-            if i + 1 >= len(nodes) or nodes[i + 1].is_list:
-                raise _err(source, node, "expected a type name after '-'")
-            out.extend((name, nodes[i + 1].token()) for name in pending)
-            pending = []
-            i += 2
-            continue
-        pending.append(tok)
-        i += 1
-    out.extend((name, "object") for name in pending)
-    return out
-
-
-def _atom(node: Node, source: str) -> Atom:
-    if not node.is_list or not node.items():
-        raise _err(source, node, "expected an atom like (pred arg ...)")
-    parts = node.items()
-    if any(p.is_list for p in parts):
-        raise UnsupportedPDDL(f"{source}:{node.line}: nested term in atom")
-    return tuple(p.token() for p in parts)
-
-
-def _conjunction(node: Node, source: str) -> list[Node]:
-    if node.is_list and node.items() and not node.items()[0].is_list \
-            and node.items()[0].token() == "and":
-        return node.items()[1:]
-    if node.is_list and not node.items():
-        return []
-    return [node]
-
-
-def _literal(node: Node, source: str) -> Literal:
-    if not node.is_list or not node.items() or node.items()[0].is_list:
-        raise _err(source, node, "expected a literal")
-    head = node.items()[0].token()
-    if head == "not":
-        if len(node.items()) != 2:
-            raise _err(source, node, "(not ...) takes one argument")
-        inner = _literal(node.items()[1], source)
-        if not inner.positive:
-            raise UnsupportedPDDL(f"{source}:{node.line}: double negation")
-        return Literal(inner.atom, False)
-    if head in {"or", "imply", "forall", "exists", "when", "and"}:
-        raise UnsupportedPDDL(f"{source}:{node.line}: '{head}' is outside the STRIPS fragment")
-    return Literal(_atom(node, source))
-
-
-def _sections(root: Node, source: str, kind: str) -> tuple[str, dict[str, list[Node]], list[Node]]:
+def _sections(root: Node, source: str, kind: str) -> tuple[str, dict[str, Node], list[Node]]:
     items = root.items()
     if len(items) < 2 or items[0].is_list or items[0].token() != "define":
         raise _err(source, root, "expected (define ...)")
     head = items[1]
-    if not head.is_list or len(head.items()) != 2 or head.items()[0].token() != kind:
+    if not head.is_list or len(head.items()) != 2 or head.head() != kind \
+            or head.items()[1].is_list:
         raise _err(source, head, f"expected ({kind} NAME)")
-    sections: dict[str, list[Node]] = {}
-    actions: list[Node] = []
+    sections: dict[str, Node] = {}
+    entries: list[Node] = []
     for sec in items[2:]:
-        if not sec.is_list or not sec.items() or sec.items()[0].is_list:
-            raise _err(source, sec, "expected a (:section ...)")
-        key = sec.items()[0].token()
-        if key == ":action":
-            actions.append(sec)
-        elif key == ":derived" or key == ":durative-action":
-            raise UnsupportedPDDL(f"{source}:{sec.line}: {key} is outside the STRIPS fragment")
+        key = sec.head()
+        if key is None or not key.startswith(":"):
+            raise _err(source, sec, f"expected a (:section ...), got {sec.text()[:60]}")
+        if key in (":action", ":derived"):
+            entries.append(sec)
+        elif key in (":durative-action", ":process", ":event", ":constraints"):
+            raise UnsupportedPDDL(f"{source}:{sec.line}: {key} is not supported "
+                                  "(Fast Downward reads classical PDDL only)")
+        elif key in sections:
+            raise _err(source, sec, f"two {key} sections")
         else:
-            sections[key] = sec.items()[1:]
-    return head.items()[1].token(), sections, actions
+            sections[key] = sec
+    return head.items()[1].token(), sections, entries
 
 
-def _cost_effect(node: Node, source: str) -> int | Atom:
+def _body(sections: dict[str, Node], key: str) -> list[Node]:
+    return sections[key].items()[1:] if key in sections else []
+
+
+def _cost(node: Node, scope: Scope, params: list[Param]) -> int | Atom:
     parts = node.items()
-    if len(parts) != 3 or not parts[1].is_list or _atom(parts[1], source) != ("total-cost",):
-        raise UnsupportedPDDL(f"{source}:{node.line}: only (increase (total-cost) X) is supported")
+    if len(parts) != 3 or not parts[1].is_list or parts[1].text() != "(total-cost)":
+        raise scope.unsupported(node, f"only (increase (total-cost) X) is supported, got "
+                                f"{node.text()}")
     amount = parts[2]
     if amount.is_list:
-        return _atom(amount, source)
-    try:
-        value = int(amount.token())
-    except ValueError:
-        raise _err(source, amount, f"cost {amount.token()!r} is not an integer") from None
-    if value < 0:
-        raise _err(source, amount, f"negative cost {value}")
-    return value
+        if amount.head() is None or any(p.is_list for p in amount.items()):
+            raise scope.unsupported(amount, f"cost expression {amount.text()} (only a number "
+                                    "or a function term)")
+        term = Atom(amount.items()[0].token(), tuple(p.token() for p in amount.items()[1:]),
+                    amount.line)
+        for a in term.args:
+            if a.startswith("?") and a not in {v for v, _ in params}:
+                raise scope.err(amount, f"variable {a} is not a parameter")
+        return term
+    tok = amount.token()
+    if tok.startswith("-"):
+        raise scope.err(amount, f"negative cost {tok}")
+    if not tok.isdigit():
+        if tok.replace(".", "", 1).isdigit():
+            raise scope.unsupported(amount, f"fractional cost {tok}")
+        raise scope.err(amount, f"cost {tok!r} is not an integer")
+    return int(tok)
 
 
-def _parse_action(node: Node, source: str) -> Action:
+def _parse_action(node: Node, scope: Scope) -> Action:
     parts = node.items()
     if len(parts) < 2 or parts[1].is_list:
-        raise _err(source, node, "expected (:action NAME ...)")
+        raise scope.err(node, "expected (:action NAME ...)")
     name = parts[1].token()
     fields: dict[str, Node] = {}
     i = 2
     while i < len(parts):
         key = parts[i]
-        if key.is_list or not key.token().startswith(":") or i + 1 >= len(parts):
-            raise _err(source, key, f"action {name}: expected :parameters/:precondition/:effect")
+        if key.is_list or key.token() not in (":parameters", ":precondition", ":effect") \
+                or i + 1 >= len(parts):
+            raise scope.err(key, f"action {name}: expected :parameters/:precondition/:effect, "
+                            f"got {key.text()[:40]}")
         fields[key.token()] = parts[i + 1]
         i += 2
     params_node = fields.get(":parameters", Node([], node.line))
     if not params_node.is_list:
-        raise _err(source, params_node, f"action {name}: :parameters must be a list")
-    params = _typed_list(params_node.items(), source)
-    pre = [_literal(n, source) for n in _conjunction(fields.get(":precondition",
-                                                               Node([], node.line)), source)]
-    add: list[Atom] = []
-    delete: list[Atom] = []
-    cost: int | Atom | None = None
-    for eff in _conjunction(fields.get(":effect", Node([], node.line)), source):
-        if eff.is_list and eff.items() and not eff.items()[0].is_list \
-                and eff.items()[0].token() == "increase":
-            if cost is not None:
-                raise UnsupportedPDDL(f"{source}:{eff.line}: two cost effects")
-            cost = _cost_effect(eff, source)
-            continue
-        lit = _literal(eff, source)
-        (add if lit.positive else delete).append(lit.atom)
-    return Action(name, params, pre, add, delete, cost, node.line)
+        raise scope.err(params_node, f"action {name}: :parameters must be a list")
+    params = typed_list(params_node.items(), scope.source, variables=True)
+    inner = scope.with_vars(params)
+    pre = parse_formula(fields.get(":precondition", Node([], node.line)), inner)
+    effects, cost_nodes = parse_effect(fields.get(":effect", Node([], node.line)), inner)
+    if len(cost_nodes) > 1:
+        raise scope.unsupported(cost_nodes[1], f"action {name}: two cost effects")
+    cost = _cost(cost_nodes[0], inner, params) if cost_nodes else None
+    return Action(name, params, pre, effects, cost, node.line)
 
 
 def parse_domain(text: str, source: str = "<domain>") -> Domain:
     """Parse domain text; `source` names the file in error messages."""
     root = read_sexpr(text, source)
-    name, sections, action_nodes = _sections(root, source, "domain")
-    types = {t: parent for t, parent in _typed_list(sections.get(":types", []), source)}
-    constants = dict(_typed_list(sections.get(":constants", []), source))
+    name, sections, entries = _sections(root, source, "domain")
+    for key in sections:
+        if key not in (":requirements", ":types", ":constants", ":predicates", ":functions"):
+            raise _err(source, sections[key], f"unknown domain section {key}")
+    lines: dict[str, int] = {}
+    types: dict[str, str] = {}
+    for node_type in typed_list(_body(sections, ":types"), source):
+        t, parent = node_type
+        if t == "number":
+            raise _err(source, sections[":types"], "type 'number' is reserved")
+        types[t] = parent if isinstance(parent, str) else "object"
+    constants = {c: str(t) for c, t in typed_list(_body(sections, ":constants"), source)}
     predicates: dict[str, int] = {}
-    for p in sections.get(":predicates", []):
-        atom = _atom(p, source) if p.is_list else None
-        if atom is None:
-            raise _err(source, p, "expected (pred ?x - type ...)")
-        predicates[atom[0]] = len(_typed_list(p.items()[1:], source))
+    predicate_types: dict[str, tuple] = {}
+    for p in _body(sections, ":predicates"):
+        if p.head() is None:
+            raise _err(source, p, f"expected (pred ?x - type ...), got {p.text()}")
+        args = typed_list(p.items()[1:], source, variables=True, either=True)
+        predicates[p.head() or ""] = len(args)
+        predicate_types[p.head() or ""] = tuple(t for _, t in args)
+        lines[p.head() or ""] = p.line
     functions: dict[str, int] = {}
-    fnodes = sections.get(":functions", [])
+    fnodes = _body(sections, ":functions")
     for f in fnodes:
         if f.is_list:
-            functions[f.items()[0].token()] = len(_typed_list(f.items()[1:], source))
+            if f.head() is None:
+                raise _err(source, f, f"expected (function ?x - type ...), got {f.text()}")
+            functions[f.head() or ""] = len(typed_list(f.items()[1:], source))
         elif f.token() not in {"-", "number"}:
-            raise _err(source, f, "expected (function ?x - type ...)")
+            raise _err(source, f, f"expected (function ?x - type ...), got {f.text()}")
+    type_names = set(types) | {"object"} | {t for t in types.values()}
+    scope = Scope(source, {**predicates, "=": 2}, type_names,
+                  set(constants) if constants else set())
+    derived_nodes = [e for e in entries if e.head() == ":derived"]
+    derived = frozenset(n.items()[1].head() or "" for n in derived_nodes
+                        if len(n.items()) == 3 and n.items()[1].is_list)
+    scope.derived = derived
+    axioms: list[Axiom] = []
+    for node in derived_nodes:
+        items = node.items()
+        if len(items) != 3 or not items[1].is_list or items[1].head() is None:
+            raise _err(source, node, "expected (:derived (pred ?x - t ...) CONDITION)")
+        head = items[1].head() or ""
+        if head not in predicates:
+            raise _err(source, node, f"derived predicate {head!r} is not declared "
+                       "in :predicates")
+        params = tuple(typed_list(items[1].items()[1:], source, variables=True))
+        if len(params) != predicates[head]:
+            raise _err(source, node, f"{head} takes {predicates[head]} arguments, "
+                       f"got {len(params)}")
+        axioms.append(Axiom(head, params, parse_formula(items[2], scope.with_vars(params)),
+                            node.line))
     actions: dict[str, Action] = {}
-    for node in action_nodes:
-        action = _parse_action(node, source)
+    for node in entries:
+        if node.head() != ":action":
+            continue
+        action = _parse_action(node, scope)
         if action.name in actions:
             raise _err(source, node, f"action {action.name} defined twice")
-        for lit in action.pre:
-            _check_atom(lit.atom, predicates, action, source, node)
-        for atom in action.add + action.delete:
-            _check_atom(atom, predicates, action, source, node)
+        if action.cost is not None and not isinstance(action.cost, int) \
+                and action.cost.pred not in functions:
+            raise _err(source, node, f"action {action.name}: undeclared function "
+                       f"{action.cost.pred!r}")
         actions[action.name] = action
-    return Domain(name, types, constants, predicates, functions, actions, source)
+    return Domain(name, types, constants, predicates, functions, actions, source, axioms,
+                  stratify(axioms, source), predicate_types, lines)
 
 
-def _check_atom(atom: Atom, predicates: dict[str, int], action: Action, source: str,
-                node: Node) -> None:
-    if atom[0] == "=":
-        if len(atom) != 3:
-            raise _err(source, node, f"action {action.name}: (= a b) takes two terms")
-        return
-    if atom[0] not in predicates:
-        raise PlanningError(f"{source}:{node.line}: action {action.name} uses undeclared "
-                            f"predicate {atom[0]!r}")
-    if len(atom) - 1 != predicates[atom[0]]:
-        raise PlanningError(f"{source}:{node.line}: action {action.name}: {atom[0]} takes "
-                            f"{predicates[atom[0]]} arguments, got {len(atom) - 1}")
+def _number(node: Node, source: str) -> int:
+    tok = node.text()
+    if node.is_list or not tok.isdigit():
+        if tok.replace(".", "", 1).isdigit():
+            raise UnsupportedPDDL(f"{source}:{node.line}: fractional value {tok}")
+        raise _err(source, node, f"{tok!r} is not an integer")
+    return int(tok)
 
 
-def parse_problem(text: str, source: str = "<problem>") -> Problem:
-    """Parse problem text; `source` names the file in error messages."""
+def parse_problem(text: str, source: str = "<problem>",
+                  domain: Domain | None = None) -> Problem:
+    """Parse problem text; `source` names the file in error messages. With `domain`,
+    atoms and goal are checked against its predicates and the objects."""
     root = read_sexpr(text, source)
-    name, sections, _ = _sections(root, source, "problem")
-    dom = sections.get(":domain")
-    if not dom or dom[0].is_list:
+    name, sections, entries = _sections(root, source, "problem")
+    if entries:
+        raise _err(source, entries[0], f"{entries[0].head()} belongs in the domain file")
+    dom = _body(sections, ":domain")
+    if len(dom) != 1 or dom[0].is_list:
         raise _err(source, root, "missing (:domain NAME)")
-    objects = dict(_typed_list(sections.get(":objects", []), source))
-    init: set[Atom] = set()
-    fluents: dict[Atom, int] = {}
+    objects = {o: str(t) for o, t in typed_list(_body(sections, ":objects"), source)}
+    if domain is not None:
+        objects = {**domain.constants, **objects}
+        scope = Scope(source, {**domain.predicates, "=": 2},
+                      set(domain.types) | {"object", *domain.types.values()}, set(objects))
+    else:
+        scope = Scope(source, _Anything(), _AnyTypes(), None)
+    init: set[tuple[str, ...]] = set()
+    negative: set[tuple[str, ...]] = set()
+    fluents: dict[tuple[str, ...], int] = {}
     init_cost = 0
-    for node in sections.get(":init", []):
-        if node.is_list and node.items() and not node.items()[0].is_list \
-                and node.items()[0].token() == "=":
+    for node in _body(sections, ":init"):
+        if node.head() == "=":
             parts = node.items()
-            if len(parts) != 3 or not parts[1].is_list or parts[2].is_list:
-                raise _err(source, node, "expected (= (function args) NUMBER)")
-            try:
-                value = int(parts[2].token())
-            except ValueError:
-                raise _err(source, parts[2], f"{parts[2].token()!r} is not an integer") from None
-            term = _atom(parts[1], source)
+            if len(parts) != 3 or not parts[1].is_list or parts[1].head() is None:
+                raise _err(source, node, f"expected (= (function args) NUMBER), got "
+                           f"{node.text()}")
+            value = _number(parts[2], source)
+            term = tuple(p.text() for p in parts[1].items())
             if term == ("total-cost",):
                 init_cost = value
+            elif term in fluents and fluents[term] != value:
+                raise _err(source, node, f"conflicting values for {parts[1].text()}")
             else:
                 fluents[term] = value
+        elif node.head() == "not":
+            if len(node.items()) != 2:
+                raise _err(source, node, "(not ...) takes one atom")
+            a = parse_atom(node.items()[1], scope)
+            negative.add((a.pred, *a.args))
         else:
-            init.add(_atom(node, source))
-    goal_nodes = sections.get(":goal")
-    if not goal_nodes:
-        raise _err(source, root, "missing (:goal ...)")
-    goal = [_literal(n, source) for n in _conjunction(goal_nodes[0], source)]
+            a = parse_atom(node, scope)
+            init.add((a.pred, *a.args))
+    clash = init & negative
+    if clash:
+        raise _err(source, sections[":init"], f"({' '.join(sorted(clash)[0])}) is true and false")
+    goal_nodes = _body(sections, ":goal")
+    if len(goal_nodes) != 1:
+        raise _err(source, sections.get(":goal", root), "expected (:goal CONDITION)")
+    goal = parse_formula(goal_nodes[0], scope)
     metric = False
     if ":metric" in sections:
         m = sections[":metric"]
-        if len(m) == 2 and not m[0].is_list and m[0].token() == "minimize" and m[1].is_list \
-                and _atom(m[1], source) == ("total-cost",):
+        if m.text() == "(:metric minimize (total-cost))":
             metric = True
         else:
-            raise UnsupportedPDDL(f"{source}:{root.line}: only (:metric minimize (total-cost))")
+            raise UnsupportedPDDL(f"{source}:{m.line}: metric {m.text()} (only "
+                                  "(:metric minimize (total-cost)))")
+    for key in sections:
+        if key not in (":domain", ":requirements", ":objects", ":init", ":goal", ":metric"):
+            raise _err(source, sections[key], f"unknown problem section {key}")
     return Problem(name, dom[0].token(), objects, init, fluents, goal, metric, source, init_cost)
 
 
+class _Anything(dict):
+    """Predicate table for a problem parsed without its domain: any name, arity as written."""
+
+    def __contains__(self, key: object) -> bool:
+        return True
+
+    def __getitem__(self, key: str) -> int:
+        raise KeyError(key)
+
+
+class _AnyTypes(set):
+    """No type names known (a problem parsed without its domain)."""
+
+
 def read_file(path: Path) -> str:
-    """Read a PDDL file or raise PlanningError naming it."""
+    """Read a PDDL file or raise PlanningError naming it (missing, unreadable, not UTF-8)."""
     try:
-        return Path(path).read_text(encoding="utf-8")
+        data = Path(path).read_bytes()
     except OSError as exc:
         raise PlanningError(f"cannot read PDDL file {path}: {exc.strerror}") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise PlanningError(f"{path}:{line}: not UTF-8 text (byte {data[exc.start]:#04x} at "
+                            f"offset {exc.start})") from None
 
 
 def load_domain(path: Path) -> Domain:
@@ -374,6 +383,6 @@ def load_domain(path: Path) -> Domain:
     return parse_domain(read_file(path), str(path))
 
 
-def load_problem(path: Path) -> Problem:
-    """Parse a problem file."""
-    return parse_problem(read_file(path), str(path))
+def load_problem(path: Path, domain: Domain | None = None) -> Problem:
+    """Parse a problem file (checked against `domain` when given)."""
+    return parse_problem(read_file(path), str(path), domain)

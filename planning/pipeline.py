@@ -7,7 +7,8 @@ compact-domain plans back to executable main-domain actions and validates those
 again against `domain.pddl`. A solved-but-invalid plan is returned as ERROR with
 the reason, never as SOLVED. Only misuse raises `PlanningError`.
 
-`plan_files` does the same for any IPC-style STRIPS domain/problem pair.
+`plan_files` does the same for any domain/problem pair Fast Downward reads
+(the own validator covers ADL, derived predicates and action costs).
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from __future__ import annotations
 import json
 import logging
 import shutil
-import tempfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -25,17 +25,11 @@ from agent.paths import domain_dir
 from planning.compact import expand_compact_plan
 from planning.configs import PlannerConfig, get_config
 from planning.fd import PlanStatus, RunResult, run_planner
-from planning.pddl_model import (
-    Domain,
-    Problem,
-    UnsupportedPDDL,
-    load_domain,
-    load_problem,
-    parse_problem,
-)
+from planning.pddl_model import Domain, Problem, load_domain, load_problem, parse_problem
 from planning.plan import GroundAction
 from planning.problem import Costs, write_problem
-from planning.validate import replay, validate_with_up
+from planning.tempdirs import planner_dir
+from planning.validate import replay
 from planning.world import WorldState
 
 log = logging.getLogger(__name__)
@@ -60,6 +54,7 @@ class PlanResult:
     config: str = ""
     exit_code: int | None = None
     problem_path: Path | None = None
+    metric: int | None = None  # initial total-cost + cost (problems with a metric)
 
     def to_json(self) -> str:
         """One JSON object (status, valid, cost, plan, planning_time_s, ...)."""
@@ -71,6 +66,7 @@ class PlanResult:
             "status": self.status.value,
             "valid": self.valid,
             "cost": self.cost,
+            "metric": self.metric,
             "length": len(self.plan),
             "plan": [str(a) for a in self.plan],
             "planning_time_s": round(self.planning_time_s, 4),
@@ -122,7 +118,8 @@ def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
     if run.status is not PlanStatus.SOLVED:
         return base
     anytime: list[tuple[float, int]] = []
-    best: tuple[tuple[GroundAction, ...], int] | None = None
+    best: tuple[tuple[GroundAction, ...], int, int | None] | None = None
+    rejected: list[str] = []
     for index, found in enumerate(run.plans):
         verdict = replay(domain, problem, found.actions, found.reported_cost)
         actions = found.actions
@@ -132,17 +129,18 @@ def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
         if not verdict:
             where = f" at step {verdict.step} {verdict.action}" if verdict.step is not None \
                 and verdict.action is not None else ""
-            reason = f"plan {index + 1} of {len(run.plans)} is invalid{where}: {verdict.reason}"
-            log.error(reason)
-            if index == len(run.plans) - 1:
-                return replace(base, status=PlanStatus.ERROR, reason=reason,
-                               anytime=tuple(anytime))
+            rejected.append(f"plan {index + 1} of {len(run.plans)} is invalid{where}: "
+                            f"{verdict.reason}")
+            log.error(rejected[-1])
             continue
         assert verdict.cost is not None
         anytime.append((found.time_s, verdict.cost))
-        best = (actions, verdict.cost)
-    assert best is not None
-    return replace(base, plan=best[0], cost=best[1], valid=True, anytime=tuple(anytime))
+        if best is None or verdict.cost <= best[1]:
+            best = (actions, verdict.cost, verdict.metric)
+    if best is None:  # no valid plan: never SOLVED
+        return replace(base, status=PlanStatus.ERROR, reason="; ".join(rejected))
+    return replace(base, plan=best[0], cost=best[1], metric=best[2], valid=True,
+                   anytime=tuple(anytime), reason="; ".join(rejected))
 
 
 def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = None,
@@ -163,7 +161,7 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
     dom = _domain(domain_path)
     written = write_problem(world, costs, variant=cfg.variant)
     own_dir = workdir is None
-    work = Path(tempfile.mkdtemp(prefix="youbot-plan-")) if own_dir else Path(workdir)
+    work = planner_dir("plan") if own_dir else Path(workdir)
     work.mkdir(parents=True, exist_ok=True)
     try:
         problem_path = work / "problem.pddl"
@@ -190,32 +188,14 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
 
 def plan_files(domain: Path, problem: Path, *, config: str = "default",
                time_limit_s: float = 10.0, log_dir: Path | None = None) -> PlanResult:
-    """Plan and validate any STRIPS domain/problem pair with action costs."""
+    """Plan and validate any domain/problem pair Fast Downward reads (ADL, derived
+    predicates, action costs); files beyond that fragment raise PlanningError (file:line)."""
     cfg = get_config(config)
-    try:
-        dom = load_domain(Path(domain))  # malformed files raise PlanningError (file:line)
-        prob = load_problem(Path(problem))
-    except UnsupportedPDDL as exc:  # valid PDDL beyond STRIPS: unified-planning validates
-        log.info("%s: validating with unified-planning", exc)
-        run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
-                          log_dir=log_dir)
-        return replace(_validated_up(run, Path(domain), Path(problem), cfg.name),
-                       problem_path=Path(problem))
+    dom = load_domain(Path(domain))
+    prob = load_problem(Path(problem), dom)
+    if prob.domain_name != dom.name:
+        raise PlanningError(f"{problem}: problem is for domain {prob.domain_name!r}, "
+                            f"{domain} defines {dom.name!r}")
     run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
-                      log_dir=log_dir)
+                      log_dir=log_dir, isolate=True)
     return replace(_validated(run, dom, prob, cfg.name), problem_path=Path(problem))
-
-
-def _validated_up(run: RunResult, domain: Path, problem: Path, config: str) -> PlanResult:
-    """Validate the best plan with unified-planning (it reports no cost: the planner's is kept)."""
-    base = PlanResult(run.status, planning_time_s=run.planning_time_s, reason=run.reason,
-                      log_path=run.log_path, config=config, exit_code=run.exit_code)
-    if run.status is not PlanStatus.SOLVED or run.best is None:
-        return base
-    ok, why = validate_with_up(domain, problem, run.best.actions)
-    if not ok:
-        return replace(base, status=PlanStatus.ERROR,
-                       reason=f"unified-planning rejects the plan: {why}")
-    anytime = tuple((p.time_s, p.reported_cost) for p in run.plans if p.reported_cost is not None)
-    return replace(base, plan=run.best.actions, cost=run.best.reported_cost, valid=True,
-                   anytime=anytime)

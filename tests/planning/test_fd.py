@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -43,7 +44,12 @@ def test_anytime_plans_get_cheaper_and_are_timed(ref_files, tmp_path):
     assert "Solution found" in result.log_path.read_text()
 
 
-def test_unsolvable_is_a_value_with_a_kept_log(tmp_path, ref_costs):
+def _left_behind() -> set[str]:
+    import tempfile
+    return {p.name for p in Path(tempfile.gettempdir()).glob(f"youbot-fd-*-{os.getpid()}-*")}
+
+
+def test_unsolvable_is_a_value_and_leaves_no_folder(tmp_path, ref_costs):
     # an inserted (heavy) object can never be picked again, but the goal wants it moved
     world = WorldState("start", {"r20-1": "r20", "c-1": "container_b"},
                        on={"r20-1": "s1", "c-1": "s1"}, inserted={"r20-1": "c-1"},
@@ -53,7 +59,9 @@ def test_unsolvable_is_a_value_with_a_kept_log(tmp_path, ref_costs):
     result = run_planner(domain_dir() / "domain.pddl", problem, CONFIGS["lama-first"],
                          time_limit_s=10)
     assert result.status is PlanStatus.UNSOLVABLE and result.exit_code in (10, 11, 12)
-    assert result.plans == () and result.log_path is not None and result.log_path.exists()
+    assert result.plans == () and result.log_path is None
+    assert "planner log ends:" in result.reason
+    assert _left_behind() == set()
 
 
 def test_timeout_kills_the_search(tmp_path, ref_costs):
@@ -62,7 +70,8 @@ def test_timeout_kills_the_search(tmp_path, ref_costs):
     result = run_planner(domain_dir() / "domain.pddl", problem, CONFIGS["seq-opt-lmcut"],
                          time_limit_s=1.0)
     assert result.status is PlanStatus.TIMEOUT, result.reason
-    assert result.planning_time_s < 3.0 and result.log_path is not None
+    assert result.planning_time_s < 3.0 and result.log_path is None
+    assert _left_behind() == set()
 
 
 def test_translator_input_error_is_reported(tmp_path, ref_files):
@@ -71,4 +80,46 @@ def test_translator_input_error_is_reported(tmp_path, ref_files):
                                                               "(:domain other)"))
     result = run_planner(ref_files[0], problem, CONFIGS["lama-first"], time_limit_s=5)
     assert result.status is PlanStatus.ERROR and result.exit_code == 31
-    assert result.log_path is not None
+    assert "does not match" in result.reason
+
+
+def test_isolated_translator_runs_in_the_limited_child(tmp_path, ref_files):
+    result = run_planner(*ref_files, CONFIGS["lama-first"], time_limit_s=10, isolate=True)
+    assert result.status is PlanStatus.SOLVED and result.mode == "isolated"
+    assert result.translate_time_s == 0.0  # nothing translated in this process
+    bad = tmp_path / "bad.pddl"
+    bad.write_text(Path(ref_files[1]).read_text().replace("(:domain atwork)", "(:domain other)"))
+    result = run_planner(ref_files[0], bad, CONFIGS["lama-first"], time_limit_s=5, isolate=True)
+    assert result.status is PlanStatus.ERROR and result.exit_code == 31
+    assert _left_behind() == set()
+
+
+BLOWUP_DOMAIN = """(define (domain blowup) (:predicates (p ?a ?b ?c ?d ?e) (g))
+  (:action a :parameters (?a ?b ?c ?d ?e) :precondition (and)
+   :effect (and (p ?a ?b ?c ?d ?e) (g))))"""
+
+
+def test_translator_limits_apply_in_the_child(tmp_path):
+    # 40^5 groundings: the translator alone exhausts 300 MB; this process must not
+    domain, problem = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    domain.write_text(BLOWUP_DOMAIN)
+    objs = " ".join(f"o{i}" for i in range(40))
+    problem.write_text(f"(define (problem b) (:domain blowup) (:objects {objs}) (:init) "
+                       "(:goal (and (g) (p o1 o2 o3 o4 o5))))")
+    result = run_planner(domain, problem, CONFIGS["lama-first"], time_limit_s=8,
+                         memory_limit_mb=300, isolate=True)
+    assert result.status in (PlanStatus.MEMOUT, PlanStatus.TIMEOUT), result.reason
+    assert result.planning_time_s < 12
+
+
+def test_sweep_removes_folders_of_dead_runs(tmp_path):
+    from planning.tempdirs import sweep_stale
+    dead = tmp_path / "youbot-fd-run-999999999-abc"
+    dead.mkdir()
+    mine = tmp_path / f"youbot-fd-run-{os.getpid()}-abc"
+    mine.mkdir()
+    old = tmp_path / "youbot-fd-log-xyz"
+    old.mkdir()
+    os.utime(old, (0, 0))
+    removed = sweep_stale(tmp_path, force=True)
+    assert set(removed) == {dead, old} and mine.exists() and not dead.exists()

@@ -100,7 +100,7 @@ DISJUNCTIVE_PROBLEM = """(define (problem two) (:domain lamps)
 """
 
 
-def test_plan_files_beyond_strips_is_validated_by_unified_planning(tmp_path):
+def test_plan_files_beyond_strips_is_validated_by_the_own_validator(tmp_path):
     domain, problem = tmp_path / "d.pddl", tmp_path / "p.pddl"
     domain.write_text(DISJUNCTIVE_DOMAIN)
     problem.write_text(DISJUNCTIVE_PROBLEM)

@@ -5,11 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from upcheck import validate_with_up
 
 from agent.errors import PlanningError
 from planning.pddl_model import parse_domain, parse_problem
 from planning.plan import GroundAction, parse_plan_text
-from planning.validate import validate_files, validate_with_up
+from planning.validate import validate_files
 
 OPTIMAL = (Path(__file__).parent / "data" / "reference-2016.plan").read_text()
 

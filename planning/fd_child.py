@@ -1,0 +1,59 @@
+"""The planner child for user PDDL: translate, then become the search, in ONE limited process.
+
+`python -m planning.fd_child DOMAIN PROBLEM SAS DOWNWARD [SEARCH ARGS...]` runs Fast
+Downward's translator (its own modules, output to this process's stdout = the
+planner log), then `execv`s the `downward` binary with the SAS file as stdin.
+The CPU-time and address-space limits `planning.fd` sets on this process before
+it starts therefore cover the translator and the search together, and a
+wall-clock kill of the process group stops either. Exit codes are the driver's:
+20 translator out of memory, 30 translator critical error, 31 input error.
+Imports nothing of the project, so the child starts in about 0.1 s.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+
+def translate(domain: str, problem: str, sas_file: str) -> int:
+    """Run the translator here, printing its log; the driver's exit code (0 on success)."""
+    try:
+        from fast_downward.translate import main as tmain
+        from fast_downward.translate import normalize, options, pddl_parser
+        options.set_options([domain, problem, "--sas-file", sas_file])
+        task = pddl_parser.open(domain_filename=domain, problem_filename=problem)
+        normalize.normalize(task)
+        sas_task = tmain.pddl_to_sas(task)
+        with open(sas_file, "w") as handle:
+            sas_task.output(handle)
+        return 0
+    except SystemExit as exc:  # the translator exits on some input errors
+        return exc.code if isinstance(exc.code, int) else 31
+    except MemoryError:
+        return 20
+    except Exception as exc:  # a parse error or a translator bug: a code, not a crash
+        from fast_downward.translate import pddl_parser as parser
+        print(f"translator raised {type(exc).__name__}: {exc}")
+        return 31 if isinstance(exc, parser.ParseError) else 30
+
+
+def main(argv: list[str]) -> int:
+    """Translate, then exec the search; returns only when translation failed."""
+    if len(argv) < 4:
+        print("usage: python -m planning.fd_child DOMAIN PROBLEM SAS DOWNWARD [ARGS...]")
+        return 36
+    domain, problem, sas, downward, *search = argv
+    code = translate(domain, problem, sas)
+    sys.stdout.flush()
+    if code:
+        return code
+    fd = os.open(sas, os.O_RDONLY)
+    os.dup2(fd, 0)
+    os.close(fd)
+    os.execv(downward, [downward, *search])
+    return 35  # not reached
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

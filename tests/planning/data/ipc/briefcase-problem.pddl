@@ -1,0 +1,6 @@
+(define (problem briefcase-1) (:domain briefcase)
+  (:objects home office bank - place paper key - thing)
+  (:init (at case home) (at paper home) (at key office) (locked))
+  (:goal (and (at paper bank) (at key bank) (exists (?p - place) (and (at case ?p) (not (= ?p home))))
+              (forall (?t - thing) (imply (not (= ?t case)) (not (in ?t))))
+              (or (locked) (at case bank)))))

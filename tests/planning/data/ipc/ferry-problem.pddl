@@ -1,0 +1,8 @@
+(define (problem ferry-1) (:domain ferry)
+  (:objects p1 p2 - port c1 c2 - car)
+  (:init (at-ferry home) (empty) (at c1 p1) (at c2 p2)
+         (= (sail-cost home p1) 4) (= (sail-cost home p2) 9) (= (sail-cost p1 home) 4)
+         (= (sail-cost p1 p2) 3) (= (sail-cost p2 p1) 3) (= (sail-cost p2 home) 9)
+         (= (total-cost) 7))
+  (:goal (and (at c1 p2) (at c2 p1) (at-ferry home)))
+  (:metric minimize (total-cost)))

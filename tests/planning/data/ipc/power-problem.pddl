@@ -1,0 +1,5 @@
+(define (problem power-1) (:domain power)
+  (:objects n1 n2 n3 n4 - node)
+  (:init (link source n1) (link n1 n2) (link n2 n3) (link n1 n4) (faulty n2) (faulty n4)
+         (closed n1 n4))
+  (:goal (and (fed n3) (fed n4) (not (unsafe)))))
