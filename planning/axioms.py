@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.pddl_eval import Facts, Universe, bindings
 from planning.pddl_formula import And, Atom, Formula, Imply, Not, Or, Param, conjuncts
 

@@ -16,7 +16,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.pddl_sexpr import Node
 
 TypeSpec = str | tuple[str, ...]  # a type name, or the members of (either ...)

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.axioms import Axiom, stratify
 from planning.pddl_formula import (
     And,

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 
 
 @dataclass

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from upcheck import validate_with_up
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.fd import PlanStatus
 from planning.pddl_model import load_domain, load_problem, parse_domain, parse_problem
 from planning.pipeline import plan_files
@@ -191,7 +191,7 @@ def test_problem_errors_name_file_and_line():
 
 
 def test_cli_reports_clean_errors_for_bad_files(tmp_path, capsys):
-    from agent.cli import main
+    from agent.cli.main import main
     domain_path, problem_path = _files("ferry")
     latin = tmp_path / "latin.pddl"
     latin.write_bytes(domain_path.read_bytes().replace(b"; A ferry", b"; A f\xe9rry"))
@@ -201,7 +201,7 @@ def test_cli_reports_clean_errors_for_bad_files(tmp_path, capsys):
 
 
 def test_cli_json_has_cost_and_metric(capsys):
-    from agent.cli import main
+    from agent.cli.main import main
     domain_path, problem_path = _files("ferry")
     assert main(["plan", "--domain", str(domain_path), "--problem", str(problem_path),
                  "--time-limit", "8", "--json"]) == 0

@@ -9,7 +9,7 @@ from __future__ import annotations
 import warnings
 from pathlib import Path
 
-from agent.errors import PlanningError
+from domains.errors import PlanningError
 from planning.plan import GroundAction
 
 
