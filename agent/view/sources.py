@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from agent.errors import AgentError
 from agent.view.state import Cursor
+from domains.errors import AgentError
 
 TRACE_FILE = "trace.jsonl"
 HEAD_BYTES = 256
@@ -102,7 +102,7 @@ class Site:
 
 
 def _bench(root: Path) -> dict[str, Any]:
-    from agent.bench_report import read_results
+    from agent.bench.report import read_results
 
     rows = read_results(root)
     summary = root / "summary.md"
