@@ -124,8 +124,9 @@ def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
         time.sleep(0.1)
     page.click("#play")
 
-    page.fill("#slider", str(ticks[-1]))
-    page.wait_for_selector(f"body[data-step='{ticks[-1]}']", state="attached")
+    last = expected["last_step"]
+    page.fill("#slider", str(last))
+    page.wait_for_selector(f"body[data-step='{last}']", state="attached")
     page.locator("header").scroll_into_view_if_needed()
     SCREENSHOT.parent.mkdir(exist_ok=True)
     page.screenshot(path=str(SCREENSHOT), full_page=True)
