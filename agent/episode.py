@@ -28,6 +28,7 @@ from agent.kb.observe import gripper_observation, location_observation, platform
 from agent.kb.snapshot import planning_world
 from agent.trace import TraceWriter
 from agent.trace_world import (
+    POSE_PERIOD_S,
     PoseSampler,
     arena_fields,
     pose_fields,
@@ -152,6 +153,7 @@ class Episode:
             self.trace = TraceWriter(self.out / "trace.jsonl")
             self.executive.gateway.watch(self._on_watch)
         self._poses = PoseSampler()
+        self._pose_due_s = 0.0
         self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
@@ -207,6 +209,9 @@ class Episode:
                 self.trace.emit("camera-frame", file=frame, location=request.args[0])
 
     def _sample_pose(self) -> None:
+        if self.world.time < self._pose_due_s:
+            return
+        self._pose_due_s = self.world.time + POSE_PERIOD_S
         x, y, theta = self.world.robot.base_pose()
         if self.trace is not None and self._poses.due(x, y, theta):
             self.trace.emit("pose", **pose_fields(self.world))

@@ -133,13 +133,16 @@ def plot_episode_map(events: Iterable[dict[str, Any]], path: Path, title: str = 
             ax.add_patch(FancyArrowPatch((sx, sy), (ex, ey), arrowstyle="-|>", mutation_scale=14,
                                          color=colour, linewidth=1.8, zorder=4,
                                          connectionstyle="arc3,rad=0.15", alpha=0.9))
-        anchor = next((a for a in anchors if (a[0] - ex) ** 2 + (a[1] - ey) ** 2 < 0.25), None)
+        anchor = next((a for a in anchors if (a[0] - ex) ** 2 + (a[1] - ey) ** 2 < 0.5), None)
         if anchor is None:
             anchor = [ex, ey, 0]
             anchors.append(anchor)
-        ax.annotate(move["name"], (ex, ey), xytext=(anchor[0] + 0.35, anchor[1] - 0.25 -
-                                                    0.22 * anchor[2]),
-                    textcoords="data", fontsize=9, color=colour, fontweight="bold", zorder=7,
+        name = move["name"]
+        if str(move["end"].get("place", "")).startswith(("platform", "gripper")):
+            name += " (on the robot)"
+        ax.annotate(name, (ex, ey), xytext=(anchor[0] + 0.45, anchor[1] - 0.35 -
+                                            0.24 * anchor[2]),
+                    textcoords="data", fontsize=9, color=colour, fontweight="bold", zorder=10,
                     arrowprops={"arrowstyle": "-", "color": colour, "linewidth": 0.6},
                     bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
                           "alpha": 0.8})
@@ -158,7 +161,7 @@ def plot_episode_map(events: Iterable[dict[str, Any]], path: Path, title: str = 
     for fx, fy, numbers in spots:
         ax.plot(fx, fy, "X", color="#d62728", markersize=14, markeredgecolor="white",
                 zorder=8)
-        ax.annotate(_numbers(numbers), (fx, fy), xytext=(8, -16), textcoords="offset points",
+        ax.annotate(_numbers(numbers), (fx, fy), xytext=(-10, 9), textcoords="offset points",
                     fontsize=10, color="#d62728", fontweight="bold", zorder=9,
                     bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
                           "alpha": 0.85})

@@ -49,11 +49,25 @@ def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str,
             out.append((t, f"P{k}", f"P{k} t={t:6.1f} s  first plan: {length} actions{status}",
                         False))
             continue
-        before = [i for end, i in failed if end <= t + 1e-6]
-        cause = f"after failure {numbers[before[-1]]}" if before else "after a change"
-        out.append((t, f"R{k}", f"R{k} t={t:6.1f} s  replan {cause}: {length} actions{status}",
-                    True))
+        cause = _cause(story, goal, t, failed, numbers)
+        out.append((t, f"R{k}", f"R{k} t={t:6.1f} s  replan, {cause}: {length} actions"
+                                f"{status}", True))
     return out
+
+
+def _cause(story: Story, goal: dict[str, Any], t: float, failed: list[tuple[float, int]],
+           numbers: dict[int, int]) -> str:
+    """Why a replan happened: the parent goal's failed action, else the last failed skill."""
+    parent = goal.get("parent")
+    if parent is not None and str(parent).isdigit():
+        bad = [a for a in story.actions.values()
+               if int(a.get("goal", -1)) == int(parent) and a.get("state") == "FAILED"]
+        if bad:
+            a = bad[-1]
+            return f"goal {parent}'s {a['action']} failed ({a.get('reason') or '?'})"
+        return f"a follow-up of goal {parent} (nothing of it failed)"
+    before = [i for end, i in failed if end <= t + 1e-6]
+    return f"after failure {numbers[before[-1]]}" if before else "after a change"
 
 
 def plot_timeline(events: Iterable[dict[str, Any]], path: Path, title: str = "") -> Path:

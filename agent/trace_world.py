@@ -3,7 +3,8 @@
 Events (all optional for readers; old traces simply lack them):
   `arena`       once at the start: bounds, places (pose and table outline), walls (as `obstacles`:
                 keys starting with `wall` are wall-clock values in a trace)
-  `pose`        the robot's true base pose, sampled while it moves (`t` sim seconds, x, y, theta)
+  `pose`        the robot's true base pose, sampled while it moves (`t` sim seconds, x, y, theta;
+                looked at every 0.1 sim s, written after 5 cm or 0.15 rad of motion)
   `truth`       after every finished skill: the robot pose and each object's true (x, y, place)
   `task-goals`  whenever a task goal changes: id, object type, place, assigned, state, reason
   `camera-frame` after a perception: the arm-camera image written to `frames/` in the run folder
@@ -17,7 +18,8 @@ import math
 from pathlib import Path
 from typing import Any
 
-POSE_STEP_M = 0.05  # a new `pose` event once the base moved this far...
+POSE_PERIOD_S = 0.1  # the base pose is looked at every this many sim seconds...
+POSE_STEP_M = 0.05  # ...and a new `pose` event written once the base moved this far...
 POSE_TURN_RAD = 0.15  # ...or turned this much
 FRAMES_DIR = "frames"
 

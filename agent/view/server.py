@@ -28,7 +28,7 @@ from agent.view.state import render, state_at, step_at_time
 MAX_URL = 2048  # bytes of path + query
 MAX_MESSAGE = 4 * 1024 * 1024  # bytes of one JSON answer or live message
 MAX_FILE = 32 * 1024 * 1024  # bytes of one served file
-LIVE_POLL_S = 0.05  # how often the live feed looks for new events
+LIVE_POLL_S = 0.1  # how often the live feed looks for new events (at most 10 messages/s)
 HEARTBEAT_S = 10.0
 STATIC_FILES = {"index.html": "text/html", "app.js": "text/javascript",
                 "style.css": "text/css"}

@@ -308,8 +308,16 @@ function startLive() {
     if (!s.finished || view.liveUpdates > 1) badge.hidden = s.finished;
     const follow = document.getElementById("follow").checked && view.playing === null;
     if (s.too_large) { if (follow) loadStep(s.step); return; }
-    if (follow) show(s);
-    else document.getElementById("slider").max = String(s.last_step);
+    if (!follow) { document.getElementById("slider").max = String(s.last_step); return; }
+    // Draw at most every 250 ms while live (the newest state wins), so a watching page
+    // costs the machine, and so the episode, little.
+    view.latest = s;
+    if (view.drawTimer === null || view.drawTimer === undefined) {
+      const wait = Math.max(0, 250 - (Date.now() - (view.drawnAt || 0)));
+      view.drawTimer = setTimeout(() => {
+        view.drawTimer = null; view.drawnAt = Date.now(); show(view.latest);
+      }, s.finished ? 0 : wait);
+    }
   });
   source.addEventListener("finished", () => { source.close(); badge.hidden = true; document.body.dataset.finished = "1"; });
   source.onerror = () => { source.close(); };
