@@ -45,8 +45,11 @@ def run(args: argparse.Namespace) -> int:
     server = ViewServer(site, args.host, args.port)
     url = server.start()
     if args.until_stdin_closes:
+        import os
         import sys
         import threading
+
+        os.nice(10)  # beside a running episode: the episode goes first
 
         def watch() -> None:
             sys.stdin.read()  # returns at EOF: the parent is gone

@@ -4,7 +4,8 @@ Read-only and local by default (127.0.0.1). Routes:
   /                    the page;  /static/NAME  its files (a fixed list, from the package)
   /api/site            what is being served (traces, bench results)
   /api/state?trace=I&step=K (or &time=T)   the state after step K (or at sim time T)
-  /api/live?trace=I    server-sent events: the state each time the trace grows
+  /api/live?trace=I    server-sent events: the state each time the trace grows (the first
+                       message has the whole fact list, later ones `facts_delta`)
   /files/PATH          a file under the served folder (plots, camera frames)
 Anything but GET/HEAD is 405, a request with a body 413, a long URL 414. A file path
 with `..`, a backslash, a `%` left after decoding (double encoding) or a target outside
@@ -23,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from agent.view.sources import Site, TraceFile
-from agent.view.state import render, state_at, step_at_time
+from agent.view.state import facts_delta, render, state_at, step_at_time
 
 MAX_URL = 2048  # bytes of path + query
 MAX_MESSAGE = 4 * 1024 * 1024  # bytes of one JSON answer or live message
@@ -127,13 +128,19 @@ def build_app(site: Site, on_live_client: Any = None) -> Any:
         async def stream() -> Any:
             sent = -2
             quiet = 0.0
+            sent_facts: dict[str, str] | None = None  # after the first message: deltas
             while True:
                 trace.refresh()
                 last = len(trace.events) - 1
                 if last != sent:
                     sent = last
-                    data = {**render(trace.cursor.replay, trace.cursor.story),
+                    facts = trace.cursor.replay.facts
+                    data = {**render(trace.cursor.replay, trace.cursor.story,
+                                     with_facts=sent_facts is None),
                             "finished": trace.finished, "trace": site.traces.index(trace)}
+                    if sent_facts is not None:
+                        data["facts_delta"] = facts_delta(sent_facts, facts)
+                    sent_facts = dict(facts)
                     body = json.dumps(data, separators=(",", ":"))
                     if len(body) > MAX_MESSAGE:
                         body = json.dumps({"step": last, "too_large": True})

@@ -161,9 +161,21 @@ def _thin(path: list[list[float]]) -> list[list[float]]:
     return [path[int(i * stride)] for i in range(MAX_PATH_POINTS)] + [path[-1]]
 
 
-def render(facts: Replay, story: Story, total_steps: int | None = None) -> dict[str, Any]:
-    """The JSON the page draws for one step."""
-    ordered = sorted(facts.facts.items(), key=lambda kv: fact_number(kv[0]))
+def ordered_facts(facts: dict[str, str]) -> list[list[str]]:
+    """[fact id, text] in fact-index order, at most MAX_FACTS of them."""
+    ordered = sorted(facts.items(), key=lambda kv: fact_number(kv[0]))
+    return [[fid, text] for fid, text in ordered[:MAX_FACTS]]
+
+
+def facts_delta(before: dict[str, str], now: dict[str, str]) -> dict[str, Any]:
+    """What turns the fact list `before` into `now`: facts to set, fact ids to drop."""
+    return {"set": [[fid, text] for fid, text in now.items() if before.get(fid) != text],
+            "del": [fid for fid in before if fid not in now]}
+
+
+def render(facts: Replay, story: Story, total_steps: int | None = None,
+           with_facts: bool = True) -> dict[str, Any]:
+    """The JSON the page draws for one step (`with_facts=False`: all but the fact list)."""
     plans = _plans(story, facts.facts)
     live_goals = [p for p in plans if story.goals.get(p["goal"], {}).get("mode")
                   not in FINAL_MODES]
@@ -171,8 +183,8 @@ def render(facts: Replay, story: Story, total_steps: int | None = None) -> dict[
     return {
         "step": facts.seq, "last_step": total_steps if total_steps is not None
         else facts.last_seq, "sim_time_s": facts.sim_time_s, "event": _strip(facts.event),
-        "facts": [[fid, text] for fid, text in ordered[:MAX_FACTS]],
-        "facts_total": len(ordered), "changes": [list(c) for c in facts.changes],
+        **({"facts": ordered_facts(facts.facts)} if with_facts else {}),
+        "facts_total": len(facts.facts), "changes": [list(c) for c in facts.changes],
         "episode": _strip(story.start), "end": _strip(story.end),
         "task": _strip(story.task), "task_goals": story.task_goals,
         "goals": [{k: g.get(k) for k in ("id", "mode", "outcome", "parent", "message")}

@@ -98,20 +98,32 @@ def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
     assert page.locator("#p-timeline svg rect").count() >= 10  # skill bars
     assert page.get_attribute("#camera", "src").startswith("/files/frames/")
 
-    # Move the slider of the finished trace to step k; the fact list must be replay's.
     trace = out / "trace.jsonl"
+
+    def page_facts() -> dict[str, str]:
+        return dict(page.eval_on_selector_all(
+            "#facts li", "items => items.map(li => [li.dataset.id, li.childNodes[2].textContent])"))
+
+    def replay_json(step: int) -> dict:
+        return json.loads(subprocess.run(
+            [sys.executable, "-m", "agent", "replay", str(trace), "--step", str(step), "--json"],
+            capture_output=True, text=True, check=True, cwd=REPO).stdout)
+
+    # The live feed sent the fact list once and then deltas: at the end it must be replay's.
+    final = replay_json(len(list(read_trace(trace))) - 1)
+    page.wait_for_selector(f"body[data-step='{final['step']}']", state="attached")
+    page.uncheck("#hide-static")
+    assert page_facts() == final["facts"]
+
+    # Move the slider of the finished trace to step k; the fact list must be replay's.
     ticks = [e["seq"] for e in read_trace(trace) if e["kind"] == "tick"]
     k = ticks[len(ticks) // 2] + 3  # mid-episode, a few fact changes after a tick
-    page.uncheck("#hide-static")
     page.fill("#slider", str(k))
     page.wait_for_selector(f"body[data-step='{k}']", state="attached", timeout=10_000)
-    shown = page.eval_on_selector_all(
-        "#facts li", "items => items.map(li => [li.dataset.id, li.childNodes[2].textContent])")
-    expected = json.loads(subprocess.run(
-        [sys.executable, "-m", "agent", "replay", str(trace), "--step", str(k), "--json"],
-        capture_output=True, text=True, check=True, cwd=REPO).stdout)
-    assert dict(shown) == expected["facts"]
-    assert len(shown) == len(expected["facts"]) > 100
+    shown = page_facts()
+    expected = replay_json(k)
+    assert shown == expected["facts"]
+    assert len(shown) > 100 and shown != final["facts"]
     changes = page.eval_on_selector_all("#changes li", "items => items.length")
     assert changes == len(expected["changes"])
 

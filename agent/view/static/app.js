@@ -33,6 +33,7 @@ function role(root, name) { return root.querySelector(`[data-role="${name}"]`); 
 function fill(node, ...kids) { if (node) { node.replaceChildren(...kids.flat().filter(Boolean)); } }
 function row(cells, cls) { return el("tr", { class: cls }, cells.map((c) => el("td", {}, c))); }
 function head(cells) { return el("tr", {}, cells.map((c) => el("th", {}, c))); }
+function factNumber(id) { return Number(id.slice(id.lastIndexOf("-") + 1)) || 0; }
 function fmt(x, d = 1) { return x === null || x === undefined ? "" : Number(x).toFixed(d); }
 function fileUrl(trace, rel) {
   const folder = view.site.traces[trace].folder;
@@ -307,7 +308,16 @@ function startLive() {
     document.body.dataset.liveUpdates = String(view.liveUpdates);
     if (!s.finished || view.liveUpdates > 1) badge.hidden = s.finished;
     const follow = document.getElementById("follow").checked && view.playing === null;
-    if (s.too_large) { if (follow) loadStep(s.step); return; }
+    if (s.too_large) { view.liveFacts = null; if (follow) loadStep(s.step); return; }
+    // The first message has the whole fact list, later ones what changed.
+    if (s.facts) view.liveFacts = new Map(s.facts);
+    else if (s.facts_delta && view.liveFacts) {
+      for (const [id, text] of s.facts_delta.set) view.liveFacts.set(id, text);
+      for (const id of s.facts_delta.del) view.liveFacts.delete(id);
+    }
+    if (view.liveFacts) {
+      s.facts = [...view.liveFacts.entries()].sort((a, b) => factNumber(a[0]) - factNumber(b[0]));
+    }
     if (!follow) { document.getElementById("slider").max = String(s.last_step); return; }
     // Draw at most every 250 ms while live (the newest state wins), so a watching page
     // costs the machine, and so the episode, little.
