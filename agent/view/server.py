@@ -23,7 +23,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from agent.view.sources import Site, TraceFile
+from agent.view.sources import Site, TraceFile, ViewError
 from agent.view.state import facts_delta, render, state_at, step_at_time
 
 MAX_URL = 2048  # bytes of path + query
@@ -245,7 +245,8 @@ class ViewServer:
         deadline = timeout_s
         while not self.server.started and deadline > 0:
             if not self._thread.is_alive():
-                raise OSError(f"the viewer could not listen on {self.host}:{self.port}")
+                raise ViewError(f"the viewer could not listen on {self.host}:{self.port} "
+                                f"(in use? try --port 0 for a free one)")
             threading.Event().wait(0.02)
             deadline -= 0.02
         return self.url
