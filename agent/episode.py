@@ -62,6 +62,7 @@ class EpisodeConfig:
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
+    video: Path | None = None  # .gif or .mp4 from the overhead camera (agent.episode_video)
 
 
 @dataclass
@@ -148,6 +149,11 @@ class Episode:
                                    planner_config=config.planner_config,
                                    time_limit_s=config.planner_time_limit_s)
         self.out = Path(config.out) if config.out is not None else None
+        self.video = None
+        if config.video is not None:
+            from agent.episode_video import VideoRecorder
+
+            self.video = VideoRecorder(self.world, config.video)
         self.trace: TraceWriter | None = None
         if self.out is not None:
             self.trace = TraceWriter(self.out / "trace.jsonl")
@@ -355,6 +361,8 @@ class Episode:
             if self.trace is not None:
                 self.trace.sim_time_s = self.world.time
                 self._sample_pose()
+            if self.video is not None:
+                self.video.capture()
         return self._finish(wall_start, timed_out)
 
     def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
@@ -387,6 +395,9 @@ class Episode:
             plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
             message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+        video = self.video.close() if self.video is not None else None
+        if video is not None:
+            summary.files["video"] = str(video)
         if self.out is not None:
             summary.files = self._write_outputs(summary)
         return summary
@@ -410,7 +421,7 @@ class Episode:
             events = list(read_trace(self.out / "trace.jsonl"))
             files["map"] = str(plot_episode_map(events, self.out / "map.png", title))
             files["timeline"] = str(plot_timeline(events, self.out / "timeline.png", title))
-        summary.files = {**files, "summary": str(self.out / "summary.json")}
+        summary.files = {**files, **summary.files, "summary": str(self.out / "summary.json")}
         data = summary.to_json()
         (self.out / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
         return summary.files

@@ -294,21 +294,30 @@ class World:
     def snapshot(self, path: Path, view: str = "overview", width: int = 640,
                  height: int = 480) -> Path:
         """Write a PNG from the overview camera, a robot close-up or the arm camera."""
+        return cam.save_png(self.frame(view, width, height), path)
+
+    def frame(self, view: str = "overview", width: int = 640, height: int = 480) -> cam.Frame:
+        """Render the arm camera, the overview, a robot close-up or a straight-down view."""
         if view == "arm":
-            return cam.save_png(self.camera.render(width, height), path)
+            return self.camera.render(width, height)
+        up = (0.0, 0.0, 1.0)
+        x0, y0, x1, y1 = self.arena.bounds
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
         if view == "overview":
-            x0, y0, x1, y1 = self.arena.bounds
-            cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
             eye, target, fov = (cx, cy - 4.2, 8.5), (cx, cy - 0.3, 0.0), 48.0
+        elif view == "top":  # fixed, straight down, north up: the arena fills the frame
+            fov = 50.0
+            half = max((y1 - y0) / 2, (x1 - x0) / 2 * height / width) * 1.04
+            eye = (cx, cy, half / math.tan(math.radians(fov / 2)))
+            target, up = (cx, cy, 0.0), (0.0, 1.0, 0.0)
         elif view == "robot":
             x, y, th = self.robot.base_pose()
             eye = (x - 1.3 * math.cos(th) + 0.6 * math.sin(th),
                    y - 1.3 * math.sin(th) - 0.6 * math.cos(th), 1.1)
             target, fov = (x + 0.2 * math.cos(th), y + 0.2 * math.sin(th), 0.2), 55.0
         else:
-            raise SimError(f"unknown snapshot view {view!r} (overview, robot, arm)")
-        frame = cam.render(self.client, eye, target, (0, 0, 1), width, height, fov, far=20.0)
-        return cam.save_png(frame, path)
+            raise SimError(f"unknown camera view {view!r} (overview, top, robot, arm)")
+        return cam.render(self.client, eye, target, up, width, height, fov, far=20.0)
 
     def close(self) -> None:
         """Disconnect the PyBullet client."""

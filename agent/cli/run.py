@@ -14,6 +14,7 @@ examples:
   youbot-agent run --task @reference --strategy retry-then-replan --faults moderate --seed 3
   youbot-agent run --mode kinematic --strategy rules-only --json
   youbot-agent run --out out/live --serve --port 8765   # watch it at http://127.0.0.1:8765/
+  youbot-agent run --mode kinematic --video out/episode.gif    # or .mp4 (imageio-ffmpeg)
 With --serve the page of `youbot-agent view` follows the episode live (in a process of its
 own) and stays up after the episode until Ctrl-C; --serve-wait S holds the episode up to S
 seconds until a page is watching.
@@ -53,6 +54,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
                         help="list the strategies and exit")
+    parser.add_argument("--video", type=Path, default=None, metavar="FILE",
+                        help="record the episode from a fixed overhead camera (.gif or .mp4; "
+                             "one frame per sim second, slow)")
     parser.add_argument("--serve", action="store_true",
                         help="serve the live viewer page while the episode runs")
     parser.add_argument("--port", type=int, default=8765, help="viewer port (default 8765)")
@@ -112,7 +116,7 @@ def _play(args: argparse.Namespace) -> int:
 
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
-                           out=args.out, budget_s=args.budget,
+                           out=args.out, budget_s=args.budget, video=args.video,
                            **({"planner_config": args.planner_config}
                               if args.planner_config else {}))
 

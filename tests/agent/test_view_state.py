@@ -115,3 +115,28 @@ def test_map_and_timeline_draw_a_trace(tmp_path):
     events = _events()
     assert plot_episode_map(events, tmp_path / "map.png").stat().st_size > 10_000
     assert plot_timeline(events, tmp_path / "timeline.png").stat().st_size > 10_000
+
+
+def test_video_from_the_overhead_camera(tmp_path):
+    import imageio.v2 as imageio
+    import pytest
+
+    from agent.episode_video import VideoRecorder
+    from domains.errors import ConfigError
+    from sim.world import World
+
+    with World(arena="2015", mode="kinematic") as world:
+        with pytest.raises(ConfigError, match=r"\.gif or \.mp4"):
+            VideoRecorder(world, tmp_path / "x.avi")
+        for name in ("episode.gif", "episode.mp4"):
+            video = VideoRecorder(world, tmp_path / name, every_s=0.5, width=120)
+            for _ in range(3):
+                video.capture()  # one frame per 0.5 sim s, not one per call
+                world.step(60)  # 0.25 s
+                video.capture()
+                world.step(60)
+            assert len(video.frames) == 3
+            frames = imageio.mimread(video.close())
+            # Nothing moved: Pillow folds identical GIF frames into one; the MP4 keeps all.
+            assert len(frames) == (1 if name.endswith(".gif") else 3)
+            assert frames[0].shape[:2] == (92, 120)
