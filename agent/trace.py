@@ -46,6 +46,11 @@ class TraceWriter:
         return event
 
     @property
+    def closed(self) -> bool:
+        """Whether `close` was called."""
+        return self._fh is None
+
+    @property
     def events_written(self) -> int:
         """How many events this writer has written."""
         return self._seq
@@ -66,27 +71,70 @@ class TraceWriter:
 def read_trace(path: Path) -> Iterator[dict[str, Any]]:
     """Yield the events of a trace in order; a truncated last line (killed writer) ends it.
 
-    A malformed line that is not the last one is an error naming the file and line.
+    A malformed line that is not the last one (not UTF-8, not JSON, NaN, not an object,
+    `seq` / `kind` / `sim_time_s` / `fact` / `text` of the wrong type) is a `TraceError`
+    `trace.jsonl:N: reason`.
     """
     path = Path(path)
     try:
-        lines = path.read_text(encoding="utf-8").split("\n")
+        fh = path.open("rb")
     except OSError as exc:
         raise TraceError(f"cannot read trace {path}: {exc.strerror}") from exc
-    complete = lines[:-1]  # everything before the final newline
-    tail = lines[-1]
-    for lineno, line in enumerate(complete, start=1):
-        if not line.strip():
-            continue
-        try:
-            yield json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise TraceError(f"{path}:{lineno}: not a JSON event ({exc.msg})") from exc
-    if tail.strip():
-        try:  # a last line without newline is complete only if it parses
-            yield json.loads(tail)
-        except json.JSONDecodeError:
-            return
+    with fh:
+        lineno = 0
+        for raw in fh:
+            lineno += 1
+            complete = raw.endswith(b"\n")
+            if not raw.strip():
+                continue
+            try:
+                event = _event(raw)
+            except ValueError as exc:
+                if not complete:
+                    return  # the partial last line of a killed writer
+                raise TraceError(f"{path}:{lineno}: {exc}") from None
+            yield event
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _event(raw: bytes) -> dict[str, Any]:
+    """One trace line as an event; ValueError saying what is wrong with it."""
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"not UTF-8 text (byte {exc.start})") from None
+    try:
+        event = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"not a JSON event ({exc.msg} at column {exc.colno})") from None
+    except RecursionError:
+        raise ValueError("not a JSON event (nested too deeply)") from None
+    if not isinstance(event, dict):
+        raise ValueError(f"expected a JSON object, got {_kind(event)}")
+    kind = event.get("kind")
+    if not isinstance(kind, str):
+        raise ValueError(f"'kind' must be a string, got {_kind(kind)}")
+    seq = event.get("seq", 0)
+    if isinstance(seq, bool) or not isinstance(seq, int) or seq < 0:
+        raise ValueError(f"'seq' must be an integer >= 0, got {_kind(seq)}")
+    t = event.get("sim_time_s", 0.0)
+    if isinstance(t, bool) or not isinstance(t, int | float):
+        raise ValueError(f"'sim_time_s' must be a number, got {_kind(t)}")
+    if kind in ("assert", "retract"):
+        for key in ("fact", "text") if kind == "assert" else ("fact",):
+            if not isinstance(event.get(key), str):
+                raise ValueError(f"a {kind} event needs a string '{key}', got "
+                                 f"{_kind(event.get(key))}")
+    return event
+
+
+def _kind(value: Any) -> str:
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    short = text if len(text) <= 80 else text[:77] + "..."
+    return f"{type(value).__name__ if value is not None else 'nothing'} {short}"
 
 
 def strip_wall(event: dict[str, Any]) -> dict[str, Any]:

@@ -10,6 +10,10 @@ is `theta`. Walls are boxes (centre, size, yaw).
 height 0 included) into a boolean grid; a cell is occupied when its centre lies within
 `inflate_m` of an obstacle (rounded inflation). Cells outside `bounds` count as
 occupied. Grids are cached on the arena per inflation.
+
+Every number must be finite and within `COORD_LIMIT_M` metres (sizes and heights
+>= 0), and the grid may have at most `MAX_CELLS` cells, so a typo such as a
+resolution of 0.0001 is an error naming the file and the key, not a 31 GiB grid.
 """
 
 from __future__ import annotations
@@ -25,7 +29,10 @@ import numpy as np
 
 from domains.errors import ConfigError
 from domains.paths import domain_dir
-from domains.yaml_files import parse_yaml
+from domains.yaml_files import MAX_BYTES, parse_yaml
+
+COORD_LIMIT_M = 1000.0  # |x|, |y|, sizes, heights: an arena is not larger than this
+MAX_CELLS = 4_000_000  # occupancy grid cells (the 2015 arena at 2 cm has 105,450)
 
 
 @dataclass(frozen=True)
@@ -213,6 +220,8 @@ def load_arena(name_or_path: str | Path = "2015") -> Arena:
     """
     path = arena_path(name_or_path)
     try:
+        if path.is_file() and path.stat().st_size > MAX_BYTES:
+            raise ConfigError(f"arena {path}: larger than {MAX_BYTES} bytes; not read")
         raw = path.read_bytes()
     except OSError as exc:
         known = ", ".join(available_arenas())
@@ -239,7 +248,7 @@ class _Reader:
 
     def mapping(self, value: Any, where: str) -> Mapping[str, Any]:
         if not isinstance(value, Mapping):
-            raise self.fail(where, f"expected a mapping, got {value!r}")
+            raise self.fail(where, f"expected a mapping, got {_short(value)}")
         return value
 
     def number(self, m: Mapping[str, Any], key: str, where: str, default: float | None = None,
@@ -250,7 +259,10 @@ class _Reader:
             return default
         value = m[key]
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(f"{where}.{key}", f"expected a number, got {value!r}")
+            raise self.fail(f"{where}.{key}", f"expected a number, got {_short(value)}")
+        if abs(value) > COORD_LIMIT_M or not math.isfinite(value):
+            raise self.fail(f"{where}.{key}", f"must be a finite number within "
+                            f"+-{COORD_LIMIT_M:g}, got {_short(value)}")
         if minimum is not None and value < minimum:
             raise self.fail(f"{where}.{key}", f"must be >= {minimum}, got {value!r}")
         return float(value)
@@ -267,6 +279,12 @@ def _build(data: Any, path: Path, digest: str) -> Arena:
     bounds = tuple(r.number(b, k, "bounds") for k in ("x_min", "y_min", "x_max", "y_max"))
     if bounds[2] <= bounds[0] or bounds[3] <= bounds[1]:
         raise r.fail("bounds", f"empty box {bounds}")
+    cells = round((bounds[2] - bounds[0]) / resolution) * round((bounds[3] - bounds[1])
+                                                                / resolution)
+    if cells > MAX_CELLS:
+        raise r.fail("resolution", f"{resolution:g} m over bounds {bounds[2] - bounds[0]:g} x "
+                     f"{bounds[3] - bounds[1]:g} m makes {cells:,} grid cells; at most "
+                     f"{MAX_CELLS:,} (use a coarser resolution)")
     rb = r.mapping(top.get("robot", {}), "robot")
     robot = RobotFootprint(
         length=r.number(rb, "length", "robot", 0.58, 0.0),
@@ -279,7 +297,7 @@ def _build(data: Any, path: Path, digest: str) -> Arena:
 
     places: dict[str, Place] = {}
     for name, spec in r.mapping(top["places"], "places").items():
-        where = f"places.{name}"
+        where = f"places.{name if len(str(name)) <= 80 else _short(name)}"
         if not isinstance(name, str) or not name.isalnum() or not name.isupper():
             raise r.fail(where, "place names are upper-case letters and digits")
         p = r.mapping(spec, where)
@@ -312,6 +330,11 @@ def _build(data: Any, path: Path, digest: str) -> Arena:
     return Arena(name=str(top["name"]), places=places, walls=walls,
                  bounds=bounds, resolution=resolution,  # type: ignore[arg-type]
                  robot=robot, source=path, source_hash=digest)
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _table(r: _Reader, t: Mapping[str, Any], where: str, x: float, y: float, theta: float,

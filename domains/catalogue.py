@@ -22,7 +22,7 @@ from typing import Any
 
 from domains.errors import ConfigError
 from domains.paths import domain_dir
-from domains.yaml_files import load_yaml
+from domains.yaml_files import load_yaml, user_file
 
 SHAPES = ("box", "cylinder")
 
@@ -120,8 +120,8 @@ def resolve_type(token: str) -> str:
 
 
 def catalogue_path() -> Path:
-    """The default catalogue file."""
-    return domain_dir() / "objects.yaml"
+    """The catalogue file: `$YOUBOT_AGENT_DATA/objects.yaml` if there, else the shipped one."""
+    return user_file("objects.yaml", domain_dir() / "objects.yaml")
 
 
 @cache

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from domains.errors import ConfigError
-from domains.yaml_files import load_yaml
+from domains.yaml_files import load_yaml, user_file
 
 KINDS = ("perception_miss", "misclassification", "pose_noise", "grasp_slip",
          "platform_drop", "blocked_path", "object_moved")
@@ -41,7 +41,7 @@ class FaultProfile:
 
 
 def _faults_file() -> Path:
-    return Path(str(resources.files("sim"))) / "faults.yaml"
+    return user_file("faults.yaml", Path(str(resources.files("sim"))) / "faults.yaml")
 
 
 @cache

@@ -14,7 +14,7 @@ from typing import Any
 
 from domains.errors import ConfigError
 from domains.paths import rules_dir
-from domains.yaml_files import load_yaml
+from domains.yaml_files import load_yaml, user_file
 
 # Loaded first, in this order, for every strategy (paths relative to rules/).
 CORE_FILES: tuple[str, ...] = (
@@ -56,8 +56,9 @@ class Strategy:
 
 
 def strategies_file() -> Path:
-    """The default strategy registry."""
-    return rules_dir() / "strategies.yaml"
+    """The strategy registry: `$YOUBOT_AGENT_DATA/strategies.yaml` if there, else the
+    shipped `rules/strategies.yaml`."""
+    return user_file("strategies.yaml", rules_dir() / "strategies.yaml")
 
 
 def load_strategies(path: str | Path | None = None) -> dict[str, Strategy]:
