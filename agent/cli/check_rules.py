@@ -1,9 +1,23 @@
-"""Load `.clp` files into a fresh CLIPS environment and report problems as `file:line: message`.
+"""Check `.clp` files without running them: structure, forbidden calls, then a sandboxed load.
 
-With no FILES, checks every strategy of rules/strategies.yaml (core files, the
-expansion, the strategy's files, in load order). With FILES, loads the core
-templates and functions first (so rules may use the vocabulary), then each FILE
-in order. Exit status 1 if any file fails to load.
+With no FILES, checks every strategy of the strategy registry (core files, the
+expansion, the strategy's files, in load order, one environment each). With FILES,
+loads the core templates and functions first (so rules may use the vocabulary),
+then each FILE in order into one environment.
+
+Each file is first only read: an unbalanced construct (reported at the line where
+it starts), a string that never ends, or a call of a function that runs programs,
+touches files or builds code (system, open, fprintout, save, bsave, batch, load,
+eval, build, funcall, remove, ...) refuses it before anything runs. The others are
+loaded in a child process with a time limit (--time-limit), a memory limit and no
+right to write files; a rule, template or function defined twice across the
+loaded set is reported with both places (a strategy rule named like a core rule
+would otherwise silently replace it). Exit status 1 if any file has a problem.
+
+examples:
+  youbot-agent check-rules                          # every shipped strategy
+  youbot-agent check-rules my-recovery.clp          # core vocabulary + my file
+  youbot-agent check-rules --bare standalone.clp --time-limit 5
 """
 
 from __future__ import annotations
@@ -12,58 +26,48 @@ import argparse
 import sys
 from pathlib import Path
 
-from domains.errors import AgentError, RulesError
+from agent.cli import args as types
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """FILES and --bare."""
+    """FILES, --bare and --time-limit."""
     parser.add_argument("files", nargs="*", type=Path, metavar="FILES",
                         help=".clp files to check (default: every strategy's files)")
     parser.add_argument("--bare", action="store_true",
                         help="do not load the core templates and functions before FILES")
+    parser.add_argument("--time-limit", type=types.seconds, default=20.0, metavar="S",
+                        help="seconds the loading may take in the child (default 20)")
 
 
-def check_files(files: list[Path], bare: bool = False) -> list[str]:
+def check_files(files: list[Path], bare: bool = False,
+                time_limit_s: float = 20.0) -> list[str]:
     """Problems found loading `files` (after the core vocabulary unless `bare`)."""
-    from agent.kb.gateway import Gateway
+    from agent.kb.clp_check import LoadSet, check
     from agent.kb.strategies import CORE_FILES
     from domains.paths import rules_dir
 
-    gw = Gateway()
     prefix = [] if bare else [rules_dir() / f for f in CORE_FILES[:2]]
-    problems: list[str] = []
-    try:
-        gw.load(prefix)
-    except RulesError as exc:
-        return [str(exc)]
-    for path in files:
-        if path.resolve() in {p.resolve() for p in prefix}:
-            continue
-        try:
-            gw.load([path])
-        except RulesError as exc:
-            problems.append(str(exc))
-    return problems
+    resolved = {p.resolve() for p in prefix}
+    own = [str(p) for p in files if p.resolve() not in resolved]
+    return check([LoadSet("", tuple(map(str, prefix)), tuple(own))], time_limit_s)
 
 
-def check_strategies() -> list[str]:
+def check_strategies(time_limit_s: float = 20.0) -> list[str]:
     """Problems found loading each strategy's full file list into its own environment."""
-    from agent.kb.gateway import Gateway
+    from agent.kb.clp_check import LoadSet, check
     from agent.kb.strategies import load_strategies
 
-    problems = []
-    for name, strategy in load_strategies().items():
-        try:
-            Gateway().load(strategy.rule_files())
-        except AgentError as exc:
-            problems.append(f"strategy {name}: {exc}")
-    return problems
+    sets = [LoadSet(f"strategy {name}", (), tuple(map(str, strategy.rule_files())),
+                    keep_going=False)
+            for name, strategy in load_strategies().items()]
+    return check(sets, time_limit_s)
 
 
 def run(args: argparse.Namespace) -> int:
     """Print problems (or a summary) and return 1 if there were any."""
-    problems = check_files(list(args.files), args.bare) if args.files else check_strategies()
-    for problem in problems:
+    problems = (check_files(list(args.files), args.bare, args.time_limit) if args.files
+                else check_strategies(args.time_limit))
+    for problem in dict.fromkeys(problems):
         print(problem, file=sys.stderr)
     if problems:
         return 1

@@ -18,7 +18,7 @@ def test_check_rules_reports_file_line_and_exits_nonzero(
                    encoding="utf-8")
     assert main(["check-rules", str(bad)]) == 1
     err = capsys.readouterr().err
-    assert f"{bad}:3: Syntax Error" in err
+    assert f"{bad}:1: unbalanced parentheses" in err  # where the construct starts
 
 
 def test_check_rules_accepts_the_shipped_rules(capsys: pytest.CaptureFixture) -> None:
