@@ -7,15 +7,24 @@ decides: every choice is a rule firing, recorded in the trace with every fact
 change, skill request and result, plan and observation.
 
 The episode ends when the task fact leaves RUNNING, when the rules stop asking
-for actions, or when the sim-time budget is spent. Its status comes from the
-simulation's ground truth (which goal objects really stand where they should):
-COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the planner proved the task impossible)
-or TIMEOUT.
+for actions, or when the sim-time budget or the wall-clock limit is spent. Its
+status comes from the simulation's ground truth (which goal objects really stand
+where they should): COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the planner proved the
+task impossible) or TIMEOUT; ERROR when a rule's actions failed (the rule and its
+file:line in the message and a `rule-error` trace event); INTERRUPTED on SIGINT or
+SIGTERM (`run_episode` writes the summary of what was achieved so far and raises
+`EpisodeInterrupted`). Every status but COMPLETED comes with a message saying which
+goals were not achieved and why.
+
+With an output folder, `run_episode` first locks it and writes `summary.json` with
+status RUNNING (atomically, `agent.run_folder`), and replaces it at the end, so a
+run killed even by SIGKILL leaves a summary and a readable trace prefix.
 """
 
 from __future__ import annotations
 
 import re
+import signal
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -24,14 +33,19 @@ from pathlib import Path
 from typing import Any
 
 from agent.kb.executive import Executive
+from agent.kb.gateway import RuleRuntimeError
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
+from agent.run_folder import RunFolder
 from agent.trace import TraceWriter
-from domains.errors import AgentError
+from domains import interrupts
+from domains.errors import AgentError, RulesError
 from domains.skill_contract import Observation, SkillRequest
 from domains.task import Task
 
-STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT")
+STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT",
+                              "ERROR", "INTERRUPTED")
+WALL_LIMIT_S = 1800.0  # default wall-clock limit of one episode (`run --wall-limit`)
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
 _WATCH = re.compile(r"^(==>|<==) (f-\d+)\s+(.*)$")
 _FIRE = re.compile(r"^FIRE\s+(\d+)\s+([^:]+):\s*(.*)$")
@@ -50,6 +64,7 @@ class EpisodeConfig:
     gui: bool = False
     out: Path | None = None
     budget_s: float = 900.0  # sim seconds
+    wall_limit_s: float = WALL_LIMIT_S  # wall-clock seconds, world building included
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
@@ -105,6 +120,26 @@ class EpisodeSummary:
         return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)
 
 
+class EpisodeInterrupted(interrupts.Interrupted):
+    """SIGINT or SIGTERM ended an episode; `summary` is what it had achieved (also in
+    summary.json when the episode had an output folder)."""
+
+    def __init__(self, signum: int, summary: EpisodeSummary) -> None:
+        super().__init__(signum)
+        self.summary = summary
+
+
+def starting_summary(config: EpisodeConfig, status: str = "RUNNING",
+                     message: str = "") -> EpisodeSummary:
+    """The summary of an episode that has not played yet (RUNNING, or INTERRUPTED while
+    the world was being built)."""
+    return EpisodeSummary(status=status, goals_total=0, goals_achieved=0, sim_time_s=0.0,
+                          wall_time_s=0.0, distance_m=0.0, actions=0, failed_actions=0,
+                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0,
+                          task=config.task, strategy=config.strategy, faults=config.faults,
+                          seed=config.seed, mode=config.mode, message=message)
+
+
 def load_task(spec: str, arena: Any) -> Task:
     """A task from a string, `default`, or `@FILE` (its first task)."""
     from domains.task_files import first_task_spec
@@ -117,16 +152,22 @@ class Episode:
     """Builds the world, the executive and the trace for one config; `run()` plays it."""
 
     def __init__(self, config: EpisodeConfig,
-                 progress: Callable[[str], None] | None = None) -> None:
+                 progress: Callable[[str], None] | None = None,
+                 folder: RunFolder | None = None) -> None:
         from domains.arena import load_arena
         from sim.world import World
 
         if config.mode not in MODES:
             raise AgentError(f"unknown mode {config.mode!r}; known: {', '.join(MODES)}")
+        self._created = time.perf_counter()
         self.config = config
+        self._own_folder = folder is None and config.out is not None
+        self.folder = (RunFolder(Path(config.out)).open() if self._own_folder
+                       else folder)
         self.progress = progress or (lambda _line: None)
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
+        interrupts.raise_pending()
         self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
@@ -135,6 +176,7 @@ class Episode:
             self.world.populate({placement.place: list(placement.object_types)})
         if self.task.into_cavities and self.task.goal:
             self.world.populate({self.task.goal[0].place: [self.world.catalogue.cavity_plate()]})
+        interrupts.raise_pending()
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
                                    time_limit_s=config.planner_time_limit_s)
@@ -150,12 +192,15 @@ class Episode:
         self.waypoints_reached = 0
         self.failed_actions = 0
         self.rules_wall_s = 0.0
+        self._wall_start: float | None = None
+        self._last_failure = ""
+        self._finished: EpisodeSummary | None = None
 
     # ---- trace ----
     def _emit(self, kind: str, **fields: Any) -> None:
         if kind in ("skill-result", "plan"):
             self._skill_events.append({"kind": kind, "sim_time_s": self.world.time, **fields})
-        if self.trace is not None:
+        if self.trace is not None and not self.trace.closed:
             self.trace.emit(kind, **fields)
 
     def _on_watch(self, line: str) -> None:
@@ -259,17 +304,40 @@ class Episode:
     # ---- the loop ----
     def run(self) -> EpisodeSummary:
         """Play the episode to its end and write the summary, scene and timeline."""
-        from skills.registry import create
-
-        wall_start = time.perf_counter()
+        wall_start = self._wall_start = time.perf_counter()
         cfg = self.config
-        self.executive.start(self.task)
         self._emit("episode-start", task=self.task.spec, strategy=cfg.strategy,
                    faults=cfg.faults, seed=cfg.seed, mode=cfg.mode)
+        try:
+            ending = self._loop()
+        except RulesError as exc:  # a rule failed: an outcome, with the rule named
+            fields = ({"rule": exc.rule, "where": exc.where, "detail": exc.detail}
+                      if isinstance(exc, RuleRuntimeError) else {"detail": str(exc)})
+            self._emit("rule-error", **fields)
+            return self._finish(wall_start, False, ("ERROR", str(exc)))
+        return self._finish(wall_start, ending == "TIMEOUT",
+                            None if ending in ("", "TIMEOUT") else ("TIMEOUT", ending))
+
+    def interrupted(self, signum: int) -> EpisodeSummary:
+        """The summary after SIGINT/SIGTERM: what was achieved so far (written to the
+        output folder); the caller raises `EpisodeInterrupted`."""
+        name = signal.Signals(signum).name
+        where = "" if self._wall_start is not None else " before the episode started"
+        start = self._wall_start if self._wall_start is not None else self._created
+        return self._finish(start, False, ("INTERRUPTED", f"interrupted by {name}{where}"))
+
+    def _loop(self) -> str:
+        """Play until the end; '' (rules done), 'TIMEOUT' (sim budget) or the wall-limit
+        message."""
+        from skills.registry import create
+
+        cfg = self.config
+        self.executive.start(self.task)
         queue = self._reason()
         running: tuple[SkillRequest, Any] | None = None
-        timed_out = False
+        wall_end = self._created + cfg.wall_limit_s
         while True:
+            interrupts.raise_pending()  # the safe point: a signal since the last tick
             if running is None and queue:
                 request = queue.pop(0)
                 skill = create(request.action, self.world)
@@ -293,31 +361,40 @@ class Episode:
                     if outcome.succeeded and request.action == "align_base":
                         self._check_waypoint(request)
                     if not outcome.succeeded:
+                        self._last_failure = (f"{request.action} {' '.join(request.args)} "
+                                              f"failed: {outcome.reason} {outcome.message}")
                         self.progress(f"[{self.world.time:7.1f} s]   failed: "
                                       f"{outcome.reason} {outcome.message}")
                     self.executive.report(outcome.to_result(request.id),
                                           sense=lambda o=outcome: self._sense(o))
                     queue.extend(self._reason())
                     if self.executive.status().done:
-                        break
+                        return ""
                     continue
             elif not queue:
-                break  # the rules ask for nothing more
-            if self.world.time >= cfg.budget_s:
-                timed_out = True
+                return ""  # the rules ask for nothing more
+            if self.world.time >= cfg.budget_s or time.perf_counter() >= wall_end:
                 if running is not None:
                     running[1].stop()
-                break
+                if self.world.time >= cfg.budget_s:
+                    return "TIMEOUT"
+                return f"wall-clock limit of {cfg.wall_limit_s:g} s reached"
             self.world.step()
-        return self._finish(wall_start, timed_out)
 
-    def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
+    def _finish(self, wall_start: float, timed_out: bool,
+                ending: tuple[str, str] | None = None) -> EpisodeSummary:
+        """The summary (written to the output folder); `ending` = (status, message) for an
+        episode that did not end by itself (ERROR, INTERRUPTED, wall-clock TIMEOUT)."""
+        if self._finished is not None and ending is None:
+            return self._finished
         cfg = self.config
         achieved, total = self.goals_achieved()
         kb = self.executive.status()
         calls = self.executive.expansion.calls
         unsolvable = any(c.status == "unsolvable" for c in calls)
-        if total and achieved == total:
+        if ending is not None:
+            status = ending[0]
+        elif total and achieved == total:
             status = "COMPLETED"
         elif timed_out:
             status = "TIMEOUT"
@@ -341,44 +418,95 @@ class Episode:
             plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
             message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+        if status != "COMPLETED":
+            from agent.outcome import explain
+
+            summary.message = explain(
+                status, ending[1] if ending else "", kb.message,
+                self.missing_goals(), self._last_failure,
+                next((c.reason for c in reversed(calls) if c.outcome != "EXPANDED"), ""),
+                cfg.budget_s if timed_out else None, kb.goals)
         if self.out is not None:
             summary.files = self._write_outputs(summary)
+        self._finished = summary
         return summary
 
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
-        import json
-
         from agent.timeline import plot_timeline
 
-        assert self.out is not None and self.trace is not None
+        assert self.out is not None and self.trace is not None and self.folder is not None
         self._emit("episode-end", status=summary.status, goals_achieved=summary.goals_achieved,
-                   goals_total=summary.goals_total)
+                   goals_total=summary.goals_total, message=summary.message)
         summary.trace_events = self.trace.events_written
         self.trace.close()
         files = {"trace": str(self.out / "trace.jsonl")}
-        if self.config.pictures:
+        if self.config.pictures and summary.status != "INTERRUPTED":
             files["scene"] = str(self.world.snapshot(self.out / "scene.png", view="overview"))
             files["timeline"] = str(plot_timeline(
                 self._skill_events, self.out / "timeline.png",
                 f"{self.task.test} {self.config.strategy} faults={self.config.faults} "
                 f"seed={self.config.seed}: {summary.status}"))
         summary.files = {**files, "summary": str(self.out / "summary.json")}
-        data = summary.to_json()
-        (self.out / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
+        self.folder.write_summary(summary.to_json())
         return summary.files
 
+    def missing_goals(self) -> list[str]:
+        """The task goals the sim's ground truth does not show achieved ('2 x R20 at S5')."""
+        if self.task.test == "BNT":
+            left = self.task.waypoints[self.waypoints_reached:]
+            return [f"waypoint {self.waypoints_reached + 1 + k} ({wp.place} facing "
+                    f"{wp.orientation})" for k, wp in enumerate(left[:3])] + (
+                        [f"{len(left) - 3} more waypoints"] if len(left) > 3 else [])
+        wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
+        present: Counter[tuple[str, str]] = Counter()
+        for name, obj in self.world.objects.items():
+            place = self.world.object_place(name)
+            if place is not None:
+                present[(place, obj.type)] += 1
+        return [f"{n - present[key]} x {key[1]} at {key[0]}" for key, n in wanted.items()
+                if present[key] < n]
+
     def close(self) -> None:
-        """Release the physics client and the trace file."""
+        """Release the physics client, the trace file and the output folder's lock."""
         if self.trace is not None:
             self.trace.close()
         self.world.close()
+        if self._own_folder and self.folder is not None:
+            self.folder.close()
 
 
 def run_episode(config: EpisodeConfig,
                 progress: Callable[[str], None] | None = None) -> EpisodeSummary:
-    """Build, play and close one episode."""
-    episode = Episode(config, progress)
+    """Build, play and close one episode; `EpisodeInterrupted` on SIGINT/SIGTERM (after
+    writing the summary of what was achieved).
+
+    With `config.out`, the folder is checked and locked and a RUNNING summary written
+    before anything else."""
+    folder = RunFolder(Path(config.out)).open() if config.out is not None else None
+    episode: Episode | None = None
     try:
-        return episode.run()
+        if folder is not None:
+            folder.write_summary(starting_summary(config).to_json())
+        episode = Episode(config, progress, folder)
+        summary = episode.run()
+        interrupts.raise_pending()
+        return summary
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        with interrupts.shielded():
+            interrupts.consume()
+            if episode is not None:
+                summary = episode.interrupted(signum)
+            else:
+                summary = starting_summary(config, "INTERRUPTED", "interrupted by "
+                                           f"{signal.Signals(signum).name} while the "
+                                           f"episode was being set up")
+                if folder is not None:
+                    folder.write_summary(summary.to_json())
+        raise EpisodeInterrupted(signum, summary) from None
     finally:
-        episode.close()
+        with interrupts.shielded():
+            if episode is not None:
+                episode.close()
+            if folder is not None:
+                folder.close()

@@ -3,7 +3,8 @@
 A command module defines `add_arguments(parser)` and `run(args) -> int`. Only the
 chosen command's module is imported, so `youbot-agent parse-task` does not pay
 for PyBullet or unified-planning. The CLI is the only place that maps
-`AgentError` to an exit code (1); argparse usage errors exit 2.
+`AgentError` to an exit code (1); argparse usage errors exit 2; SIGINT and SIGTERM
+(`domains.interrupts`) exit 130 and 143. `-v` goes before or after the command.
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ import importlib
 import logging
 import sys
 from collections.abc import Sequence
+from types import ModuleType
 
+from domains import interrupts
 from domains.errors import AgentError
 
 # name -> (module, one-line help). Order is the order shown by --help.
@@ -46,19 +49,58 @@ def _root_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _verbose_parent() -> argparse.ArgumentParser:
+    """`-v` after the command word too (counts add to those given before it)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                        dest="verbose_after", help="more log output (-v info, -vv debug)")
+    return parent
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Parse `argv`, run the chosen command, and return its exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    interrupts.install()
     # Find the command word without importing every command module.
     chosen = next((a for a in argv if not a.startswith("-")), None)
-    module = importlib.import_module(COMMANDS[chosen][0]) if chosen in COMMANDS else None
+    with interrupts.shielded():  # a signal now is raised once the command can record it
+        module, parser = _parser(chosen)
+        args = parser.parse_args(argv)
+    if module is None:
+        parser.print_help()
+        return 2
 
+    verbose = args.verbose + getattr(args, "verbose_after", 0)
+    level = {0: logging.WARNING, 1: logging.INFO}.get(verbose, logging.DEBUG)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        interrupts.raise_pending()
+        code = int(module.run(args) or 0)
+        interrupts.raise_pending()  # a signal whose exception Python dropped
+        return code
+    except AgentError as exc:
+        print(f"youbot-agent {chosen}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt as exc:
+        with interrupts.shielded():
+            interrupts.consume()
+            hook = getattr(module, "on_interrupt", None)
+            if hook is not None:
+                hook(args, exc)
+            print(f"youbot-agent {chosen}: {str(exc) or 'interrupted'}", file=sys.stderr)
+        return getattr(exc, "exit_code", 130)
+
+
+def _parser(chosen: str | None) -> tuple[ModuleType | None, argparse.ArgumentParser]:
+    """The chosen command's module (None if no known command) and the full parser."""
+    module = importlib.import_module(COMMANDS[chosen][0]) if chosen in COMMANDS else None
     parser = _root_parser()
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (_module_name, help_text) in COMMANDS.items():
         if name == chosen and module is not None:
             cmd = sub.add_parser(
                 name,
+                parents=[_verbose_parent()],
                 help=help_text,
                 description=(module.__doc__ or help_text).strip(),
                 formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -66,18 +108,4 @@ def main(argv: Sequence[str] | None = None) -> int:
             module.add_arguments(cmd)
         else:
             sub.add_parser(name, help=help_text)
-    args = parser.parse_args(argv)
-    if module is None:
-        parser.print_help()
-        return 2
-
-    level = {0: logging.WARNING, 1: logging.INFO}.get(args.verbose, logging.DEBUG)
-    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
-    try:
-        return int(module.run(args) or 0)
-    except AgentError as exc:
-        print(f"youbot-agent {chosen}: error: {exc}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f"youbot-agent {chosen}: interrupted", file=sys.stderr)
-        return 130
+    return module, parser

@@ -15,6 +15,7 @@ import argparse
 import json
 from pathlib import Path
 
+from agent.cli import args as types
 from agent.replay import format_replay, replay
 from agent.trace import TraceError, read_trace
 
@@ -22,8 +23,8 @@ from agent.trace import TraceError, read_trace
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `youbot-agent replay`."""
     parser.add_argument("trace", type=Path, help="a trace.jsonl written by `youbot-agent run`")
-    parser.add_argument("--step", type=int, default=None,
-                        help="event number to stop at (default: the last event)")
+    parser.add_argument("--step", type=types.step, default=None,
+                        help="event number >= 0 to stop at (default: the last event)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 

@@ -13,7 +13,15 @@ examples:
   youbot-agent run --task @reference --strategy retry-then-replan --faults moderate --seed 3
   youbot-agent run --mode kinematic --strategy rules-only --json
 Strategies: see rules/strategies.yaml (`youbot-agent run --list-strategies`).
-Exit code: 0 when the episode COMPLETED, 3 otherwise (PARTIAL, FAILED, ...), 1 on bad input.
+Own copies of the data files: set YOUBOT_AGENT_DATA to a folder holding any of
+objects.yaml, strategies.yaml, faults.yaml; those are read instead of the shipped ones.
+Limits: --budget sim seconds (default 900), --wall-limit wall-clock seconds (default
+1800, world building included): either ends the episode with status TIMEOUT.
+--out is checked and locked before any work (a second run on a busy folder refuses);
+summary.json is written at the start (status RUNNING) and replaced at the end.
+Exit code: 0 when the episode COMPLETED, 3 otherwise (PARTIAL, FAILED, ERROR, ...),
+1 on bad input, 2 on a usage error, 130 / 143 on SIGINT / SIGTERM (summary.json then
+says INTERRUPTED, with what was achieved so far).
 """
 
 from __future__ import annotations
@@ -22,6 +30,8 @@ import argparse
 import json
 import sys
 from pathlib import Path
+
+from agent.cli import args as types
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,14 +43,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="strategy name from rules/strategies.yaml")
     parser.add_argument("--faults", default="none",
                         help="fault profile: none, light, moderate, harsh (sim/faults.yaml)")
-    parser.add_argument("--seed", type=int, default=0, help="seed for poses and faults")
+    parser.add_argument("--seed", type=types.seed, default=0,
+                        help="seed for poses and faults (an integer >= 0)")
     parser.add_argument("--mode", choices=("dynamic", "kinematic"), default="dynamic",
                         help="physics fidelity (default dynamic)")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
     parser.add_argument("--out", type=Path, default=None,
                         help="folder for trace.jsonl, summary.json and the pictures")
-    parser.add_argument("--budget", type=float, default=900.0,
+    parser.add_argument("--budget", type=types.seconds, default=900.0,
                         help="sim-time budget in seconds (default 900)")
+    parser.add_argument("--wall-limit", type=types.seconds, default=None, metavar="SECONDS",
+                        help="wall-clock limit in seconds (default 1800)")
     parser.add_argument("--planner-config", default=None,
                         help="planner configuration (see `youbot-agent plan --list-configs`)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -49,9 +62,40 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="list the strategies and exit")
 
 
+def on_interrupt(args: argparse.Namespace, exc: KeyboardInterrupt) -> None:
+    """Called by the CLI on SIGINT/SIGTERM: if the episode did not write its summary yet
+    (a signal while importing or checking), leave summary.json INTERRUPTED anyway, unless
+    another run holds the folder."""
+    import signal
+
+    from domains.errors import AgentError
+
+    if args.out is None or getattr(exc, "summary", None) is not None:
+        return
+    try:
+        from agent.episode import EpisodeConfig, starting_summary
+        from agent.run_folder import RunFolder
+
+        name = signal.Signals(getattr(exc, "signum", signal.SIGINT)).name
+        config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
+                               faults=args.faults, seed=args.seed, mode=args.mode)
+        with RunFolder(args.out) as folder:
+            folder.write_summary(starting_summary(
+                config, "INTERRUPTED", f"interrupted by {name} before the episode "
+                f"started").to_json())
+    except (AgentError, OSError):
+        pass  # the folder is busy or unusable: nothing to record
+    except Exception as failure:  # e.g. a module left half-imported by the signal
+        print(f"youbot-agent run: could not record the interrupt in {args.out}: "
+              f"{type(failure).__name__}: {failure}", file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
     """Play the episode and print its summary."""
-    from agent.episode import EpisodeConfig, run_episode
+    from domains import interrupts
+
+    with interrupts.deferred():  # a signal mid-import would leave half-imported modules
+        from agent.episode import EpisodeConfig, EpisodeInterrupted, run_episode
 
     if args.list_strategies:
         from agent.kb.strategies import load_strategies
@@ -59,15 +103,24 @@ def run(args: argparse.Namespace) -> int:
         for name, strategy in load_strategies().items():
             print(f"{name:20} {strategy.expansion:8} {strategy.description}")
         return 0
+    types.check_names(args.strategy, args.faults, args.planner_config)
+    if args.gui:
+        types.check_display()
+    extra = {"planner_config": args.planner_config} if args.planner_config else {}
+    if args.wall_limit is not None:
+        extra["wall_limit_s"] = args.wall_limit
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
-                           out=args.out, budget_s=args.budget,
-                           **({"planner_config": args.planner_config}
-                              if args.planner_config else {}))
+                           out=args.out, budget_s=args.budget, **extra)
 
     def progress(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
-    summary = run_episode(config, None if args.quiet else progress)
+    try:
+        with interrupts.deferred():  # signals raise at the episode's safe points only
+            summary = run_episode(config, None if args.quiet else progress)
+    except EpisodeInterrupted as exc:
+        print(json.dumps(exc.summary.to_json()) if args.json else exc.summary.format())
+        raise
     print(json.dumps(summary.to_json()) if args.json else summary.format())
     return 0 if summary.status == "COMPLETED" else 3

@@ -2,16 +2,24 @@
 
 Everything that touches CLIPS goes through `Gateway`:
 
-- `load(paths)` loads `.clp` files in the given order; a syntax error or a call
-  of an unknown function raises `RulesError("file:line: message")` (captured
-  from CLIPS' own error output by a router that also forwards to `logging`).
+- `load(paths)` loads `.clp` files in the given order. Before CLIPS sees a file,
+  `agent.kb.clp_source` reads it: an unbalanced construct (at the line it starts),
+  a call of a forbidden function (`system`, `open`, `save`, `eval`, ...) or a rule,
+  template or function already defined by an earlier file (both places named)
+  refuses it. A syntax error or a call of an unknown function raises
+  `RulesError("file:line: message")` (captured from CLIPS' own error output by a
+  router that also forwards to `logging`).
 - The Python functions rules may call are declared in ONE list,
   `PYTHON_FUNCTIONS`; every name is registered before any rule file loads, so a
   rule calling anything else fails at load time. Handlers are supplied by name.
 - `run(limit)` runs at most `limit` rule firings and returns the number fired;
   afterwards it checks the CLIPS error state and any exception a callback
   raised (callbacks catch, halt the engine after the current rule, and the
-  gateway re-raises as `RulesError` when the run returns).
+  gateway re-raises when the run returns: an `Exception` as `RulesError`, a
+  `BaseException` such as Ctrl-C as itself). A rule whose actions fail (`(/ ?k 0)`)
+  raises `RuleRuntimeError` naming the rule and its `file:line`. The engine runs
+  inside `domains.interrupts.deferred()`, so a signal is never lost in C code; the
+  Python functions run inside `allowed()`, so Ctrl-C still reaches the planner.
 - `assert_fact(template, **slots)` / `retract(fact)` / `modify(...)` are the
   fast path: cached templates, `clips.Symbol` conversion, no `assert_string`.
 """
@@ -28,6 +36,8 @@ from typing import Any
 
 import clips
 
+from agent.kb.clp_source import ConstructIndex, quote, read_clp
+from domains import interrupts
 from domains.errors import RulesError
 
 log = logging.getLogger("agent.clips")
@@ -44,6 +54,21 @@ PYTHON_FUNCTIONS: dict[str, str] = {
 _ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")
 _CAPTURED = ("stdout", "stderr", "stdwrn")
 _WATCH_PREFIXES = ("==> f-", "<== f-", "FIRE ")
+_HALTED_RE = re.compile(r"Execution halted during the actions of (?P<kind>defrule|deffunction) "
+                        r"'?(?P<name>[^'\s]+)'?")
+
+
+class RuleRuntimeError(RulesError):
+    """A rule's actions failed while the engine ran (CLIPS printed an error and went on).
+
+    `rule` is the rule's name, `where` its `file:line` (empty if unknown), `detail` what
+    CLIPS said.
+    """
+
+    def __init__(self, rule: str, where: str, detail: str) -> None:
+        self.rule, self.where, self.detail = rule, where, detail
+        at = f" ({where})" if where else ""
+        super().__init__(f"rule {rule}{at} failed: {detail}")
 
 
 @dataclass(frozen=True)
@@ -68,6 +93,7 @@ class _CaptureRouter(clips.Router):
         self.errors: list[str] = []
         self.loading = False  # load errors are raised as RulesError: log them at debug
         self.watcher: Callable[[str], None] | None = None  # gets `(watch ...)` lines
+        self.failure: BaseException | None = None  # what the watcher raised, if anything
 
     def query(self, name: str) -> bool:
         return name in _CAPTURED
@@ -80,12 +106,16 @@ class _CaptureRouter(clips.Router):
             if not line.strip():
                 continue
             if name == "stderr":
-                self.errors.append(line)
+                self.errors.append(line[:2000])
                 (log.debug if self.loading else log.error)(line)
             elif name == "stdwrn":
                 log.warning(line)
             elif self.watcher is not None and line.startswith(_WATCH_PREFIXES):
-                self.watcher(line)
+                try:
+                    self.watcher(line)
+                except BaseException as exc:  # clipspy would print it and go on
+                    if self.failure is None:
+                        self.failure = exc
             else:
                 log.info(line)
 
@@ -145,6 +175,10 @@ class Gateway:
         self._next_id = 0
         self._t0 = time.monotonic()
         self.loaded: list[Path] = []
+        self.constructs = ConstructIndex()
+        for name in PYTHON_FUNCTIONS:
+            self.constructs.add_reserved("deffunction", name, "agent/kb/gateway.py "
+                                         "(a Python function)")
         defaults: dict[str, Callable[..., Any]] = {
             "next-id": self.next_id,
             "log-info": lambda *parts: logging.getLogger("agent.rules").info(
@@ -161,15 +195,16 @@ class Gateway:
         def call(*args: Any) -> Any:
             handler = self._handlers.get(name)
             try:
-                if handler is None:
-                    raise RulesError(f"no Python handler installed for ({name})")
-                result = handler(*args)
-            except Exception as exc:
+                with interrupts.allowed():
+                    if handler is None:
+                        raise RulesError(f"no Python handler installed for ({name})")
+                    result = handler(*args)
+                    return _to_clips(result) if result is not None else clips.Symbol("nil")
+            except BaseException as exc:  # Ctrl-C included: clipspy would swallow it
                 if self._callback_error is None:
                     self._callback_error = (name, exc)
                 self.env.eval("(halt)")  # no further rule fires; run() then raises
                 return clips.Symbol("FALSE")
-            return _to_clips(result) if result is not None else clips.Symbol("nil")
 
         call.__name__ = name.replace("-", "_")
         return call
@@ -197,15 +232,23 @@ class Gateway:
 
     # ---- loading ----
     def load(self, paths: Iterable[str | Path]) -> None:
-        """Load `.clp` files in order; raise `RulesError` naming file and line on failure."""
+        """Load `.clp` files in order; raise `RulesError` naming file and line on failure.
+
+        Each file is read first (`agent.kb.clp_source`): unbalanced, forbidden calls or a
+        construct defined twice refuse it before CLIPS runs any of it."""
         for path in paths:
             path = Path(path)
             if not path.is_file():
                 raise RulesError(f"{path}: rule file not found")
+            source = read_clp(path)
+            refused = source.problems + source.forbidden() + self.constructs.clashes(source)
+            if refused:
+                raise RulesError("; ".join(refused))
             self._router.take_errors()
             self._router.loading = True
             try:
-                self.env.load(str(path))
+                with interrupts.deferred():
+                    self.env.load(str(path))
             except clips.CLIPSError as exc:
                 problems = parse_load_errors(self._router.take_errors(), str(path))
                 text = "; ".join(str(p) for p in problems) or f"{path}: {exc}"
@@ -215,6 +258,7 @@ class Gateway:
             leftover = parse_load_errors(self._router.take_errors(), str(path))
             if leftover:
                 raise RulesError("; ".join(str(p) for p in leftover))
+            self.constructs.add(source)
             self.loaded.append(path)
         self._templates.clear()
 
@@ -227,7 +271,8 @@ class Gateway:
 
     def reset(self) -> None:
         """`(reset)`: remove all facts (rules and templates stay)."""
-        self.env.reset()
+        with interrupts.deferred():
+            self.env.reset()
         self._check("reset")
 
     # ---- facts ----
@@ -276,19 +321,36 @@ class Gateway:
     # ---- running ----
     def run(self, limit: int | None = None) -> int:
         """Fire at most `limit` rules (None: to quiescence); return the number fired."""
-        fired = self.env.run(limit) if limit is not None else self.env.run()
-        self._check("run")
+        try:
+            with interrupts.deferred():
+                fired = self.env.run(limit) if limit is not None else self.env.run()
+        finally:
+            self._check("run")
         return fired
 
     def _check(self, what: str) -> None:
         pending, self._callback_error = self._callback_error, None
+        watcher_failure, self._router.failure = self._router.failure, None
         state = self.env.error_state
         errors = self._router.take_errors()
         if state is not None:
             self.env.clear_error_state()
+        for failure in (pending[1] if pending else None, watcher_failure):
+            if failure is not None and not isinstance(failure, Exception):
+                raise failure  # Ctrl-C, SIGTERM (domains.interrupts), SystemExit
         if pending is not None:
             name, exc = pending
             raise RulesError(f"({name}) raised {type(exc).__name__}: {exc}") from exc
+        if watcher_failure is not None:
+            raise RulesError(f"the trace listener raised {type(watcher_failure).__name__}: "
+                             f"{watcher_failure}") from watcher_failure
+        halted = next((m for m in map(_HALTED_RE.search, errors) if m), None)
+        if halted is not None:
+            rule = halted["name"]
+            construct = self.constructs.rule(rule) if halted["kind"] == "defrule" else None
+            detail = " ".join(e.strip() for e in errors if not _HALTED_RE.search(e))
+            raise RuleRuntimeError(rule, construct.where if construct else "",
+                                   quote(detail or halted.group(0), 200)[1:-1])
         if state is not None:
             detail = "; ".join(errors) if errors else str(state)
             raise RulesError(f"CLIPS error during {what}: {detail}")

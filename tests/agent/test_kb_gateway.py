@@ -21,7 +21,8 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
 def test_syntax_error_names_file_and_line(tmp_path: Path) -> None:
     bad = _write(tmp_path, "bad.clp", "(deftemplate a (slot x))\n\n(defrule r\n  (a (x ?x)\n"
                                       "  =>\n  (printout t ?x crlf))\n")
-    with pytest.raises(RulesError, match=rf"^{bad}:5: Syntax Error"):
+    with pytest.raises(RulesError, match=rf"^{bad}:3: unbalanced parentheses: the construct "
+                                         r"'\(defrule r' that starts here is never closed"):
         Gateway().load([bad])
 
 

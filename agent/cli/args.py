@@ -1,0 +1,92 @@
+"""Argument types and checks shared by the subcommands: numbers in range, names that exist.
+
+The number types are `argparse` types (a bad value is a usage error, exit 2, naming
+the option and the value). `check_names` runs right after parsing, before any
+work, and raises `ConfigError` (exit 1) for an unknown strategy, fault profile or
+planner configuration, listing the known ones.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+
+from domains.errors import ConfigError
+
+QUOTE_MAX = 80
+
+
+def _quoted(text: str) -> str:
+    return repr(text if len(text) <= QUOTE_MAX else text[: QUOTE_MAX - 3] + "...")
+
+
+def seed(text: str) -> int:
+    """An integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {_quoted(text)}") \
+            from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def step(text: str) -> int:
+    """An event number: an integer >= 0."""
+    return seed(text)
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1."""
+    value = seed(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def seconds(text: str) -> float:
+    """A finite number of seconds > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {_quoted(text)}") \
+            from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {_quoted(text)}")
+    return value
+
+
+def check_names(strategy: str | None = None, faults: str | None = None,
+                planner_config: str | None = None) -> None:
+    """ConfigError (exit 1) naming the unknown value and the known ones."""
+    if strategy is not None:
+        from agent.kb.strategies import load_strategies
+
+        known = load_strategies()
+        if strategy not in known:
+            raise ConfigError(f"--strategy {_quoted(strategy)}: unknown; known: "
+                              f"{', '.join(sorted(known))}")
+    if faults is not None:
+        from sim.faults import profile_names
+
+        names = profile_names()
+        if faults not in names:
+            raise ConfigError(f"--faults {_quoted(faults)}: unknown fault profile; known: "
+                              f"{', '.join(names)}")
+    if planner_config is not None:
+        from planning.configs import CONFIGS
+
+        if planner_config not in CONFIGS:
+            raise ConfigError(f"--planner-config {_quoted(planner_config)}: unknown; known: "
+                              f"{', '.join(sorted(CONFIGS))}")
+
+
+def check_display() -> None:
+    """ConfigError when --gui is asked for on a machine without a display."""
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                                 or os.environ.get("WAYLAND_DISPLAY")):
+        raise ConfigError("--gui needs a display (DISPLAY is not set); run without --gui "
+                          "for a headless episode")
