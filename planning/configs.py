@@ -34,7 +34,9 @@ is < 150 ms); `default` uses its whole time limit on tasks of 5+ objects.
 
 from __future__ import annotations
 
+import shlex
 from dataclasses import dataclass
+from pathlib import Path
 
 from domains.errors import PlanningError
 
@@ -52,9 +54,12 @@ class PlannerConfig:
     alias: str | None = None  # driver-only alias (portfolios)
     anytime: bool = False  # keeps improving until the time limit
     variant: str = "main"  # domain variant the problem is written for: main | compact
+    command: tuple[str, ...] = ()  # an external planner: argv with {domain} {problem} {plan}
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
+        if self.command:
+            return "command: " + shlex.join(self.command)
         return f"--alias {self.alias}" if self.alias else " ".join(self.search)
 
 
@@ -166,10 +171,64 @@ CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one p
                                 LAMA_FIRST, variant="compact")
 
 
-def get_config(name: str) -> PlannerConfig:
-    """The configuration called `name`; an unknown name raises PlanningError listing the known."""
+PLACEHOLDERS = ("{domain}", "{problem}", "{plan}")
+
+
+def command_config(template: str, name: str = "command", description: str = "",
+                   variant: str = "main", anytime: bool = True) -> PlannerConfig:
+    """A configuration that runs an external planner: `template` is split like a shell
+    line (no shell runs it) and must name `{domain}`, `{problem}` and `{plan}`."""
+    try:
+        argv = tuple(shlex.split(template))
+    except ValueError as exc:
+        raise PlanningError(f"planner command {template!r}: {exc}") from None
+    if not argv:
+        raise PlanningError("planner command is empty")
+    missing = [p for p in PLACEHOLDERS if not any(p in a for a in argv)]
+    if missing:
+        raise PlanningError(f"planner command {template!r} lacks {', '.join(missing)}")
+    if variant not in ("main", "compact"):
+        raise PlanningError(f"planner {name}: unknown domain variant {variant!r} (main, compact)")
+    return PlannerConfig(name, description or f"external planner: {template}",
+                         command=argv, anytime=anytime, variant=variant)
+
+
+def load_config_file(path: str | Path) -> dict[str, PlannerConfig]:
+    """Planner configurations from YAML: `planners: {NAME: {command: TEMPLATE,
+    description: ..., variant: main|compact, anytime: true}}`; errors name the file."""
+    from domains.yaml_files import load_yaml
+
+    data = load_yaml(path, "planner configuration")
+    planners = data.get("planners") if isinstance(data, dict) else None
+    if not isinstance(planners, dict) or not planners:
+        raise PlanningError(f"{path}: expected a mapping 'planners: {{NAME: {{command: ...}}}}'")
+    out: dict[str, PlannerConfig] = {}
+    for name, spec in planners.items():
+        if not isinstance(spec, dict) or not isinstance(spec.get("command"), str):
+            raise PlanningError(f"{path}: planner {name!r} needs 'command: TEMPLATE'")
+        unknown = set(spec) - {"command", "description", "variant", "anytime"}
+        if unknown:
+            raise PlanningError(f"{path}: planner {name!r}: unknown keys {sorted(unknown)}")
+        out[str(name)] = command_config(spec["command"], str(name),
+                                        str(spec.get("description", "")),
+                                        str(spec.get("variant", "main")),
+                                        bool(spec.get("anytime", True)))
+    return out
+
+
+def get_config(name: str | PlannerConfig) -> PlannerConfig:
+    """The configuration called `name` (a registered name, or `FILE.yaml:NAME` for one
+    defined in a YAML file); an unknown name raises PlanningError listing the known."""
+    if isinstance(name, PlannerConfig):
+        return name
+    if name not in CONFIGS and (".yaml:" in name or ".yml:" in name):
+        path, _, key = name.rpartition(":")
+        configs = load_config_file(path)
+        if key not in configs:
+            raise PlanningError(f"{path}: no planner {key!r}; defined: {', '.join(configs)}")
+        return configs[key]
     try:
         return CONFIGS[name]
     except KeyError:
         raise PlanningError(f"unknown planner config {name!r}; known: "
-                            + ", ".join(sorted(CONFIGS))) from None
+                            + ", ".join(sorted(CONFIGS)) + " (or FILE.yaml:NAME)") from None

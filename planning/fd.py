@@ -32,9 +32,11 @@ from __future__ import annotations
 
 import contextlib
 import enum
+import logging
 import importlib.util
 import io
 import os
+import re
 import resource
 import shutil
 import signal
@@ -86,6 +88,7 @@ EXIT_CODES: dict[int, tuple[PlanStatus, str]] = {
 }
 
 _TRANSLATE_LOCK = threading.Lock()
+_log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -154,9 +157,12 @@ def translate_in_process(domain: Path, problem: Path, sas_file: Path) -> tuple[i
     return code, out.getvalue()
 
 
+_PLAN_FILE = re.compile(r"^plan(\.\d+)?$")
+
+
 def _collect(workdir: Path, seen: dict[Path, float], start: float) -> None:
     for path in sorted(workdir.glob("plan*"), key=_plan_order):
-        if path not in seen:
+        if path not in seen and _PLAN_FILE.match(path.name):
             seen[path] = time.perf_counter() - start
 
 
@@ -189,6 +195,20 @@ def _watch(cmd: list[str], workdir: Path, log, stdin, wall_s: float, cpu_s: int,
     return proc.returncode, killed, seen
 
 
+def _executable(name: str) -> str:
+    """The planner program as an absolute path (the command runs in a private folder)."""
+    found = shutil.which(name)
+    if found is None:
+        raise PlanningError(f"planner command {name!r} not found or not executable")
+    return str(Path(found).resolve()) if "/" in name else found
+
+
+def _fill(arg: str, values: dict[str, str]) -> str:
+    for key, value in values.items():
+        arg = arg.replace(key, value)
+    return arg
+
+
 def _fast_cmd(planner: Planner, config: PlannerConfig, workdir: Path) -> list[str]:
     return [str(planner.downward), *config.search, "--internal-plan-file", str(workdir / "plan")]
 
@@ -202,6 +222,8 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     together with the search (`planning.fd_child`), not in this process."""
     if mode not in ("fast", "driver"):
         raise PlanningError(f"unknown planner mode {mode!r} (fast, driver)")
+    if config.command and config.alias:
+        raise PlanningError(f"planner config {config.name}: command and alias exclude each other")
     if time_limit_s <= 0:
         raise PlanningError(f"time limit must be positive, got {time_limit_s}")
     for path in (domain, problem):
@@ -209,6 +231,8 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
             raise PlanningError(f"PDDL file not found: {path}")
     if config.alias:
         mode = "driver"
+    if config.command:
+        mode = "command"
     planner = locate_planner()
     sweep_stale()
     start = time.perf_counter()
@@ -219,7 +243,13 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     try:
         with open(log_file, "w") as log:
             cpu = max(1, int(time_limit_s + 1))
-            if mode == "fast" and isolate:
+            if mode == "command":
+                values = {"{domain}": dom, "{problem}": prob, "{plan}": str(workdir / "plan")}
+                cmd = [_executable(config.command[0]),
+                       *(_fill(arg, values) for arg in config.command[1:])]
+                exit_code, killed, seen = _watch(cmd, workdir, log, subprocess.DEVNULL,
+                                                 time_limit_s, cpu, memory_limit_mb, start)
+            elif mode == "fast" and isolate:
                 mode = "isolated"
                 cmd = [sys.executable, "-m", "planning.fd_child", dom, prob,
                        str(workdir / "output.sas"), *_fast_cmd(planner, config, workdir)]
@@ -248,7 +278,7 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
                                                  time_limit_s + 2, cpu + 2,
                                                  memory_limit_mb + 512, start)
         elapsed = time.perf_counter() - start
-        plans = collect_plans(seen)
+        plans = collect_plans(seen, require_cost=mode != "command" or killed)
         status, reason = _status(exit_code, killed, plans)
         log_path = _keep_log(log_file, log_dir)
         if status is not PlanStatus.SOLVED and log_path is None:
@@ -258,12 +288,21 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
         shutil.rmtree(workdir, ignore_errors=True)
 
 
-def collect_plans(seen: dict[Path, float]) -> tuple[FoundPlan, ...]:
-    """The complete plan files among `seen` (path -> time it appeared), in plan order."""
-    return tuple(
-        FoundPlan(*_parsed(path), seen[path])
-        for path in sorted(seen, key=_plan_order) if path.name.startswith("plan")
-        and path.is_file() and path.stat().st_size > 0 and _complete(path))
+def collect_plans(seen: dict[Path, float], require_cost: bool = True) -> tuple[FoundPlan, ...]:
+    """The complete plan files among `seen` (path -> time it appeared), in plan order.
+    Fast Downward's files count once their cost line is written; an external planner's
+    (`require_cost=False`) count as written. A file that is no IPC plan is left out."""
+    plans = []
+    for path in sorted(seen, key=_plan_order):
+        if not path.is_file() or path.stat().st_size == 0:
+            continue
+        if require_cost and not _complete(path):
+            continue
+        try:
+            plans.append(FoundPlan(*_parsed(path), seen[path]))
+        except (PlanningError, UnicodeDecodeError) as exc:
+            _log.warning("%s: not a plan file: %s", path.name, exc)
+    return tuple(plans)
 
 
 def log_tail(log_file: Path, lines: int = 6) -> str:

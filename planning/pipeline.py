@@ -144,7 +144,7 @@ def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
 
 
 def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = None,
-               config: str = "default", time_limit_s: float = 10.0,
+               config: str | PlannerConfig = "default", time_limit_s: float = 10.0,
                domain: Path | None = None, workdir: Path | None = None) -> PlanResult:
     """Plan `world` with the named `config`; the plan is in executable domain.pddl actions.
 
@@ -186,7 +186,7 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
             shutil.rmtree(work, ignore_errors=True)
 
 
-def plan_files(domain: Path, problem: Path, *, config: str = "default",
+def plan_files(domain: Path, problem: Path, *, config: str | PlannerConfig = "default",
                time_limit_s: float = 10.0, log_dir: Path | None = None) -> PlanResult:
     """Plan and validate any domain/problem pair Fast Downward reads (ADL, derived
     predicates, action costs); files beyond that fragment raise PlanningError (file:line)."""

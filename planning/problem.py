@@ -157,20 +157,65 @@ def _locations(world: WorldState, costs: dict[tuple[str, str], int],
     return tuple(sorted(names))
 
 
-def _slot_facts(world: WorldState, variant: str) -> tuple[list[str], list[str]]:
-    """(object declarations, init atoms) for the platform: slots or a free-slot counter."""
+def world_atoms(world: WorldState) -> list[tuple[str, tuple[str, ...]]]:
+    """The PDDL atoms (main domain) a `WorldState` stands for, each once, in belief order:
+    the robot, the gripper, objects on places, stored objects with their slots,
+    containers, insertions with the heavy marks, perceived places. The fact base
+    asserts them in this order; `write_problem` writes them in its own order."""
+    atoms: list[tuple[str, tuple[str, ...]]] = [("at", (ROBOT, world.robot_at))]
+    atoms.append(("holding", (GRIPPER, world.holding)) if world.holding
+                 else ("gripper-is-free", (GRIPPER,)))
+    atoms += [("on", (o, loc)) for o, loc in world.on.items()]
+    for o, slot in world.stored.items():
+        atoms += [("stored", (o, slot)), ("occupied", (slot,))]
+    atoms += [("container", (c,)) for c in sorted(world.containers)]
+    for peg, hole in world.inserted.items():
+        atoms += [("in", (peg, hole)), ("heavy", (peg,)), ("heavy", (hole,))]
+    atoms += [("perceived", (loc,)) for loc in sorted(world.perceived)]
+    return list(dict.fromkeys(atoms))
+
+
+_INIT_GROUP = {"at": 0, "holding": 1, "gripper-is-free": 1, "perceived": 2, "on": 3,
+               "stored": 4, "occupied": 5, "container": 6, "in": 7, "heavy": 7}
+
+
+def _init_atoms(world: WorldState, variant: str) -> list[str]:
+    """`world_atoms` as `:init` lines: robot, gripper, perceived, on, platform, containers,
+    insertions (each peg's `in` followed by its heavy marks), names as PDDL names."""
+    first: dict[str, tuple[str, int]] = {}  # heavy object -> (peg, rank) of its insertion
+    for peg, hole in sorted(world.inserted.items()):
+        first.setdefault(peg, (peg, 1))
+        first.setdefault(hole, (peg, 2))
+
+    def key(atom: tuple[str, tuple[str, ...]]) -> tuple:
+        pred, args = atom
+        if pred == "in":
+            return (7, args[0], 0)
+        if pred == "heavy":
+            return (7, *first[args[0]])
+        return (_INIT_GROUP[pred], *args)
+
+    atoms = sorted(world_atoms(world), key=key)
+    lines = ["(" + " ".join((p, *(pddl_name(a) for a in args))) + ")" for p, args in atoms
+             if variant == "main" or p not in ("stored", "occupied")]
     if variant == "main":
-        decls = [f"{s} - robot-platform" for s in world.slots]
-        init = [f"(stored {o} {s})" for o, s in sorted(world.stored.items())]
-        init += [f"(occupied {s})" for s in sorted(world.occupied_slots())]
-        return decls, init
+        return lines
+    if variant != "compact":
+        raise PlanningError(f"unknown domain variant {variant!r} (main, compact)")
+    n = len(world.slots)
+    platform = [f"(succ n{k} n{k + 1})" for k in range(n)]
+    platform.append(f"(free-slots n{n - len(world.occupied_slots())})")
+    platform += [f"(stored {o})" for o in sorted(world.stored)]
+    cut = sum(1 for p, _ in atoms if _INIT_GROUP[p] < 4)
+    return lines[:cut] + platform + lines[cut:]
+
+
+def _slot_decls(world: WorldState, variant: str) -> list[str]:
+    """Object declarations of the platform: its slots (main) or a free-slot counter."""
+    if variant == "main":
+        return [f"{s} - robot-platform" for s in world.slots]
     if variant == "compact":
-        n = len(world.slots)
-        decls = [f"n{k} - count" for k in range(n + 1)]
-        init = [f"(succ n{k} n{k + 1})" for k in range(n)]
-        init.append(f"(free-slots n{n - len(world.occupied_slots())})")
-        init += [f"(stored {o})" for o in sorted(world.stored)]
-        return decls, init
+        return [f"n{k} - count" for k in range(len(world.slots) + 1)]
     raise PlanningError(f"unknown domain variant {variant!r} (main, compact)")
 
 
@@ -186,20 +231,12 @@ def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
         raise PlanningError(f"no navigation cost for {a}->{b} ({len(missing)} pairs missing): "
                             "every ordered pair, self pairs included, needs one")
     assignment, containers = assign_goals(world, norm)
-    slot_decls, slot_init = _slot_facts(world, variant)
+    slot_decls = _slot_decls(world, variant)
     objs = sorted(world.objects)
     decls = [f"{loc} - location" for loc in locations]
     decls += [f"{ROBOT} - robot", f"{GRIPPER} - gripper", *slot_decls]
     decls += [f"{o} - object" for o in objs]
-    init = [f"(at {ROBOT} {pddl_name(world.robot_at)})"]
-    init.append(f"(holding {GRIPPER} {world.holding})" if world.holding
-                else f"(gripper-is-free {GRIPPER})")
-    init += [f"(perceived {pddl_name(p)})" for p in sorted(world.perceived)]
-    init += [f"(on {o} {pddl_name(p)})" for o, p in sorted(world.on.items())]
-    init += slot_init
-    init += [f"(container {c})" for c in sorted(world.containers)]
-    for peg, hole in sorted(world.inserted.items()):
-        init += [f"(in {peg} {hole})", f"(heavy {peg})", f"(heavy {hole})"]
+    init = _init_atoms(world, variant)
     init += [f"(= (path-length {a} {b}) {norm[(a, b)]})" for a in locations for b in locations]
     init.append("(= (total-cost) 0)")
     goals: list[str] = []

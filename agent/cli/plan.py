@@ -10,6 +10,9 @@ examples:
   youbot-agent plan --task 'BTT<initialsituation(<S1,(M20,R20)>);goalsituation(<S5,line(M20,R20)>)>'
   youbot-agent plan --task '...' --config 2016-c2-w5 --time-limit 30 --pddl-out out/plan --json
   youbot-agent plan --domain domain.pddl --problem p01.pddl --config lama-first
+  youbot-agent plan --domain d.pddl --problem p.pddl \\
+      --planner-cmd 'my-planner {domain} {problem} --out {plan}'   # any IPC planner
+  youbot-agent plan --config planners.yaml:my-planner             # one named in YAML
   youbot-agent plan --list-configs
 """
 
@@ -32,7 +35,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arena", default=None, metavar="A",
                         help="arena name or YAML path (default 2015)")
     parser.add_argument("--config", default="default", metavar="NAME",
-                        help="planner configuration (see --list-configs; default: default)")
+                        help="planner configuration (see --list-configs; FILE.yaml:NAME for "
+                             "one defined in YAML; default: default)")
+    parser.add_argument("--planner-cmd", metavar="TEMPLATE",
+                        help="run an external planner instead: an argument list with {domain} "
+                             "{problem} {plan} (no shell); its plan files plan, plan.1, ... "
+                             "are all validated")
     parser.add_argument("--time-limit", type=float, default=10.0, metavar="S",
                         help="planner time limit in seconds (default 10)")
     parser.add_argument("--pddl-out", type=Path, metavar="DIR",
@@ -59,6 +67,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.list_configs:
         return _list_configs()
+    if args.planner_cmd:
+        from planning.configs import command_config
+        args.config = command_config(args.planner_cmd)
     if (args.domain is None) != (args.problem is None):
         raise PlanningError("--domain and --problem go together")
     out: Path | None = args.pddl_out

@@ -19,6 +19,7 @@ import clips
 from agent.kb.gateway import Gateway
 from agent.kb.pddl_facts import DomainModel
 from domains.world import GRIPPER, ROBOT, GoalSpec, WorldState
+from planning.problem import world_atoms
 
 
 def assert_domain(gw: Gateway, model: DomainModel) -> None:
@@ -35,21 +36,6 @@ def assert_domain(gw: Gateway, model: DomainModel) -> None:
                            args=list(lit.args), negated=lit.negated)
         gw.assert_fact("domain-cost", operator=op.name, value=op.cost.value,
                        function=op.cost.function, args=list(op.cost.args))
-
-
-def world_atoms(world: WorldState) -> list[tuple[str, tuple[str, ...]]]:
-    """The PDDL atoms a `WorldState` stands for."""
-    atoms: list[tuple[str, tuple[str, ...]]] = [("at", (ROBOT, world.robot_at))]
-    atoms.append(("holding", (GRIPPER, world.holding)) if world.holding
-                 else ("gripper-is-free", (GRIPPER,)))
-    atoms += [("on", (o, loc)) for o, loc in world.on.items()]
-    for o, slot in world.stored.items():
-        atoms += [("stored", (o, slot)), ("occupied", (slot,))]
-    atoms += [("container", (c,)) for c in sorted(world.containers)]
-    for peg, hole in world.inserted.items():
-        atoms += [("in", (peg, hole)), ("heavy", (peg,)), ("heavy", (hole,))]
-    atoms += [("perceived", (loc,)) for loc in sorted(world.perceived)]
-    return list(dict.fromkeys(atoms))
 
 
 def _locations(world: WorldState, costs: Mapping[tuple[str, str], float] | None) -> list[str]:

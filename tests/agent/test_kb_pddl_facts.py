@@ -1,4 +1,4 @@
-"""PDDL domain -> action model facts (via the Fast Downward translator's parser)."""
+"""PDDL domain -> action model facts (from the one reader, planning.pddl_model)."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ def test_atwork_domain_operators() -> None:
 def test_unparsable_domain_names_the_file(tmp_path: Path) -> None:
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p ?x)\n", encoding="utf-8")
-    with pytest.raises(PlanningError, match=rf"{bad}.*cannot parse PDDL domain"):
+    with pytest.raises(PlanningError, match=rf"{bad}:2: '\(' opened here is never closed"):
         load_domain(bad)
 
 
@@ -43,12 +43,13 @@ def test_unsupported_construct_names_file_line_and_action(tmp_path: Path) -> Non
     bad.write_text("(define (domain d)\n  (:requirements :strips :disjunctive-preconditions)\n"
                    "  (:predicates (p) (q))\n\n  (:action a\n    :parameters ()\n"
                    "    :precondition (or (p) (q))\n    :effect (p)))\n", encoding="utf-8")
-    with pytest.raises(PlanningError, match=rf"{bad}:5: precondition of a: unsupported"):
+    with pytest.raises(PlanningError,
+                       match=rf"{bad}:5: action a: precondition \(or \(p\) \(q\)\) is not a"):
         load_domain(bad)
 
 
 def test_missing_domain_file(tmp_path: Path) -> None:
-    with pytest.raises(PlanningError, match="cannot read PDDL domain"):
+    with pytest.raises(PlanningError, match=r"cannot read PDDL file .*none\.pddl"):
         load_domain(tmp_path / "none.pddl")
 
 
@@ -59,5 +60,14 @@ def test_executive_refuses_to_start_on_a_bad_domain(tmp_path: Path) -> None:
     bad.write_text("(define (domain d)\n  (:requirements :strips :conditional-effects)\n"
                    "  (:predicates (p) (q))\n  (:action a\n    :parameters ()\n"
                    "    :precondition (p)\n    :effect (when (p) (q))))\n", encoding="utf-8")
-    with pytest.raises(PlanningError, match=rf"{bad}:4: effect of a: conditional"):
+    with pytest.raises(PlanningError, match=rf"{bad}:4: action a: conditional"):
         Executive("replan-on-failure", domain=bad)
+
+
+def test_derived_predicates_are_refused_with_file_and_line(tmp_path: Path) -> None:
+    bad = tmp_path / "derived.pddl"
+    bad.write_text("(define (domain d)\n  (:predicates (p) (q))\n  (:derived (q) (p))\n"
+                   "  (:action a :parameters () :precondition (q) :effect (p)))\n",
+                   encoding="utf-8")
+    with pytest.raises(PlanningError, match=rf"{bad}:3: derived predicates"):
+        load_domain(bad)

@@ -61,3 +61,20 @@ def test_compact_variant_writes_a_slot_counter(ref_costs):
     assert "(free-slots n2)" in text and "(succ n0 n1)" in text and "(stored b-1)" in text
     main = write_problem(world, ref_costs).text
     assert "(stored b-1 platform-middle)" in main and "(occupied platform-middle)" in main
+
+
+def test_problem_init_is_the_world_atoms_the_fact_base_asserts(ref_costs):
+    from agent.kb import snapshot
+    from planning.pddl_model import parse_problem
+    from planning.problem import world_atoms
+
+    assert snapshot.world_atoms is world_atoms  # one function from WorldState to atoms
+    world = WorldState("start", {"r20-1": "r20", "m20-1": "m20", "c-1": "container_b",
+                                 "f20-1": "f20", "x-1": "r20"},
+                       on={"r20-1": "S1", "m20-1": "S1", "c-1": "S1"},
+                       inserted={"r20-1": "c-1", "m20-1": "c-1"}, containers=frozenset({"c-1"}),
+                       stored={"x-1": "platform_middle"}, holding="f20-1",
+                       perceived=frozenset({"S1"}), goals=(GoalSpec("f20", "S5"),))
+    problem = parse_problem(write_problem(world, ref_costs).text)
+    atoms = {(p, *(a.lower() for a in args)) for p, args in world_atoms(world)}
+    assert problem.init == atoms
