@@ -32,9 +32,9 @@ from __future__ import annotations
 
 import contextlib
 import enum
-import logging
 import importlib.util
 import io
+import logging
 import os
 import re
 import resource
