@@ -47,6 +47,14 @@ def positive_int(text: str) -> int:
     return value
 
 
+def port(text: str) -> int:
+    """A TCP port, 1..65535."""
+    value = seed(text)
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a port 1..65535, got {value}")
+    return value
+
+
 def seconds(text: str) -> float:
     """A finite number of seconds > 0."""
     try:
