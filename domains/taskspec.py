@@ -27,6 +27,14 @@ generic object type of its own name (so `o1` and `o2` are two different types, a
 the examples intend); anything else that is not in the catalogue (`X20`, `R21`) is an
 error naming the token and its column.
 
+Tasks the arena makes impossible are rejected at the column of the offending token:
+objects picked from or placed on a place without a table (START, EXIT: BTT entries,
+BMT SOURCE and DEST, PPT SOURCE and DEST), a container or cavity plate given as
+cargo (they are insertion targets, never carried), a trailing ',' after the last
+BNT stop. Documented limits keep the work bounded: at most `MAX_WAYPOINTS` BNT stops
+and `MAX_OBJECTS` objects per task (RoboCup@Work tasks have about 10 and 3-7); a
+quoted token is cut to 80 characters.
+
 Every failure raises `TaskSpecError` whose message names the 1-based column and what
 was expected there, e.g. `expected ',' or ')' at column 31 (found ';')`; nothing else
 escapes (a property test feeds arbitrary strings).
@@ -46,6 +54,12 @@ from domains.task_world import task_world
 __all__ = ["Placement", "Task", "TaskSpecError", "Waypoint", "parse_task", "task_world"]
 
 _IDENT = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_")
+MAX_WAYPOINTS = 100  # BNT stops per task (the expansion rules are not linear beyond)
+MAX_OBJECTS = 30  # objects per task (the 2016 scalability experiments go to 25)
+
+
+def _short(token: str) -> str:
+    return token if len(token) <= 80 else token[:77] + "..."
 
 
 def _quote(choices: tuple[str, ...]) -> str:
@@ -62,6 +76,7 @@ class _Scanner:
         self.offset = offset  # characters stripped in front, so columns match the input
         self.arena = arena
         self.catalogue = catalogue
+        self.n_objects = 0  # object types read so far (both situations of a BTT)
 
     # --- primitives -------------------------------------------------------------------
     def column(self, i: int | None = None) -> int:
@@ -110,12 +125,17 @@ class _Scanner:
             raise self.fail(f"expected '{kw}'", at=start, suffix=f" (found '{text}')")
 
     # --- grammar pieces ---------------------------------------------------------------
-    def place(self) -> str:
+    def place(self, table_for: str = "") -> str:
+        """A place name; with `table_for` ('pick from', 'place on') it must have a table."""
         name, start = self.word("a place name")
         if name not in self.arena.places:
             known = ", ".join(self.arena.places)
-            raise self.fail(f"unknown place '{name}'", at=start,
+            raise self.fail(f"unknown place '{_short(name)}'", at=start,
                             suffix=f" (arena {self.arena.name} has: {known})")
+        if table_for and self.arena.places[name].table is None:
+            tables = ", ".join(self.arena.tables())
+            raise self.fail(f"place '{name}' has no table to {table_for}", at=start,
+                            suffix=f" (places with a table: {tables})")
         return name
 
     def object_type(self) -> str:
@@ -123,8 +143,15 @@ class _Scanner:
         name = self.catalogue.resolve(token)
         if name is None:
             known = ", ".join([*self.catalogue, *self.catalogue.aliases])
-            raise self.fail(f"unknown object type '{token}'", at=start,
+            raise self.fail(f"unknown object type '{_short(token)}'", at=start,
                             suffix=f" (known: {known}, or generic o1, o2, ...)")
+        if name in self.catalogue and self.catalogue[name].container:
+            raise self.fail(f"'{name}' is a container: an insertion target, not cargo the "
+                            f"robot can carry", at=start)
+        self.n_objects += 1
+        if self.n_objects > MAX_OBJECTS:
+            raise self.fail(f"more than {MAX_OBJECTS} objects in one task (the limit)",
+                            at=start)
         return name
 
     def type_list(self) -> tuple[str, ...]:
@@ -148,19 +175,19 @@ class _Scanner:
         self.i = start
         return None, (self.object_type(),)
 
-    def entries(self) -> tuple[Placement, ...]:
-        out = [self.entry()]
+    def entries(self, table_for: str) -> tuple[Placement, ...]:
+        out = [self.entry(table_for)]
         while True:
             if self.accept(",") or self.peek() == "<":
-                out.append(self.entry())
+                out.append(self.entry(table_for))
             elif self.accept(")"):
                 return tuple(out)
             else:
                 raise self.expected("'<', ',' or ')'")
 
-    def entry(self) -> Placement:
+    def entry(self, table_for: str) -> Placement:
         self.expect("<")
-        place = self.place()
+        place = self.place(table_for)
         self.expect(",")
         config, types = self.objects()
         self.expect(">")
@@ -177,12 +204,13 @@ class _Scanner:
 def _btt(sc: _Scanner) -> Task:
     sc.keyword("initialsituation")
     sc.expect("(")
-    initial = sc.entries()
+    initial = sc.entries("pick from")
     sc.expect(";")
     goal_col = sc.column()
     sc.keyword("goalsituation")
     sc.expect("(")
-    goal = sc.entries()
+    sc.n_objects = 0  # the goal names the same objects again
+    goal = sc.entries("place on")
     sc.end()
     _check_balance(initial, goal, goal_col, sc.s)
     return Task(test="BTT", spec=sc.s, initial=initial, goal=goal)
@@ -191,9 +219,9 @@ def _btt(sc: _Scanner) -> Task:
 def _bmt(sc: _Scanner) -> Task:
     start = sc.place()
     sc.expect(",")
-    source = sc.place()
+    source = sc.place("pick from")
     sc.expect(",")
-    dest = sc.place()
+    dest = sc.place("place on")
     sc.expect(",")
     config, types = sc.objects()
     sc.expect(",")
@@ -220,7 +248,13 @@ def _bnt(sc: _Scanner) -> Task:
                           suffix=f" (found '{pause}')")
         sc.expect(")")
         stops.append(Waypoint(place, orient, int(pause)))
-        sc.accept(",")
+        if len(stops) > MAX_WAYPOINTS:
+            raise sc.fail(f"more than {MAX_WAYPOINTS} waypoints in one BNT (the limit)",
+                          at=sc.i - 1)
+        if sc.accept(","):
+            if sc.peek() != "(":
+                raise sc.expected("'(' after ',' (a ',' needs a next stop)")
+            continue
         if sc.peek() != "(":
             if sc.peek() != ">":
                 raise sc.expected("'(' or '>'")
@@ -230,7 +264,7 @@ def _bnt(sc: _Scanner) -> Task:
 
 
 def _ppt(sc: _Scanner) -> Task:
-    source = sc.place()
+    source = sc.place("pick from")
     sc.expect(",")
     start = sc.i
     config: str | None = None
@@ -246,7 +280,7 @@ def _ppt(sc: _Scanner) -> Task:
             sc.expect(",")
         else:  # PPT<SOURCE,DEST>
             sc.i = start
-    dest = sc.place()
+    dest = sc.place("place on")
     sc.end()
     return Task(test="PPT", spec=sc.s, initial=(Placement(source, None, types),),
                 goal=(Placement(dest, config, types),))
