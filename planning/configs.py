@@ -55,11 +55,14 @@ class PlannerConfig:
     anytime: bool = False  # keeps improving until the time limit
     variant: str = "main"  # domain variant the problem is written for: main | compact
     command: tuple[str, ...] = ()  # an external planner: argv with {domain} {problem} {plan}
+    members: tuple[str, ...] = ()  # a portfolio: configurations run at once, best plan wins
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
         if self.command:
             return "command: " + shlex.join(self.command)
+        if self.members:
+            return "portfolio: " + " + ".join(self.members)
         return f"--alias {self.alias}" if self.alias else " ".join(self.search)
 
 
@@ -156,6 +159,8 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime=True, variant="compact"),
         PlannerConfig("lama-first-compact", "lama-first on the compact domain", LAMA_FIRST,
                       variant="compact"),
+        PlannerConfig("lama-2011-compact", "seq-sat-lama-2011 on the compact domain",
+                      _lama("true"), anytime=True, variant="compact"),
     ]
     return {c.name: c for c in configs}
 
@@ -167,6 +172,10 @@ CONFIGS["bounded"] = PlannerConfig(
     "bounded", "lama-first, then lazy w-A* w=5,3,2,1 once each, on the compact domain: "
     "stops by itself, so its plans do not depend on machine speed (episodes use it)",
     anytime_search((5, 3, 2, 1), repeat_last=False), variant="compact")
+CONFIGS["portfolio"] = PlannerConfig(
+    "portfolio", "user PDDL default: default and lama-2011-compact at once, one process per "
+    "core, on the compact reformulation when the domain is the 2016 atwork model; best plan",
+    anytime=True, members=("default", "lama-2011-compact"))
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 

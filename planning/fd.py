@@ -222,6 +222,9 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     together with the search (`planning.fd_child`), not in this process."""
     if mode not in ("fast", "driver"):
         raise PlanningError(f"unknown planner mode {mode!r} (fast, driver)")
+    if config.members:
+        raise PlanningError(f"planner config {config.name} is a portfolio: it plans PDDL files "
+                            "(plan --domain/--problem, planning.pipeline.plan_files)")
     if config.command and config.alias:
         raise PlanningError(f"planner config {config.name}: command and alias exclude each other")
     if time_limit_s <= 0:

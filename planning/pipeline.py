@@ -28,7 +28,9 @@ from planning.configs import PlannerConfig, get_config
 from planning.fd import PlanStatus, RunResult, run_planner
 from planning.pddl_model import Domain, Problem, load_domain, load_problem, parse_problem
 from planning.plan import GroundAction
+from planning.portfolio import Track, run_tracks
 from planning.problem import Costs, write_problem
+from planning.reformulate import compact_task
 from planning.tempdirs import planner_dir
 from planning.validate import replay
 
@@ -186,16 +188,63 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
             shutil.rmtree(work, ignore_errors=True)
 
 
+USER_DEFAULT = "portfolio"  # what `default` means for a user's own domain/problem files
+
+
 def plan_files(domain: Path, problem: Path, *, config: str | PlannerConfig = "default",
                time_limit_s: float = 10.0, log_dir: Path | None = None) -> PlanResult:
     """Plan and validate any domain/problem pair Fast Downward reads (ADL, derived
-    predicates, action costs); files beyond that fragment raise PlanningError (file:line)."""
-    cfg = get_config(config)
+    predicates, action costs); files beyond that fragment raise PlanningError (file:line).
+    `default` runs the `portfolio`: its members at once (one process per core), each
+    plan validated against the user's files, the cheapest valid plan wins."""
+    cfg = get_config(USER_DEFAULT if config == "default" else config)
     dom = load_domain(Path(domain))
     prob = load_problem(Path(problem), dom)
     if prob.domain_name != dom.name:
         raise PlanningError(f"{problem}: problem is for domain {prob.domain_name!r}, "
                             f"{domain} defines {dom.name!r}")
-    run = run_planner(Path(domain), Path(problem), cfg, time_limit_s=time_limit_s,
-                      log_dir=log_dir, isolate=True)
-    return replace(_validated(run, dom, prob, cfg.name), problem_path=Path(problem))
+    members = [get_config(m) for m in cfg.members] or [cfg]
+    work = planner_dir("user")
+    try:
+        tracks = [_track(m, Path(domain), Path(problem), dom, prob, work) for m in members]
+        runs = run_tracks(tracks, time_limit_s=time_limit_s, log_dir=log_dir)
+        results = [_validated(run, t.domain, t.problem, t.label, t.expand, t.user)
+                   for t, run in zip(tracks, runs, strict=True)]
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    best = results[0] if len(results) == 1 else _best(results, cfg.name)
+    return replace(best, problem_path=Path(problem))
+
+
+def _track(cfg: PlannerConfig, domain: Path, problem: Path, dom: Domain, prob: Problem,
+           work: Path) -> Track:
+    """A portfolio member; a compact-variant member plans the compact reformulation of an
+    atwork problem (planning.reformulate), any other member the user's files."""
+    if cfg.variant == "compact":
+        task = compact_task(dom, prob)
+        if task is not None:
+            path = work / f"{cfg.name}-compact.pddl"
+            path.write_text(task.problem_text, encoding="utf-8")
+            cdom = _domain(task.domain)
+            cprob = parse_problem(task.problem_text, str(path), cdom)
+
+            def expand(plan: tuple[GroundAction, ...]) -> tuple[GroundAction, ...]:
+                return expand_compact_plan(plan, task.world)
+            return Track(cfg, task.domain, path, cdom, cprob, expand, (dom, prob),
+                         f"{cfg.name} (compact reformulation)")
+    return Track(cfg, domain, problem, dom, prob, label=cfg.name)
+
+
+def _best(results: list[PlanResult], name: str) -> PlanResult:
+    """The cheapest valid member result (earliest on ties); anytime = best cost so far."""
+    good = [r for r in results if r.valid and r.cost is not None]
+    why = "; ".join(f"{r.config}: {r.reason}" for r in results if r.reason)
+    if not good:
+        return replace(results[0], config=name, reason=why or results[0].reason)
+    best = min(good, key=lambda r: (r.cost, r.anytime[-1][0] if r.anytime else 0.0))
+    anytime: list[tuple[float, int]] = []
+    for t, c in sorted(a for r in good for a in r.anytime):
+        if not anytime or c < anytime[-1][1]:
+            anytime.append((t, c))
+    return replace(best, config=f"{name}: {best.config}", anytime=tuple(anytime), reason=why,
+                   planning_time_s=max(r.planning_time_s for r in results))

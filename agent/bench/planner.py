@@ -12,6 +12,7 @@ Writes scalability.csv, cost_range.csv and PNG plots into --out; shows progress.
 examples:
   youbot-agent bench planner --quick
   youbot-agent bench planner --configs default lama-first 2016-c2-w5 --sizes 5 10 25 --runs 3
+  youbot-agent bench planner --user-pddl --sizes 5 10 15 20 25 --runs 10   # plain PDDL files
 """
 
 from __future__ import annotations
@@ -47,6 +48,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default: 2016-c2-w5 and default; quick: fast)")
     parser.add_argument("--skip-cost-range", action="store_true")
     parser.add_argument("--skip-scalability", action="store_true")
+    parser.add_argument("--user-pddl", action="store_true",
+                        help="plan quality on plain PDDL files instead (agent/bench/planner_user"
+                             ".py): default vs seq-sat-fdss-2023 and lama, first plan and cost "
+                             "at --checkpoints; --sizes (default 5 10 15 20 25), --runs "
+                             "problems per size (default 10)")
+    parser.add_argument("--checkpoints", nargs="+", type=float, metavar="S",
+                        help="with --user-pddl: the times costs are read at (default 1 3 10)")
+    parser.add_argument("--reference-time", type=float, default=None, metavar="S",
+                        help="with --user-pddl: also plan every problem with every config for "
+                             "S seconds; the best cost found is the reference of the ratios")
 
 
 def _median(values: list[float]) -> float | None:
@@ -177,8 +188,9 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from planning.configs import CONFIGS, get_config
-    from planning.pipeline import world_costs
 
+    if args.user_pddl:
+        return _run_user_pddl(args)
     quick = args.quick
     configs = args.configs or (QUICK_CONFIGS if quick else
                                tuple(f"2016-c{c}-w{w}" for c in (1, 2) for w in range(1, 6))
@@ -194,11 +206,7 @@ def run(args: argparse.Namespace) -> int:
         get_config(name)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
-    # the 2016 layout of the 2015 arena: START, S1..S7, EXIT (the arena's other places unused)
-    keep = {"start", "exit", *(f"s{k}" for k in range(1, 8))}
-    costs = {(a, b): v for (a, b), v in world_costs("2015").items()
-             if a.lower() in keep and b.lower() in keep}
-    places = tuple(sorted({p.lower() for p, _ in costs if re.fullmatch(r"s\d+", p.lower())}))
+    costs, places = _layout_costs()
     total = (0 if args.skip_scalability else len(sizes) * len(configs) * runs) \
         + (0 if args.skip_cost_range else len(nav) * len(cr_configs))
     with tqdm(total=total, desc="bench planner", unit="run") as progress:
@@ -216,4 +224,43 @@ def run(args: argparse.Namespace) -> int:
             print(_table(cr, ["nav_cost", "config", "status", "length", "cost", "planning_time_s",
                               "redundant_singles", "redundant_pairs", "removable"]))
     print(f"written to {out} ({len(CONFIGS)} configurations known)")
+    return 0
+
+
+def _layout_costs() -> tuple[dict[tuple[str, str], int], tuple[str, ...]]:
+    """The 2016 layout of the 2015 arena: START, S1..S7, EXIT (the arena's other places unused)."""
+    from planning.pipeline import world_costs
+
+    keep = {"start", "exit", *(f"s{k}" for k in range(1, 8))}
+    costs = {(a, b): v for (a, b), v in world_costs("2015").items()
+             if a.lower() in keep and b.lower() in keep}
+    places = tuple(sorted({p.lower() for p, _ in costs if re.fullmatch(r"s\d+", p.lower())}))
+    return costs, places
+
+
+def _run_user_pddl(args: argparse.Namespace) -> int:
+    """The --user-pddl mode (see agent/bench/planner_user.py)."""
+    from tqdm import tqdm
+
+    from agent.bench import planner_user as user
+    from planning.configs import get_config
+
+    configs = tuple(args.configs or user.USER_CONFIGS)
+    for name in configs:
+        get_config(name)
+    sizes = args.sizes or ((5, 25) if args.quick else (5, 10, 15, 20, 25))
+    runs = args.runs or (2 if args.quick else 10)
+    checkpoints = tuple(args.checkpoints or ((1.0, 3.0) if args.quick else user.CHECKPOINTS))
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    costs, places = _layout_costs()
+    problems = user.write_problems(sizes, runs, costs, places, out)
+    total = len(problems) * len(configs) * (2 if args.reference_time else 1)
+    with tqdm(total=total, desc="bench planner --user-pddl", unit="run") as progress:
+        rows = user.measure(problems, configs, checkpoints, progress, args.reference_time)
+    summary = user.summarise(rows, configs, checkpoints)
+    user.write_csv(out / "user_pddl.csv", rows)
+    user.write_csv(out / "user_pddl_summary.csv", summary)
+    print(_table(summary, list(summary[0])))
+    print(f"written to {out}")
     return 0

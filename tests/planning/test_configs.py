@@ -38,7 +38,8 @@ def test_ten_2016_parameter_sets():
     assert "w=3" in CONFIGS["2016-c2-w3"].search[1]
 
 
-@pytest.mark.parametrize("name", [n for n, c in CONFIGS.items() if c.alias is None])
+@pytest.mark.parametrize("name", [n for n, c in CONFIGS.items()
+                                  if c.alias is None and not c.members])
 def test_every_search_config_solves_the_reference(ref_files, name):
     config = get_config(name)
     if config.variant != "main":

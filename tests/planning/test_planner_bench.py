@@ -21,3 +21,18 @@ def test_tiny_bench_writes_csv_and_png(tmp_path, capsys):
     assert int(ranges[0]["length"]) >= 9 * 4  # 9 objects: pick, stage, unstage, place/insert
     assert (tmp_path / "scalability.png").stat().st_size > 0
     assert (tmp_path / "cost_range.png").stat().st_size > 0
+
+
+def test_user_pddl_mode_compares_configs_on_plain_files(tmp_path, capsys):
+    code = main(["bench", "planner", "--user-pddl", "--configs", "default", "lama",
+                 "--sizes", "3", "--runs", "1", "--checkpoints", "1", "3", "--out", str(tmp_path)])
+    assert code == 0
+    rows = list(csv.DictReader((tmp_path / "user_pddl.csv").read_text().splitlines()))
+    assert [(r["objects"], r["config"], r["status"]) for r in rows] == [
+        ("3", "default", "SOLVED"), ("3", "lama", "SOLVED")]
+    best = int(rows[0]["best_known"])
+    assert best == min(int(r["cost_3s"]) for r in rows)
+    assert all(float(r["ratio_3s"]) >= 1.0 for r in rows)
+    assert len(list((tmp_path / "problems").glob("*.pddl"))) == 1
+    summary = (tmp_path / "user_pddl_summary.csv").read_text()
+    assert "first_plan_s" in summary and "ratio_3s" in summary

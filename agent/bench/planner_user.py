@@ -1,0 +1,121 @@
+"""`youbot-agent bench planner --user-pddl`: plan quality on the user's path (plain PDDL files).
+
+The 2016 atwork domain (`domains/atwork/domain.pddl`) with random seeded transport
+problems of N objects on the 2016 layout, written as plain PDDL files (what a user
+hands to `plan --domain --problem`), planned by `plan_files` with each configuration
+in the same run: the project's `default` (for user files: the two-core portfolio)
+against Fast Downward's own `seq-sat-fdss-2023` and `lama` aliases. Each problem is
+planned once per configuration with the largest checkpoint as time limit; the cost
+at checkpoint t is the best validated plan found by t in that run, the first-plan
+time is when the first validated plan appeared. Per size and configuration the
+median and the spread (min..max) over the problems, and the ratio of the cost at
+each checkpoint to the best cost any configuration found for that problem in the
+run (or, with --reference-time, in a separate long run of every configuration).
+Writes user_pddl.csv (one row per problem and configuration) and user_pddl_summary.csv.
+"""
+
+from __future__ import annotations
+
+import csv
+import statistics
+from pathlib import Path
+from typing import Any
+
+USER_CONFIGS = ("default", "seq-sat-fdss-2023", "lama")
+CHECKPOINTS = (1.0, 3.0, 10.0)
+
+
+def write_problems(sizes, runs, costs, places, out: Path) -> list[tuple[int, int, Path]]:
+    """The problem files: (objects, seed, path), seed 1000*k + n as in the 2016 sweep."""
+    from planning.problem import write_problem
+    from planning.randomtask import random_world
+
+    folder = out / "problems"
+    folder.mkdir(parents=True, exist_ok=True)
+    made = []
+    for n in sizes:
+        for k in range(runs):
+            seed = 1000 * k + n
+            path = folder / f"atwork-{n:02d}-{seed}.pddl"
+            text = write_problem(random_world(n, seed=seed, places=places), costs,
+                                 variant="main", name=f"atwork-{n}-{seed}").text
+            path.write_text(text, encoding="utf-8")
+            made.append((n, seed, path))
+    return made
+
+
+def _cost_at(anytime, t: float) -> int | None:
+    costs = [c for when, c in anytime if when <= t]
+    return min(costs) if costs else None
+
+
+def measure(problems, configs, checkpoints, progress, reference_time: float | None = None
+            ) -> list[dict[str, Any]]:
+    """One row per (problem, config): first-plan time and the cost at each checkpoint."""
+    from domains.paths import domain_dir
+    from planning.pipeline import plan_files
+
+    domain = domain_dir() / "domain.pddl"
+    limit = max(checkpoints)
+    rows = []
+    for n, seed, path in problems:
+        mine = []
+        for name in configs:
+            res = plan_files(domain, path, config=name, time_limit_s=limit)
+            progress.update(1)
+            row: dict[str, Any] = {"objects": n, "seed": seed, "config": name,
+                                   "status": res.status.value, "valid": res.valid,
+                                   "first_plan_s": res.anytime[0][0] if res.anytime else None}
+            for t in checkpoints:
+                row[f"cost_{t:g}s"] = _cost_at(res.anytime, t) if res.valid else None
+            mine.append(row)
+        known = [r[f"cost_{limit:g}s"] for r in mine if r[f"cost_{limit:g}s"] is not None]
+        if reference_time:
+            for name in configs:
+                res = plan_files(domain, path, config=name, time_limit_s=reference_time)
+                progress.update(1)
+                if res.valid and res.cost is not None:
+                    known.append(res.cost)
+        best = min(known) if known else None
+        for row in mine:
+            row["best_known"] = best
+            for t in checkpoints:
+                c = row[f"cost_{t:g}s"]
+                row[f"ratio_{t:g}s"] = round(c / best, 4) if c is not None and best else None
+        rows += mine
+    return rows
+
+
+def _spread(values: list[float]) -> str:
+    if not values:
+        return "-"
+    med = statistics.median(values)
+    return f"{med:g} [{min(values):g}..{max(values):g}]"
+
+
+def summarise(rows: list[dict[str, Any]], configs, checkpoints) -> list[dict[str, Any]]:
+    """Per (objects, config): solved count, median [min..max] of first-plan time, cost, ratio."""
+    out = []
+    for n in sorted({r["objects"] for r in rows}):
+        for name in configs:
+            cell = [r for r in rows if r["objects"] == n and r["config"] == name]
+            entry: dict[str, Any] = {"objects": n, "config": name, "problems": len(cell),
+                                     "solved": sum(1 for r in cell if r["valid"])}
+            entry["first_plan_s"] = _spread([round(r["first_plan_s"], 2) for r in cell
+                                             if r["first_plan_s"] is not None])
+            for t in checkpoints:
+                entry[f"cost_{t:g}s"] = _spread([r[f"cost_{t:g}s"] for r in cell
+                                                 if r[f"cost_{t:g}s"] is not None])
+                entry[f"ratio_{t:g}s"] = _spread([r[f"ratio_{t:g}s"] for r in cell
+                                                  if r[f"ratio_{t:g}s"] is not None])
+                entry[f"unsolved_at_{t:g}s"] = sum(1 for r in cell if r[f"cost_{t:g}s"] is None)
+            out.append(entry)
+    return out
+
+
+def write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    """Rows as CSV with the first row's keys as header."""
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)

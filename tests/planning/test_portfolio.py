@@ -1,0 +1,72 @@
+"""User PDDL: the two-core portfolio and the compact reformulation of the 2016 atwork domain."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from domains.paths import domain_dir
+from planning.fd import PlanStatus
+from planning.pddl_model import load_domain, load_problem, parse_domain
+from planning.pipeline import plan_files, world_costs
+from planning.problem import write_problem
+from planning.randomtask import random_world
+from planning.reformulate import compact_task, is_atwork_domain
+from planning.validate import replay
+
+DATA = Path(__file__).parent / "data" / "ipc"
+
+
+def _user_files(tmp_path: Path, n: int = 6, seed: int = 4) -> tuple[Path, Path]:
+    """The atwork domain as a user would copy it (no comments, other layout) and a problem."""
+    text = (domain_dir() / "domain.pddl").read_text()
+    text = "\n".join(line.split(";")[0].strip() for line in text.splitlines())
+    domain = tmp_path / "d.pddl"
+    domain.write_text(re.sub(r"\s+", " ", text).replace("(:action", "\n(:action"))
+    problem = tmp_path / "p.pddl"
+    problem.write_text(write_problem(random_world(n, seed=seed), world_costs()).text)
+    return domain, problem
+
+
+def test_atwork_domain_is_recognised_from_its_structure(tmp_path):
+    domain, _ = _user_files(tmp_path)
+    assert is_atwork_domain(load_domain(domain))
+    changed = domain.read_text().replace("(increase (total-cost) 1)", "(increase (total-cost) 2)",
+                                         1)
+    assert not is_atwork_domain(parse_domain(changed, "changed.pddl"))
+    assert not is_atwork_domain(load_domain(DATA / "ferry-domain.pddl"))
+
+
+def test_compact_rewrite_keeps_the_stored_objects(tmp_path):
+    domain, problem = _user_files(tmp_path)
+    text = problem.read_text().replace("(gripper-is-free gripper)",
+                                       "(gripper-is-free gripper) (stored "
+                                       + re.search(r"\(on (\S+) ", problem.read_text()).group(1)
+                                       + " platform-middle) (occupied platform-middle)")
+    text = re.sub(r"\(on (\S+) (\S+)\)", lambda m: "", text, count=1)
+    problem.write_text(text)
+    dom = load_domain(domain)
+    task = compact_task(dom, load_problem(problem, dom))
+    assert task is not None and "(free-slots n2)" in task.problem_text
+    assert list(task.world.stored.values()) == ["platform-middle"]
+
+
+def test_default_on_user_atwork_files_plans_the_reformulation_and_validates_on_theirs(tmp_path):
+    domain, problem = _user_files(tmp_path)
+    result = plan_files(domain, problem, time_limit_s=4)
+    assert result.status is PlanStatus.SOLVED and result.valid, result.reason
+    assert result.config.startswith("portfolio: ") and "compact reformulation" in result.config
+    dom = load_domain(domain)
+    verdict = replay(dom, load_problem(problem, dom), result.plan)
+    assert verdict.valid and verdict.cost == result.cost
+    assert {a.name for a in result.plan} <= set(dom.actions)  # the user's actions
+    times = [t for t, _ in result.anytime]
+    costs = [c for _, c in result.anytime]
+    assert times == sorted(times) and costs == sorted(costs, reverse=True)
+
+
+def test_default_on_other_domains_runs_both_members_on_the_users_files():
+    result = plan_files(DATA / "briefcase-domain.pddl", DATA / "briefcase-problem.pddl",
+                        time_limit_s=4)
+    assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 7
+    assert result.config in ("portfolio: default", "portfolio: lama-2011-compact")
