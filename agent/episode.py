@@ -325,14 +325,19 @@ class Episode:
         (BNT: waypoints the base really reached, in order, facing the right way)."""
         if self.task.test == "BNT":
             return self.waypoints_reached, len(self.task.waypoints)
+        wanted, present = self._wanted_present()
+        achieved = sum(min(n, present[key]) for key, n in wanted.items())
+        return achieved, sum(wanted.values())
+
+    def _wanted_present(self) -> tuple[Counter[tuple[str, str]], Counter[tuple[str, str]]]:
+        """(place, type) -> how many the goals want, and how many the sim has there."""
         wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
         present: Counter[tuple[str, str]] = Counter()
         for name, obj in self.world.objects.items():
             place = self.world.object_place(name)
             if place is not None:
                 present[(place, obj.type)] += 1
-        achieved = sum(min(n, present[key]) for key, n in wanted.items())
-        return achieved, sum(wanted.values())
+        return wanted, present
 
     # ---- the loop ----
     def run(self) -> EpisodeSummary:
@@ -499,12 +504,7 @@ class Episode:
             return [f"waypoint {self.waypoints_reached + 1 + k} ({wp.place} facing "
                     f"{wp.orientation})" for k, wp in enumerate(left[:3])] + (
                         [f"{len(left) - 3} more waypoints"] if len(left) > 3 else [])
-        wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
-        present: Counter[tuple[str, str]] = Counter()
-        for name, obj in self.world.objects.items():
-            place = self.world.object_place(name)
-            if place is not None:
-                present[(place, obj.type)] += 1
+        wanted, present = self._wanted_present()
         return [f"{n - present[key]} x {key[1]} at {key[0]}" for key, n in wanted.items()
                 if present[key] < n]
 
