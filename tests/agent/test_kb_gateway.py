@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -88,15 +87,17 @@ def test_missing_file_and_unknown_template(tmp_path: Path) -> None:
         Gateway().assert_fact("nope", x=1)
 
 
-def test_fact_changes_are_fast_through_the_gateway() -> None:
+def test_many_fact_changes_through_the_gateway() -> None:
+    """5,000 asserts and retracts leave the fact base as it was. How fast they are is
+    `youbot-agent bench kb`'s job (a benchmark anyone reruns), not a timed unit test's:
+    on a loaded machine a wall-clock floor here only made the suite flaky."""
     gw = Gateway()
     gw.load(get_strategy("replan-on-failure").rule_files())
     gw.reset()
+    before = len(list(gw.facts("wm-fact")))
     n = 5000
-    start = time.perf_counter()
     facts = [gw.assert_fact("wm-fact", predicate="on", args=[f"o{k}", "s1"]) for k in range(n)]
+    assert len(list(gw.facts("wm-fact"))) == before + n
     for fact in facts:
         gw.retract(fact)
-    rate = 2 * n / (time.perf_counter() - start)
-    # target 50,000/s (bench kb measures ~150,000/s); a loose floor for a shared CI machine
-    assert rate > 20_000, rate
+    assert len(list(gw.facts("wm-fact"))) == before
