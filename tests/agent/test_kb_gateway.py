@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -21,7 +20,8 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
 def test_syntax_error_names_file_and_line(tmp_path: Path) -> None:
     bad = _write(tmp_path, "bad.clp", "(deftemplate a (slot x))\n\n(defrule r\n  (a (x ?x)\n"
                                       "  =>\n  (printout t ?x crlf))\n")
-    with pytest.raises(RulesError, match=rf"^{bad}:5: Syntax Error"):
+    with pytest.raises(RulesError, match=rf"^{bad}:3: unbalanced parentheses: the construct "
+                                         r"'\(defrule r' that starts here is never closed"):
         Gateway().load([bad])
 
 
@@ -88,15 +88,17 @@ def test_missing_file_and_unknown_template(tmp_path: Path) -> None:
         Gateway().assert_fact("nope", x=1)
 
 
-def test_fact_changes_are_fast_through_the_gateway() -> None:
+def test_many_fact_changes_through_the_gateway() -> None:
+    """5,000 asserts and retracts leave the fact base as it was. How fast they are is
+    `youbot-agent bench kb`'s job (a benchmark anyone reruns), not a timed unit test's:
+    on a loaded machine a wall-clock floor here only made the suite flaky."""
     gw = Gateway()
     gw.load(get_strategy("replan-on-failure").rule_files())
     gw.reset()
+    before = len(list(gw.facts("wm-fact")))
     n = 5000
-    start = time.perf_counter()
     facts = [gw.assert_fact("wm-fact", predicate="on", args=[f"o{k}", "s1"]) for k in range(n)]
+    assert len(list(gw.facts("wm-fact"))) == before + n
     for fact in facts:
         gw.retract(fact)
-    rate = 2 * n / (time.perf_counter() - start)
-    # target 50,000/s (bench kb measures ~150,000/s); a loose floor for a shared CI machine
-    assert rate > 20_000, rate
+    assert len(list(gw.facts("wm-fact"))) == before
