@@ -89,10 +89,17 @@ def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
     page.wait_for_selector("body[data-finished='1']", state="attached", timeout=90_000)
     updates = int(page.get_attribute("body", "data-live-updates") or 0)
     assert updates >= 10, f"only {updates} live updates reached the page"
-    deadline = time.monotonic() + 30  # the pictures and summary.json follow the last event
-    while not (out / "summary.json").exists() and time.monotonic() < deadline:
+    def status() -> str:
+        try:
+            return json.loads((out / "summary.json").read_text())["status"]
+        except (OSError, ValueError, KeyError):
+            return ""
+
+    deadline = time.monotonic() + 30  # the pictures and the final summary follow the last event
+    while status() in ("", "RUNNING") and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert (out / "summary.json").exists(), "the episode did not finish"
+    assert status() == "COMPLETED", status()
+    assert (out / "map.png").exists() and (out / "timeline.png").exists()
     assert "COMPLETED" in page.inner_text("#episode-line")
     assert page.locator("#p-map svg text", has_text="S5").count() >= 1  # station names
     assert page.locator("#p-timeline svg rect").count() >= 10  # skill bars
