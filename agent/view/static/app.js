@@ -319,11 +319,11 @@ function startLive() {
       s.facts = [...view.liveFacts.entries()].sort((a, b) => factNumber(a[0]) - factNumber(b[0]));
     }
     if (!follow) { document.getElementById("slider").max = String(s.last_step); return; }
-    // Draw at most every 250 ms while live (the newest state wins), so a watching page
+    // Draw at most every 500 ms while live (the newest state wins), so a watching page
     // costs the machine, and so the episode, little.
     view.latest = s;
     if (view.drawTimer === null || view.drawTimer === undefined) {
-      const wait = Math.max(0, 250 - (Date.now() - (view.drawnAt || 0)));
+      const wait = Math.max(0, 500 - (Date.now() - (view.drawnAt || 0)));
       view.drawTimer = setTimeout(() => {
         view.drawTimer = null; view.drawnAt = Date.now(); show(view.latest);
       }, s.finished ? 0 : wait);
