@@ -335,7 +335,7 @@ class Episode:
             wall_time_s=round(time.perf_counter() - wall_start, 3),
             distance_m=round(self.world.odometry.distance_m, 3), actions=self.actions,
             failed_actions=self.failed_actions,
-            replans=sum(1 for g in kb.goals if g.parent is not None),
+            replans=sum(1 for g in kb.goals if g.replans is not None),
             planning_time_s=round(planning_s, 4),
             rules_time_s=round(max(self.rules_wall_s - planning_s, 0.0), 4),
             plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,

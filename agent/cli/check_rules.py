@@ -2,7 +2,7 @@
 
 With no FILES, checks every strategy of rules/strategies.yaml (core files, the
 expansion, the strategy's files, in load order). With FILES, loads the core
-templates and functions first (so rules may use the vocabulary), then each FILE
+salience register, templates and functions first (so rules may use them), then each FILE
 in order. Exit status 1 if any file fails to load.
 """
 
@@ -20,17 +20,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="*", type=Path, metavar="FILES",
                         help=".clp files to check (default: every strategy's files)")
     parser.add_argument("--bare", action="store_true",
-                        help="do not load the core templates and functions before FILES")
+                        help="do not load the core saliences, templates and functions before FILES")
 
 
 def check_files(files: list[Path], bare: bool = False) -> list[str]:
     """Problems found loading `files` (after the core vocabulary unless `bare`)."""
     from agent.kb.gateway import Gateway
-    from agent.kb.strategies import CORE_FILES
+    from agent.kb.strategies import VOCABULARY_FILES
     from domains.paths import rules_dir
 
     gw = Gateway()
-    prefix = [] if bare else [rules_dir() / f for f in CORE_FILES[:2]]
+    prefix = [] if bare else [rules_dir() / f for f in VOCABULARY_FILES]
     problems: list[str] = []
     try:
         gw.load(prefix)

@@ -43,7 +43,7 @@ class GoalRecord:
     id: int
     mode: str
     outcome: str
-    parent: int | None
+    replans: int | None  # the goal whose plan this one replaces (nil: the first goal)
     message: str
 
 
@@ -103,8 +103,8 @@ class Executive:
         kind = str(kind)
         event: dict[str, Any] = {"kind": kind, "id": int(ident)}
         if kind == "goal":
-            mode, outcome, parent, message = rest
-            event.update(mode=str(mode), outcome=str(outcome), parent=_sym(parent),
+            mode, outcome, replans, message = rest
+            event.update(mode=str(mode), outcome=str(outcome), replans=_sym(replans),
                          message=str(message))
         elif kind == "plan-action":
             state, goal, reason, message, name, *values = rest
@@ -202,7 +202,7 @@ class Executive:
         gw = self.gateway
         task = next(iter(gw.facts("task")), None)
         goals = tuple(GoalRecord(int(f["id"]), str(f["mode"]), str(f["outcome"]),
-                                 None if f["parent"] == "nil" else int(f["parent"]),
+                                 None if f["replans"] == "nil" else int(f["replans"]),
                                  str(f["message"])) for f in gw.facts("goal"))
         task_goals = tuple({k: (v if not hasattr(v, "strip") else str(v))
                             for k, v in dict(f).items()} for f in gw.facts("task-goal"))

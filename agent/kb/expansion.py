@@ -58,7 +58,7 @@ class PlannerExpansion:
     costs: Mapping[tuple[str, str], int] | None = None
     arena: Any = None
     config: str = "default"
-    replan_config: str | None = "fast"  # for goals with a parent (replans); None: `config`
+    replan_config: str | None = "fast"  # for goals that replan another; None: `config`
     time_limit_s: float = 10.0
     domain: Path | None = None
     calls: list[PlanCall] = field(default_factory=list)
@@ -81,7 +81,7 @@ class PlannerExpansion:
 
         world, task_goal_ids = planning_world(self.gateway)
         goal = self.gateway.find("goal", id=goal_id)
-        replan = bool(goal) and goal[0]["parent"] != "nil"
+        replan = bool(goal) and goal[0]["replans"] != "nil"
         config = self.replan_config if replan and self.replan_config else self.config
         result = plan_world(world, arena=self.arena, costs=self.costs, config=config,
                             time_limit_s=self.time_limit_s, domain=self.domain)

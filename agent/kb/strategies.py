@@ -16,10 +16,17 @@ from domains.errors import ConfigError
 from domains.paths import rules_dir
 from domains.yaml_files import load_yaml
 
-# Loaded first, in this order, for every strategy (paths relative to rules/).
-CORE_FILES: tuple[str, ...] = (
+# The salience register, the fact vocabulary and the shared functions: what any rule file
+# needs loaded before it (paths relative to rules/).
+VOCABULARY_FILES: tuple[str, ...] = (
+    "core/saliences.clp",
     "core/templates.clp",
     "core/functions.clp",
+)
+
+# Loaded first, in this order, for every strategy (paths relative to rules/).
+CORE_FILES: tuple[str, ...] = (
+    *VOCABULARY_FILES,
     "core/trace.clp",
     "core/monitor.clp",
     "core/task.clp",

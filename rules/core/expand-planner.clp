@@ -4,6 +4,7 @@
 ;;; as values: EXPANDED, or FAILED / REJECTED with a message.
 
 (defrule expand-goal-with-planner
+  "A SELECTED goal is expanded by Fast Downward (plan-goal): EXPANDED, or FINISHED with why not."
   ?g <- (goal (id ?id) (mode SELECTED))
   =>
   (bind ?res (plan-goal ?id))

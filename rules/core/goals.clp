@@ -17,7 +17,7 @@
   (task (state RUNNING))
   (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   ?g <- (goal (id ?id) (mode EVALUATED) (outcome COMPLETED))
-  (not (goal (parent ?id)))
+  (not (goal (replans ?id)))
   (test (< (goal-count) (param max-goals 10)))
   =>
   (modify ?g (mode RETRACTED))
@@ -32,12 +32,14 @@
   (modify ?g (mode SELECTED)))
 
 (defrule goal-commit
+  "An EXPANDED goal with a plan is COMMITTED to it."
   ?g <- (goal (id ?id) (mode EXPANDED))
   (plan (goal-id ?id))
   =>
   (modify ?g (mode COMMITTED)))
 
 (defrule goal-dispatch
+  "A COMMITTED goal is DISPATCHED: its plan actions may run."
   ?g <- (goal (mode COMMITTED))
   =>
   (modify ?g (mode DISPATCHED)))
@@ -61,13 +63,15 @@
           (message (str-cat ?n " " (implode$ ?v) ": " ?r (if (neq ?m "") then " " else "") ?m))))
 
 (defrule goal-evaluate
-  (declare (salience -10))
+  "A FINISHED goal is EVALUATED (recovery rules read EVALUATED goals)."
+  (declare (salience ?*SALIENCE-GOAL-EVALUATE*))
   ?g <- (goal (mode FINISHED))
   =>
   (modify ?g (mode EVALUATED)))
 
 (defrule goal-retract
-  (declare (salience -20))
+  "An EVALUATED goal no recovery rule took is RETRACTED."
+  (declare (salience ?*SALIENCE-GOAL-RETRACT*))
   ?g <- (goal (mode EVALUATED))
   =>
   (modify ?g (mode RETRACTED)))

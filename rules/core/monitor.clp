@@ -2,17 +2,22 @@
 ;;; contradicts is removed (and replaced when the object was seen elsewhere), a
 ;;; belief-mismatch fact records what changed; recovery rules decide what it means.
 
-(deffunction dispatched-goal ()
+(deffunction dispatched-goal
+  "The id of the DISPATCHED goal (nil if none)."
+  ()
   (bind ?id nil)
   (do-for-fact ((?g goal)) (eq ?g:mode DISPATCHED) (bind ?id ?g:id))
   ?id)
 
-(deffunction mark-lost (?o)
+(deffunction mark-lost
+  "Mark object ?o LOST unless it has a status already."
+  (?o)
   (if (not (any-factp ((?s object-status)) (eq ?s:name ?o)))
     then (assert (object-status (name ?o) (status LOST)))))
 
 (defrule monitor-platform-missing
-  (declare (salience 20))
+  "The platform reading lacks an object believed stored: it is MISSING and LOST."
+  (declare (salience ?*SALIENCE-MONITOR*))
   (observation (kind platform-contents) (objects $?seen))
   ?s <- (wm-fact (predicate stored) (args ?o ?slot))
   (test (not (member$ ?o ?seen)))
@@ -25,7 +30,7 @@
 
 (defrule monitor-gripper-empty
   "The grasp monitor reads an empty gripper where the beliefs hold an object."
-  (declare (salience 20))
+  (declare (salience ?*SALIENCE-MONITOR*))
   (observation (kind gripper-contents) (objects $?held))
   ?h <- (wm-fact (predicate holding) (args ?g ?o))
   (test (not (member$ ?o ?held)))
@@ -37,7 +42,8 @@
   (mark-lost ?o))
 
 (defrule monitor-object-not-seen
-  (declare (salience 20))
+  "Perception at a location misses an object believed on it: MISSING and LOST."
+  (declare (salience ?*SALIENCE-MONITOR*))
   (observation (kind objects-at) (location ?l) (objects $?seen))
   ?b <- (wm-fact (predicate on) (args ?o ?l))
   (test (not (member$ ?o ?seen)))
@@ -49,7 +55,8 @@
   (mark-lost ?o))
 
 (defrule monitor-object-seen-elsewhere
-  (declare (salience 20))
+  "Perception sees an object at another location than believed: it MOVED."
+  (declare (salience ?*SALIENCE-MONITOR*))
   (observation (kind objects-at) (location ?l) (objects $? ?o $?))
   ?b <- (wm-fact (predicate on) (args ?o ?l2&~?l))
   =>
@@ -59,7 +66,8 @@
                            (goal-id (dispatched-goal)))))
 
 (defrule monitor-lost-object-found
-  (declare (salience 20))
+  "Perception sees a LOST object: believe it on that location again."
+  (declare (salience ?*SALIENCE-MONITOR*))
   (observation (kind objects-at) (location ?l) (objects $? ?o $?))
   ?s <- (object-status (name ?o) (status LOST))
   (not (wm-fact (predicate on|stored) (args ?o ?)))
@@ -69,7 +77,8 @@
   (belief-add on ?o ?l))
 
 (defrule monitor-observation-done
-  (declare (salience 19))
+  "Every monitor rule has seen the observation: retract it."
+  (declare (salience ?*SALIENCE-MONITOR-DONE*))
   ?ob <- (observation)
   =>
   (retract ?ob))

@@ -9,7 +9,8 @@
 ;;; the sequence is built here; each action is still checked against the PDDL model.
 
 (defrule nav-expand-waypoints
-  (declare (salience 10))
+  "A SELECTED goal of a BNT task: plan move_base_safe and align_base through the OPEN waypoints."
+  (declare (salience ?*SALIENCE-EXPAND-CORE*))
   (task (kind BNT) (state RUNNING))
   ?g <- (goal (id ?id) (mode SELECTED))
   (task-waypoint (state OPEN))
@@ -19,27 +20,19 @@
   (bind ?r (robot-name))
   (bind ?gr (gripper-name))
   (bind ?from (robot-location))
-  (bind ?order 0)
   (bind ?open (find-all-facts ((?w task-waypoint)) (eq ?w:state OPEN)))
   (bind ?last 0)
   (foreach ?w ?open (bind ?last (max ?last (fact-slot-value ?w index))))
   (loop-for-count (?i 1 ?last)
     (do-for-fact ((?w task-waypoint)) (and (eq ?w:state OPEN) (= ?w:index ?i))
-      (if (neq ?from ?w:place) then
-        (bind ?order (+ ?order 1))
-        (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
-                             (action-name move_base_safe)
-                             (param-values ?from ?w:place ?r ?gr))))
-      (bind ?order (+ ?order 1))
-      (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
-                           (action-name align_base)
-                           (param-values ?w:place ?w:heading ?w:pause ?r ?gr)))
+      (if (neq ?from ?w:place) then (plan-append ?p move_base_safe ?from ?w:place ?r ?gr))
+      (plan-append ?p align_base ?w:place ?w:heading ?w:pause ?r ?gr)
       (bind ?from ?w:place)))
   (modify ?g (mode EXPANDED)))
 
 (defrule nav-waypoint-visited
   "An align_base reached FINAL at the first OPEN waypoint's place and heading."
-  (declare (salience 20))
+  (declare (salience ?*SALIENCE-MONITOR*))
   (plan-action (id ?pa) (action-name align_base) (state FINAL) (param-values ?l ?h $?))
   ?w <- (task-waypoint (index ?i) (state OPEN) (place ?l) (heading ?h))
   (not (task-waypoint (state OPEN) (index ?j&:(< ?j ?i))))

@@ -10,15 +10,17 @@
 ;;; a find (someone may have moved the object again), another tour starts, up to the
 ;;; param max-search-rounds (default 2).
 
-(deffunction search-wanted ()
+(deffunction search-wanted
   "TRUE when an UNACHIEVABLE task goal has a LOST object of its kind missed on a table."
+  ()
   (any-factp ((?t task-goal) (?d domain-object) (?s object-status) (?m belief-mismatch))
              (and (eq ?t:state UNACHIEVABLE) (eq ?d:kind ?t:object-type)
                   (eq ?s:name ?d:name) (eq ?s:status LOST) (eq ?m:kind MISSING)
                   (eq ?m:predicate on) (eq (nth$ 1 ?m:args) ?d:name))))
 
-(deffunction search-locations ()
+(deffunction search-locations
   "Locations not searched yet, START and EXIT excepted."
+  ()
   (bind ?todo (create$))
   (do-for-all-facts ((?d domain-object))
                     (and (eq ?d:type location) (neq ?d:name start) (neq ?d:name exit)
@@ -27,7 +29,8 @@
   ?todo)
 
 (defrule search-formulate
-  (declare (salience -25))
+  "No goal is active and a LOST object was missed on a table: formulate a SEARCH goal."
+  (declare (salience ?*SALIENCE-SEARCH-FORMULATE*))
   (task (state RUNNING))
   (not (goal (mode ~RETRACTED)))
   (task-goal (state UNACHIEVABLE) (object-type ?k))
@@ -43,7 +46,7 @@
 
 (defrule search-next-round
   "A tour saw every location and the object is still missing: forget the visits once more."
-  (declare (salience -24))
+  (declare (salience ?*SALIENCE-SEARCH-ROUND*))
   (task (state RUNNING))
   (not (goal (mode ~RETRACTED)))
   (test (search-wanted))
@@ -54,13 +57,15 @@
   (modify ?r (n (+ ?n 1))))
 
 (defrule search-count-first-round
+  "The first SEARCH goal starts round 1."
   (goal (class SEARCH))
   (not (search-round))
   =>
   (assert (search-round (n 1))))
 
 (defrule search-expand
-  (declare (salience 10))
+  "A SELECTED SEARCH goal: a nearest-neighbour tour perceiving every location not searched yet."
+  (declare (salience ?*SALIENCE-EXPAND-CORE*))
   ?g <- (goal (id ?id) (class SEARCH) (mode SELECTED))
   =>
   (bind ?p (next-id))
@@ -69,25 +74,19 @@
   (bind ?gr (gripper-name))
   (bind ?from (robot-location))
   (bind ?todo (search-locations))
-  (bind ?order 0)
   (while (> (length$ ?todo) 0)
     (bind ?next (nearest-location ?from ?todo))
     (bind ?todo (delete-member$ ?todo ?next))
-    (if (neq ?next ?from) then
-      (bind ?order (+ ?order 1))
-      (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
-                           (action-name move_base_safe) (param-values ?from ?next ?r ?gr))))
-    (if (or (neq ?next ?from) (not (belief-holds perceived ?next))) then
-      (bind ?order (+ ?order 1))
-      (assert (plan-action (id (next-id)) (plan-id ?p) (goal-id ?id) (order ?order)
-                           (action-name perceive_location) (param-values ?next ?r ?gr)))
-     else (assert (search-visit (location ?next))))
+    (if (neq ?next ?from) then (plan-append ?p move_base_safe ?from ?next ?r ?gr))
+    (if (or (neq ?next ?from) (not (belief-holds perceived ?next)))
+      then (plan-append ?p perceive_location ?next ?r ?gr)
+      else (assert (search-visit (location ?next))))
     (bind ?from ?next))
   (modify ?g (mode EXPANDED)))
 
 (defrule search-visited
-  "A perceive of the running tour finished (before the goal completes: salience 6)."
-  (declare (salience 6))
+  "A perceive of the running tour finished (recorded before the goal is checked)."
+  (declare (salience ?*SALIENCE-GOAL-PROGRESS*))
   (goal (id ?g) (class SEARCH) (mode DISPATCHED))
   (plan-action (goal-id ?g) (action-name perceive_location) (state FINAL) (param-values ?l $?))
   (not (search-visit (location ?l)))
@@ -96,7 +95,7 @@
 
 (defrule search-found
   "Nothing is missing any more: drop the rest of the tour."
-  (declare (salience 5))
+  (declare (salience ?*SALIENCE-GOAL-CHECK*))
   ?goal <- (goal (id ?g) (class SEARCH) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g))
   (not (plan-action (plan-id ?p)

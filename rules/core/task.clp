@@ -1,6 +1,8 @@
 ;;; task.clp -- task goals: achieved, unachievable, and the task's final state.
 
-(deffunction task-final-state ()
+(deffunction task-final-state
+  "COMPLETED, PARTIAL or FAILED, from the task goals and waypoints."
+  ()
   (if (and (not (any-factp ((?t task-goal)) (neq ?t:state ACHIEVED)))
            (not (any-factp ((?w task-waypoint)) (neq ?w:state VISITED))))
     then COMPLETED
@@ -8,15 +10,17 @@
                  (any-factp ((?w task-waypoint)) (eq ?w:state VISITED)))
            then PARTIAL else FAILED)))
 
-;;; The message of the most recent goal ("" if none).
-(deffunction last-goal-message ()
+(deffunction last-goal-message
+  "The message of the most recent goal (an empty string if there is none)."
+  ()
   (bind ?best 0)
   (bind ?msg "")
   (do-for-all-facts ((?g goal)) (> ?g:id ?best) (bind ?best ?g:id) (bind ?msg ?g:message))
   ?msg)
 
 (defrule task-goal-achieved
-  (declare (salience 25))
+  "An object of the goal's kind is believed on the goal's place: ACHIEVED."
+  (declare (salience ?*SALIENCE-TASK-PROGRESS*))
   ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into nil) (obj ?pin))
   (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
   (wm-fact (predicate on) (args ?o ?l))
@@ -25,7 +29,8 @@
   (modify ?t (state ACHIEVED) (achieved-by ?o)))
 
 (defrule task-goal-achieved-into
-  (declare (salience 25))
+  "An object of the goal's kind is believed in a fitting container on the place: ACHIEVED."
+  (declare (salience ?*SALIENCE-TASK-PROGRESS*))
   ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into ?c&~nil) (obj ?pin))
   (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
   (wm-fact (predicate on) (args ?o ?l))
@@ -37,7 +42,7 @@
 
 (defrule task-goal-unassign-unusable
   "A task goal assigned to a LOST or GIVEN-UP object is free for another instance."
-  (declare (salience 5))
+  (declare (salience ?*SALIENCE-TASK-GOAL-RELEASE*))
   ?t <- (task-goal (state OPEN) (assigned ?o&~nil))
   (object-status (name ?o))
   =>
@@ -45,7 +50,7 @@
 
 (defrule task-goal-unachievable
   "No usable instance of the kind is left for this task goal."
-  (declare (salience 4))
+  (declare (salience ?*SALIENCE-TASK-GOAL-STATUS*))
   ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (obj ?pin) (assigned nil))
   (not (and (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
             (not (object-status (name ?o)))
@@ -63,7 +68,7 @@
 
 (defrule task-goal-achievable-again
   "An instance of the kind is usable again (e.g. a LOST object was seen): reopen the goal."
-  (declare (salience 4))
+  (declare (salience ?*SALIENCE-TASK-GOAL-STATUS*))
   ?t <- (task-goal (id ?id) (state UNACHIEVABLE) (object-type ?k) (obj ?pin))
   (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
   (not (object-status (name ?o)))
@@ -74,7 +79,7 @@
 
 (defrule task-finished
   "No goal is active and no task goal is open."
-  (declare (salience -30))
+  (declare (salience ?*SALIENCE-TASK-END*))
   ?t <- (task (state RUNNING))
   (not (goal (mode ~RETRACTED)))
   (not (task-goal (state OPEN)))
@@ -84,7 +89,7 @@
 
 (defrule task-stuck
   "No goal is active, task goals are still open, and nothing formulates a new goal."
-  (declare (salience -30))
+  (declare (salience ?*SALIENCE-TASK-END*))
   ?t <- (task (state RUNNING))
   (goal)
   (not (goal (mode ~RETRACTED)))

@@ -5,7 +5,8 @@
 ;;; Params: give-up-after (K, default 3).
 
 (defrule give-up-object
-  (declare (salience 15))
+  "An object was named by give-up-after failed actions: it is GIVEN-UP."
+  (declare (salience ?*SALIENCE-GIVE-UP*))
   (object-failures (object ?o) (count ?c&:(>= ?c (param give-up-after 3))))
   (not (object-status (name ?o) (status GIVEN-UP)))
   =>
@@ -14,7 +15,8 @@
   (assert (object-status (name ?o) (status GIVEN-UP))))
 
 (defrule drop-task-goal-pinned-to-given-up-object
-  (declare (salience 15))
+  "A task goal pinned to a GIVEN-UP object is DROPPED."
+  (declare (salience ?*SALIENCE-GIVE-UP*))
   (object-status (name ?o) (status GIVEN-UP))
   ?t <- (task-goal (state OPEN) (obj ?o))
   =>

@@ -5,11 +5,12 @@
 ;;; Params: max-goals (bound on goals per task, default 10).
 
 (defrule replan-after-failed-goal
+  "A goal failed while executing its plan and task goals are open: formulate its replan."
   ?g <- (goal (id ?id) (mode EVALUATED) (outcome FAILED) (message ?why))
   (task (state RUNNING))
   (or (task-goal (state OPEN)) (task-waypoint (state OPEN)))
   (plan (goal-id ?id))
-  (not (goal (parent ?id)))
+  (not (goal (replans ?id)))
   (test (< (goal-count) (param max-goals 10)))
   =>
   (log-info "replanning after goal " ?id " failed: " ?why)

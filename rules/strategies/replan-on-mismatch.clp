@@ -3,7 +3,8 @@
 ;;; before anything fails; replan-on-failure.clp then replans from the corrected beliefs.
 
 (defrule mismatch-invalidates-plan
-  (declare (salience 10))
+  "An observation removed a belief a PENDING action of the dispatched plan needs: fail the goal."
+  (declare (salience ?*SALIENCE-MISMATCH*))
   ?m <- (belief-mismatch (handled FALSE) (goal-id ?g) (predicate ?p) (args $?a))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   (plan-action (goal-id ?g) (id ?aid) (state PENDING) (action-name ?n) (param-values $?v))

@@ -5,6 +5,7 @@
 ;;; Params: max-retries (default 2).
 
 (defrule retry-failed-action
+  "A failed action (not a pick) with retries left is PENDING again."
   ?pa <- (plan-action (state EXECUTION-FAILED) (action-name ?n&~pick)
                       (failure-reason ~PRECONDITION_VIOLATED)
                       (attempts ?k&:(< ?k (param max-retries 2))))
@@ -13,6 +14,7 @@
   (modify ?pa (state PENDING) (attempts (+ ?k 1))))
 
 (defrule retry-failed-pick-after-perceiving
+  "A failed pick with retries left: perceive its location again first, then retry."
   ?pa <- (plan-action (plan-id ?p) (goal-id ?g) (order ?o) (state EXECUTION-FAILED)
                       (action-name pick) (param-values ?obj ?l ?robot ?gripper)
                       (failure-reason ~PRECONDITION_VIOLATED)

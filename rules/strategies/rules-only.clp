@@ -7,22 +7,27 @@
 ;;; leaves the plan idle again, so the rules choose afresh (give-up-after-k.clp bounds it).
 ;;; Params: max-actions (bound on actions per goal, default 200).
 
-(deffunction ro-free-slot ()
+(deffunction ro-free-slot
+  "A platform slot not believed occupied (nil if none)."
+  ()
   (bind ?slot nil)
   (do-for-fact ((?s domain-object))
                (and (eq ?s:type robot-platform) (not (belief-holds occupied ?s:name)))
     (bind ?slot ?s:name))
   ?slot)
 
-(deffunction ro-usable (?o)
+(deffunction ro-usable
+  "Is ?o free to choose: no status, no task goal holds it, not heavy, no container?"
+  (?o)
   (and (not (any-factp ((?s object-status)) (eq ?s:name ?o)))
        (not (any-factp ((?t task-goal)) (or (eq ?t:achieved-by ?o)
                                              (and (eq ?t:state OPEN) (eq ?t:assigned ?o)))))
        (not (belief-holds heavy ?o))
        (not (belief-holds container ?o))))
 
-;;; The id of an open, unassigned task goal that object ?o (on ?l) could serve, or 0.
-(deffunction ro-goal-for (?o ?l)
+(deffunction ro-goal-for
+  "The id of an open, unassigned task goal object ?o (on ?l) could serve, or 0."
+  (?o ?l)
   (bind ?id 0)
   (if (ro-usable ?o) then
     (bind ?kind nil)
@@ -33,8 +38,9 @@
       (bind ?id ?t:id)))
   ?id)
 
-;;; A pickable object at ?l with a task goal for it, or nil.
-(deffunction ro-candidate-at (?l)
+(deffunction ro-candidate-at
+  "A pickable object at ?l with a task goal for it, or nil."
+  (?l)
   (bind ?o nil)
   (do-for-fact ((?f wm-fact))
                (and (eq ?f:predicate on) (eq (nth$ 2 ?f:args) ?l)
@@ -42,7 +48,9 @@
     (bind ?o (nth$ 1 ?f:args)))
   ?o)
 
-(deffunction ro-source-locations (?here)
+(deffunction ro-source-locations
+  "Locations other than ?here with an object some open task goal could use."
+  (?here)
   (bind ?locs (create$))
   (do-for-all-facts ((?f wm-fact)) (eq ?f:predicate on)
     (bind ?l (nth$ 2 ?f:args))
@@ -51,7 +59,9 @@
       then (bind ?locs (create$ ?locs ?l))))
   ?locs)
 
-(deffunction ro-destinations (?here)
+(deffunction ro-destinations
+  "The places of open task goals assigned to a staged object."
+  (?here)
   (bind ?locs (create$))
   (do-for-all-facts ((?f wm-fact) (?t task-goal))
                     (and (eq ?f:predicate stored) (eq ?t:state OPEN)
@@ -59,12 +69,9 @@
     (if (not (member$ ?t:place ?locs)) then (bind ?locs (create$ ?locs ?t:place))))
   ?locs)
 
-(deffunction ro-add-action (?p ?g ?name $?args)
-  (bind ?id (next-id))
-  (assert (plan-action (id ?id) (plan-id ?p) (goal-id ?g) (order ?id) (action-name ?name)
-                       (param-values ?args))))
-
-(deffunction ro-container-at (?l ?into)
+(deffunction ro-container-at
+  "A container at ?l that is ?into or of kind ?into (nil if none)."
+  (?l ?into)
   (bind ?h nil)
   (do-for-fact ((?d domain-object) (?f wm-fact))
                (and (eq ?f:predicate on) (eq (nth$ 1 ?f:args) ?d:name) (eq (nth$ 2 ?f:args) ?l)
@@ -73,6 +80,7 @@
   ?h)
 
 (defrule ro-expand
+  "A SELECTED goal gets an empty incremental plan; the rules below add its actions."
   ?g <- (goal (id ?id) (mode SELECTED))
   =>
   (assert (plan (id (next-id)) (goal-id ?id) (incremental TRUE)))
@@ -80,7 +88,8 @@
 
 ;;; ---- the plan is idle: every action FINAL or FAILED ----
 (defrule ro-done
-  (declare (salience 6))
+  "The plan is idle and no task goal is open: the goal COMPLETED."
+  (declare (salience ?*SALIENCE-GOAL-PROGRESS*))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -89,7 +98,8 @@
   (modify ?goal (mode FINISHED) (outcome COMPLETED)))
 
 (defrule ro-budget-exhausted
-  (declare (salience 6))
+  "The idle plan has max-actions actions already: the goal FAILED."
+  (declare (salience ?*SALIENCE-GOAL-PROGRESS*))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -99,7 +109,8 @@
   (modify ?goal (mode FINISHED) (outcome FAILED) (message "action budget exhausted")))
 
 (defrule ro-place-or-insert
-  (declare (salience 5))
+  "Holding an object at its task goal's place: place it (or insert it into the container)."
+  (declare (salience ?*SALIENCE-RO-PLACE*))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -108,21 +119,23 @@
   (task-goal (state OPEN) (assigned ?o) (place ?l) (into ?into))
   =>
   (if (eq ?into nil)
-    then (ro-add-action ?p ?g place ?o ?l ?robot ?gripper)
-    else (ro-add-action ?p ?g insert ?o (ro-container-at ?l ?into) ?gripper ?robot ?l)))
+    then (plan-append ?p place ?o ?l ?robot ?gripper)
+    else (plan-append ?p insert ?o (ro-container-at ?l ?into) ?gripper ?robot ?l)))
 
 (defrule ro-stage
-  (declare (salience 4))
+  "Holding an object elsewhere with a free slot: stage it on the platform."
+  (declare (salience ?*SALIENCE-RO-STAGE*))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
   (wm-fact (predicate holding) (args ?gripper ?o))
   (test (neq (ro-free-slot) nil))
   =>
-  (ro-add-action ?p ?g stage ?o (ro-free-slot) ?gripper))
+  (plan-append ?p stage ?o (ro-free-slot) ?gripper))
 
 (defrule ro-unstage
-  (declare (salience 3))
+  "At a staged object's destination with a free gripper: unstage it (perceive first to insert)."
+  (declare (salience ?*SALIENCE-RO-UNSTAGE*))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -133,11 +146,12 @@
   =>
   ;; insert needs a perceived location, and perceiving needs a free gripper: perceive first
   (if (and (neq ?into nil) (not (belief-holds perceived ?l)))
-    then (ro-add-action ?p ?g perceive_location ?l ?robot ?gripper)
-    else (ro-add-action ?p ?g unstage ?o ?slot ?gripper)))
+    then (plan-append ?p perceive_location ?l ?robot ?gripper)
+    else (plan-append ?p unstage ?o ?slot ?gripper)))
 
 (defrule ro-pick-or-perceive
-  (declare (salience 2))
+  "A wanted object here and a free slot: perceive the location, then pick the object."
+  (declare (salience ?*SALIENCE-RO-PICK*))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -147,15 +161,15 @@
   (test (neq (ro-candidate-at ?l) nil))
   =>
   (if (not (belief-holds perceived ?l))
-    then (ro-add-action ?p ?g perceive_location ?l ?robot ?gripper)
+    then (plan-append ?p perceive_location ?l ?robot ?gripper)
     else
     (bind ?o (ro-candidate-at ?l))
     (do-for-fact ((?t task-goal)) (eq ?t:id (ro-goal-for ?o ?l)) (modify ?t (assigned ?o)))
-    (ro-add-action ?p ?g pick ?o ?l ?robot ?gripper)))
+    (plan-append ?p pick ?o ?l ?robot ?gripper)))
 
 (defrule ro-move
   "Free slots and sources left: the nearest source; otherwise the nearest destination."
-  (declare (salience 1))
+  (declare (salience ?*SALIENCE-RO-MOVE*))
   (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))
@@ -167,10 +181,11 @@
   (bind ?sources (if (neq (ro-free-slot) nil) then (ro-source-locations ?l) else (create$)))
   (bind ?to (if (> (length$ ?sources) 0) then (nearest-location ?l ?sources)
              else (nearest-location ?l (ro-destinations ?l))))
-  (ro-add-action ?p ?g move_base_safe ?l ?to ?robot ?gripper))
+  (plan-append ?p move_base_safe ?l ?to ?robot ?gripper))
 
 (defrule ro-stuck
-  (declare (salience -1))
+  "The plan is idle, task goals are open and no rule adds an action: the goal FAILED."
+  (declare (salience ?*SALIENCE-RO-STUCK*))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   (plan (id ?p) (goal-id ?g) (incremental TRUE))
   (not (plan-action (plan-id ?p) (state ~FINAL&~FAILED)))

@@ -65,10 +65,10 @@ def goal_outcomes(ex: Executive) -> list[tuple[str, str]]:
 
 
 def replans(ex: Executive) -> int:
-    """Goals formulated because their parent goal FAILED."""
+    """Goals formulated to replan a goal that FAILED."""
     outcome = {g.id: g.outcome for g in ex.status().goals}
-    return sum(1 for g in ex.status().goals if g.parent is not None
-               and outcome[g.parent] == "FAILED")
+    return sum(1 for g in ex.status().goals if g.replans is not None
+               and outcome[g.replans] == "FAILED")
 
 
 def task_goal_states(ex: Executive) -> list[str]:

@@ -45,7 +45,7 @@ def test_failed_drive_replans_from_the_first_open_waypoint() -> None:
     assert requests[:3] == EXPECTED[:3]
     assert requests[3:] == EXPECTED[2:]
     assert ex.status().state == "COMPLETED"
-    assert [g.parent for g in ex.status().goals][-1] is not None
+    assert [g.replans for g in ex.status().goals][-1] is not None
 
 
 def test_a_waypoint_that_cannot_be_reached_leaves_the_task_partial() -> None:

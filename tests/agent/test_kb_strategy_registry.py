@@ -22,7 +22,7 @@ def test_registry_lists_the_strategies() -> None:
     assert known["rules-only"].expansion == "rules"
     assert known["retry-then-replan"].params["max-retries"] == 2
     files = [p.name for p in known["replan-on-mismatch"].rule_files()]
-    assert files[0] == "templates.clp" and files[-1] == "replan-on-mismatch.clp"
+    assert files[:2] == ["saliences.clp", "templates.clp"] and files[-1] == "replan-on-mismatch.clp"
     assert "expand-planner.clp" in files
     assert "expand-planner.clp" not in [p.name for p in known["rules-only"].rule_files()]
 
