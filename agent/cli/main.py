@@ -23,6 +23,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "parse-task": ("agent.cli.parse_task", "parse a referee-box task string and print it"),
     "check-rules": ("agent.cli.check_rules", "load .clp files into a fresh CLIPS, report errors"),
     "replay": ("agent.cli.replay", "reconstruct the beliefs at any step of a trace"),
+    "trace-diff": ("agent.cli.trace_diff", "compare two traces up to named renames and additions"),
     "bench": ("agent.cli.bench", "benchmarks: planner, kb, sim, strategies"),
 }
 
