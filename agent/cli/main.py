@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "replay": ("agent.cli.replay", "reconstruct the beliefs at any step of a trace"),
     "trace-diff": ("agent.cli.trace_diff", "compare two traces up to named renames and additions"),
     "bench": ("agent.cli.bench", "benchmarks: planner, kb, sim, strategies"),
+    "view": ("agent.cli.view", "a local web page for a run, a trace or a bench folder"),
 }
 
 EPILOG = """examples:
