@@ -2,13 +2,59 @@
 
 Beliefs are the facts alive after an event: a dict fact id -> fact text, built from
 the `assert` / `retract` events of `agent.trace`. A step is an event's `seq`.
+CLIPS prints a modified fact with only its changed slots (`(goal ... (mode SELECTED) ...)`);
+replay writes those slots into the fact's full text, so every belief reads in full.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
+
+_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[()]|[^\s()"]+')
+
+
+def _top_level(body: str) -> list[str]:
+    """The top-level items of a fact's body: `(slot value...)` groups (strings kept whole)
+    and the `...` that CLIPS prints for unchanged slots of a modified fact."""
+    items, depth, start = [], 0, None
+    for match in _TOKEN.finditer(body):
+        token = match.group(0)
+        if token == "(":
+            if depth == 0:
+                start = match.start()
+            depth += 1
+        elif token == ")":
+            depth -= 1
+            if depth == 0 and start is not None:
+                items.append(body[start:match.end()])
+        elif depth == 0:
+            items.append(token)
+    return items
+
+
+def _slot_name(group: str) -> str:
+    match = re.match(r"\(([^\s()]+)", group)
+    return match.group(1) if match else group
+
+
+def _split(text: str) -> tuple[str, list[str]] | None:
+    match = re.match(r"^\(([^\s()]+)\s(.*)\)$", text, re.S)
+    return (match.group(1), _top_level(match.group(2))) if match else None
+
+
+def merge_modified(full: str, modified: str) -> str:
+    """`full` with the slots of a modify line (`(t ... (slot v) ...)`) written in; `modified`
+    itself if it is not one, or if `full` is not the same template's full text."""
+    new, old = _split(modified), _split(full)
+    if new is None or old is None or new[0] != old[0] or "..." not in new[1] \
+            or "..." in old[1]:
+        return modified
+    changed = {_slot_name(g): g for g in new[1] if g != "..."}
+    merged = [changed.pop(_slot_name(g), g) for g in old[1]]
+    return f"({new[0]} {' '.join(merged + list(changed.values()))})"
 
 
 @dataclass
@@ -21,6 +67,7 @@ class Replay:
     changes: list[tuple[str, str, str]] = field(default_factory=list)  # (+/-, fact id, text)
     event: dict[str, Any] | None = None
     last_seq: int = -1  # the last event in the trace (to tell the user the range)
+    _retracted: dict[str, str] = field(default_factory=dict, repr=False)  # fact id -> text
 
     def apply(self, event: dict[str, Any]) -> None:
         """Advance by one event (the live viewer feeds events one at a time)."""
@@ -33,10 +80,14 @@ class Replay:
         if kind == "tick":
             self.changes = []
         elif kind == "assert":
-            self.facts[event["fact"]] = event["text"]
-            self.changes.append(("+", event["fact"], event["text"]))
+            text = event["text"]
+            if event["fact"] in self._retracted:
+                text = merge_modified(self._retracted.pop(event["fact"]), text)
+            self.facts[event["fact"]] = text
+            self.changes.append(("+", event["fact"], text))
         elif kind == "retract":
             text = self.facts.pop(event["fact"], event.get("text", ""))
+            self._retracted = {event["fact"]: text}  # a modify re-asserts it next
             self.changes.append(("-", event["fact"], text))
 
 

@@ -19,7 +19,7 @@ FACT_KINDS = frozenset({"assert", "retract"})
 QUIET_KINDS = frozenset({"assert", "retract", "pose", "tick"})  # not in the event log
 _WM_FACT = re.compile(r"^\(wm-fact \(predicate (\S+)\) \(args ?([^)]*)\)\)$")
 _PRECOND = re.compile(r"^\(pa-precondition \(action-id (\d+)\) \(predicate (\S+)\) "
-                      r"\(args ?([^)]*)\) \(negated (TRUE|FALSE)\)\)$")
+                      r"\(args ?([^)]*)\) \(negated (TRUE|FALSE)\)(?: \(holds (TRUE|FALSE)\))?\)$")
 
 
 @dataclass
@@ -146,19 +146,21 @@ def wm_facts(facts: dict[str, str]) -> set[tuple[str, tuple[str, ...]]]:
 
 
 def preconditions(facts: dict[str, str]) -> dict[int, list[dict[str, Any]]]:
-    """Plan action id -> its grounded preconditions, each with whether it holds now."""
+    """Plan action id -> its grounded preconditions, each with whether it holds: the fact's
+    `holds` slot, which the rules keep while the action is PENDING or WAITING (and which
+    keeps its value at dispatch or failure); traces without the slot: against the beliefs."""
     held = wm_facts(facts)
     out: dict[int, list[dict[str, Any]]] = {}
     for text in facts.values():
         match = _PRECOND.match(text)
         if not match:
             continue
-        action, predicate, args, negated = match.groups()
+        action, predicate, args, negated, holds = match.groups()
         key = (predicate, tuple(args.split()))
         neg = negated == "TRUE"
         out.setdefault(int(action), []).append({
             "text": ("not " if neg else "") + f"({predicate} {args})".replace(" )", ")"),
-            "held": (key in held) != neg})
+            "held": holds == "TRUE" if holds is not None else (key in held) != neg})
     return out
 
 

@@ -84,21 +84,22 @@ def _plans(story: Story, facts: dict[str, str]) -> list[dict[str, Any]]:
     out = []
     for goal_id in sorted(by_goal):
         goal = story.goals.get(goal_id, {})
-        out.append({"goal": goal_id, "mode": goal.get("mode"), "parent": goal.get("parent"),
+        out.append({"goal": goal_id, "mode": goal.get("mode"), "replans": goal.get("replans"),
                     "actions": by_goal[goal_id]})
     return out
 
 
 def _replans(plans: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Each plan made for a child goal, with the failed action of its parent that caused it."""
+    """Each plan made for a goal that replans another, with the failed action of the goal it
+    replans (the one that caused it)."""
     by_goal = {p["goal"]: p for p in plans}
     out = []
     for p in plans:
-        if p["parent"] is None:
+        if p["replans"] is None:
             continue
-        parent = by_goal.get(int(p["parent"])) if str(p["parent"]).isdigit() else None
-        failed = [a for a in (parent or {}).get("actions", []) if a["state"] == "FAILED"]
-        out.append({"goal": p["goal"], "parent": p["parent"],
+        before = by_goal.get(int(p["replans"])) if str(p["replans"]).isdigit() else None
+        failed = [a for a in (before or {}).get("actions", []) if a["state"] == "FAILED"]
+        out.append({"goal": p["goal"], "replans": p["replans"],
                     "failed": failed[-1] if failed else None})
     return out
 
@@ -175,7 +176,7 @@ def render(facts: Replay, story: Story, total_steps: int | None = None) -> dict[
         "facts_total": len(ordered), "changes": [list(c) for c in facts.changes],
         "episode": _strip(story.start), "end": _strip(story.end),
         "task": _strip(story.task), "task_goals": story.task_goals,
-        "goals": [{k: g.get(k) for k in ("id", "mode", "outcome", "parent", "message")}
+        "goals": [{k: g.get(k) for k in ("id", "mode", "outcome", "replans", "message")}
                   for _, g in sorted(story.goals.items())],
         "plans": plans, "current_goal": current, "replans": _replans(plans),
         "objects": _objects(story, facts.facts),

@@ -63,3 +63,21 @@ def test_replay_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert out["facts"] == {"f-1": "(at youbot START)", "f-2": "(on r20-1 S1)"}
     assert main(["replay", str(path), "--step", "99"]) == 1
     assert "past the end" in capsys.readouterr().err
+
+
+def test_a_modified_fact_reads_in_full() -> None:
+    """CLIPS prints a modify with the changed slots only; replay writes them into the text."""
+    full = ('(pa-precondition (action-id 21) (predicate at) (args youbot s5) (negated FALSE) '
+            '(holds FALSE))')
+    events = [
+        {"kind": "assert", "fact": "f-3", "text": full},
+        {"kind": "assert", "fact": "f-4", "text": '(goal (id 1) (mode SELECTED) (message ""))'},
+        {"kind": "retract", "fact": "f-3", "text": "(pa-precondition ... (holds FALSE) ...)"},
+        {"kind": "assert", "fact": "f-3", "text": "(pa-precondition ... (holds TRUE) ...)"},
+        {"kind": "retract", "fact": "f-4", "text": "(goal ... (mode SELECTED) ...)"},
+        {"kind": "assert", "fact": "f-4",
+         "text": '(goal ... (mode FINISHED) (message "pick (o1 s1) failed") ...)'},
+    ]
+    facts = replay(events).facts
+    assert facts["f-3"] == full.replace("(holds FALSE)", "(holds TRUE)")
+    assert facts["f-4"] == '(goal (id 1) (mode FINISHED) (message "pick (o1 s1) failed"))'

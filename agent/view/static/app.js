@@ -55,9 +55,9 @@ function drawGoals(root, s) {
   fill(role(root, "task-goals"), head(["#", "object", "to", "assigned", "state"]),
     (s.task_goals || []).map((g) => row([String(g.id), g.object_type, g.place, g.assigned,
       el("span", { class: "state-" + g.state }, g.state + (g.reason ? ` (${g.reason})` : ""))])));
-  fill(role(root, "goals"), head(["goal", "mode", "outcome", "parent", "message"]),
+  fill(role(root, "goals"), head(["goal", "mode", "outcome", "replans", "message"]),
     (s.goals || []).map((g) => row([String(g.id), el("span", { class: "mode-" + g.mode }, g.mode),
-      g.outcome, g.parent === null ? "" : String(g.parent), g.message || ""])));
+      g.outcome, g.replans === null ? "" : String(g.replans), g.message || ""])));
   const score = role(root, "score");
   if (score) {
     fill(score, s.score ? el("p", {}, el("b", {}, "referee score: "),
@@ -81,7 +81,7 @@ function drawPlan(root, s) {
   if (!plan) { fill(role(root, "plan"), el("p", {}, "no plan yet")); return; }
   const next = plan.actions.find((a) => !["FINAL", "FAILED"].includes(a.state));
   fill(role(root, "plan"), el("p", {}, `goal ${plan.goal} (${plan.mode || "?"})` +
-    (plan.parent !== null ? `, a replan of goal ${plan.parent}` : "") +
+    (plan.replans !== null ? `, a replan of goal ${plan.replans}` : "") +
     ": preconditions shown for the next action and any that failed (\u2713 holds, \u2717 does not)"),
     el("ol", {}, plan.actions.map((a) => actionItem(a, a === next || a.state === "FAILED"))));
 }
@@ -94,10 +94,10 @@ function drawReplans(root, s) {
   }
   const byGoal = Object.fromEntries(plans.map((p) => [p.goal, p]));
   fill(role(root, "replans"), s.replans.map((r) => {
-    const before = byGoal[r.parent] || { actions: [] };
+    const before = byGoal[r.replans] || { actions: [] };
     const after = byGoal[r.goal] || { actions: [] };
     const why = r.failed ? `${r.failed.action} failed: ${r.failed.reason || "?"} ${r.failed.message || ""}` : "";
-    return el("div", { class: "replan" }, el("b", {}, `goal ${r.parent} \u2192 goal ${r.goal}`),
+    return el("div", { class: "replan" }, el("b", {}, `goal ${r.replans} \u2192 goal ${r.goal}`),
       el("div", {}, why),
       el("div", { class: "plan-cols" },
         el("div", {}, el("i", {}, "before"), el("ol", {}, before.actions.map((a) => actionItem(a, false)))),
