@@ -83,7 +83,8 @@ def test_a_strategy_rule_named_like_a_core_rule_is_refused(tmp_path: Path) -> No
     clash.write_text(f"(defrule {first_rule[1]} (task) => (printout t 1 crlf))\n",
                      encoding="utf-8")
     gw = Gateway()
-    gw.load([core / "templates.clp", core / "functions.clp", core / "goals.clp"])
+    gw.load([core / "saliences.clp", core / "templates.clp", core / "functions.clp",
+             core / "goals.clp"])
     with pytest.raises(RulesError, match=rf"clash\.clp:1: defrule {first_rule[1]} is already "
                                          rf"defined at .*goals\.clp:\d+"):
         gw.load([clash])
