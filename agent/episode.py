@@ -8,24 +8,29 @@ change, skill request and result, plan and observation.
 
 The episode ends when the task fact leaves RUNNING, when the rules stop asking
 for actions, or when the sim-time budget is spent. Its status comes from the
-simulation's ground truth (which goal objects really stand where they should):
-COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the planner proved the task impossible)
-or TIMEOUT.
+simulation's ground truth as the referee (agent.referee) judges it (which goal
+objects really stand where they should): COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the
+planner proved the task impossible) or TIMEOUT. The referee also scores the run
+(RoboCup@Work 2024 and 2016 rules; a `score` trace event after every skill shows the
+points so far), and agent.fault_record follows every fault that fired: lost goals,
+`goals_ceiling`, recovery and time to recover.
 """
 
 from __future__ import annotations
 
+import math
 import re
 import time
-from collections import Counter
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from agent.fault_record import FaultRecord
 from agent.kb.executive import Executive
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
+from agent.referee import Referee, btt_level
 from agent.trace import TraceWriter
 from domains.errors import AgentError
 from domains.skill_contract import Observation, SkillRequest
@@ -80,17 +85,35 @@ class EpisodeSummary:
     kb_state: str = ""
     trace_events: int = 0
     fault_events: int = 0
+    goals_ceiling: int = 0
+    score: int = 0  # RoboCup@Work 2024 rules
+    score_2016: int = 0
+    test_level: str = ""  # BTT1 / BTT2 (decides the 2024 time limit), or the test name
+    faults_lost: int = 0  # faults that made a goal unachievable
+    faults_recovered: int = 0
+    faults_unrecovered: int = 0
+    recovery_rate: float = math.nan  # recovered / (recovered + unrecovered)
+    time_to_recover_s: float = math.nan  # mean over the recovered faults
+    fault_log: str = ""  # kind:target:outcome[+s];... (agent.fault_record)
+    faults_fired: list[dict[str, Any]] = field(default_factory=list)
+    score_items: dict[str, dict[str, Any]] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        """A JSON-ready dict (wall-clock keys start with `wall`)."""
-        return asdict(self)
+        """A JSON-ready dict (wall-clock keys start with `wall`; nan becomes null)."""
+        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                for k, v in asdict(self).items()}
 
     def format(self) -> str:
         """The human-readable summary block."""
         rows = [
             ("status", f"{self.status}  ({self.message})" if self.message else self.status),
-            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"),
+            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"
+                               f" (ceiling {self.goals_ceiling})"),
+            ("score", f"{self.score} (RoboCup@Work 2024, {self.test_level}); "
+                      f"{self.score_2016} (2016 rules)"),
+            ("faults", f"{self.fault_events} fired: {self.faults_lost} lost a goal, "
+                       f"{self.faults_recovered} recovered, {self.faults_unrecovered} not"),
             ("sim time", f"{self.sim_time_s:.1f} s"),
             ("wall time", f"{self.wall_time_s:.1f} s"),
             ("distance driven", f"{self.distance_m:.2f} m"),
@@ -146,8 +169,9 @@ class Episode:
         self._skill_events: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
+        self.referee = Referee(self.task, self.arena, self.world)
+        self.fault_record = FaultRecord(self.world, self.referee)
         self.actions = 0
-        self.waypoints_reached = 0
         self.failed_actions = 0
         self.rules_wall_s = 0.0
 
@@ -184,7 +208,8 @@ class Episode:
         while self._faults_seen < len(events):
             fault = events[self._faults_seen]
             self._faults_seen += 1
-            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time)
+            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time,
+                       obj=fault.obj, goal=fault.goal)
 
     # ---- reason ----
     def _reason(self) -> list[SkillRequest]:
@@ -224,37 +249,9 @@ class Episode:
         return observations
 
     # ---- ground truth ----
-    def _check_waypoint(self, request: SkillRequest) -> None:
-        """Count a BNT waypoint when the real base pose is at the next one, facing its way."""
-        import math
-
-        from sim.angles import wrap
-        from skills.align_base import HEADINGS
-
-        if self.waypoints_reached >= len(self.task.waypoints):
-            return
-        wp = self.task.waypoints[self.waypoints_reached]
-        if request.args[:2] != (wp.place.lower(), f"heading-{wp.orientation.lower()}"):
-            return
-        place = self.arena.places[wp.place]
-        x, y, theta = self.world.robot.base_pose()
-        turn = wrap(HEADINGS[wp.orientation.lower()] - theta)
-        if math.hypot(place.x - x, place.y - y) <= 0.05 and abs(turn) <= 0.05:
-            self.waypoints_reached += 1
-
     def goals_achieved(self) -> tuple[int, int]:
-        """(achieved, total) task goals, judged on where the simulated objects really are
-        (BNT: waypoints the base really reached, in order, facing the right way)."""
-        if self.task.test == "BNT":
-            return self.waypoints_reached, len(self.task.waypoints)
-        wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
-        present: Counter[tuple[str, str]] = Counter()
-        for name, obj in self.world.objects.items():
-            place = self.world.object_place(name)
-            if place is not None:
-                present[(place, obj.type)] += 1
-        achieved = sum(min(n, present[key]) for key, n in wanted.items())
-        return achieved, sum(wanted.values())
+        """(achieved, total) task goals, judged by the referee on the simulation's truth."""
+        return self.referee.goals_achieved()
 
     # ---- the loop ----
     def run(self) -> EpisodeSummary:
@@ -274,6 +271,7 @@ class Episode:
                 request = queue.pop(0)
                 skill = create(request.action, self.world)
                 skill.initialise(request.args)
+                self.referee.skill_started(request)
                 running = (request, skill)
                 self.progress(f"[{self.world.time:7.1f} s] goal {request.goal_id} "
                               f"{request}")
@@ -290,8 +288,12 @@ class Episode:
                                start_s=round(outcome.sim_start, 6),
                                end_s=round(outcome.sim_end, 6), states=list(outcome.states),
                                wall_s=round(outcome.wall_s, 4))
-                    if outcome.succeeded and request.action == "align_base":
-                        self._check_waypoint(request)
+                    tally = self.referee.observe(request, outcome.succeeded)
+                    self.fault_record.update()
+                    self._emit("score", **self.referee.score_so_far(),
+                               goals_achieved=tally.goals_achieved,
+                               goals_ceiling=self.fault_record.goals_ceiling(),
+                               lost=tally.lost)
                     if not outcome.succeeded:
                         self.progress(f"[{self.world.time:7.1f} s]   failed: "
                                       f"{outcome.reason} {outcome.message}")
@@ -313,6 +315,8 @@ class Episode:
 
     def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
         cfg = self.config
+        self._drain_kb_events()
+        self.fault_record.finish()
         achieved, total = self.goals_achieved()
         kb = self.executive.status()
         calls = self.executive.expansion.calls
@@ -341,9 +345,27 @@ class Episode:
             plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
             message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+        self._judge(summary)
         if self.out is not None:
             summary.files = self._write_outputs(summary)
         return summary
+
+    def _judge(self, summary: EpisodeSummary) -> None:
+        """The referee's scores and the fault record into the summary."""
+        record = self.fault_record
+        score_2024, score_2016 = self.referee.scores()
+        counts = record.counts()
+        summary.goals_ceiling = record.goals_ceiling()
+        summary.score, summary.score_2016 = score_2024.points, score_2016.points
+        summary.score_items = {"2024": score_2024.to_json(), "2016": score_2016.to_json()}
+        summary.test_level = btt_level(self.task)
+        summary.faults_lost = counts["lost"]
+        summary.faults_recovered = counts["recovered"]
+        summary.faults_unrecovered = counts["unrecovered"]
+        summary.recovery_rate = record.recovery_rate()
+        summary.time_to_recover_s = record.mean_time_to_recover()
+        summary.fault_log = record.log()
+        summary.faults_fired = [f.to_json() for f in record.outcomes]
 
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
         import json
@@ -352,7 +374,8 @@ class Episode:
 
         assert self.out is not None and self.trace is not None
         self._emit("episode-end", status=summary.status, goals_achieved=summary.goals_achieved,
-                   goals_total=summary.goals_total)
+                   goals_total=summary.goals_total, goals_ceiling=summary.goals_ceiling,
+                   score=summary.score, score_2016=summary.score_2016)
         summary.trace_events = self.trace.events_written
         self.trace.close()
         files = {"trace": str(self.out / "trace.jsonl")}

@@ -33,6 +33,7 @@ class FaultProfile:
     """Rates of every fault (see faults.yaml for the meaning of each)."""
 
     name: str = "none"
+    description: str = ""
     perception_miss: float = 0.0
     misclassification: float = 0.0
     pose_noise_m: float = 0.0
@@ -54,13 +55,19 @@ def _profiles(path: Path) -> dict[str, FaultProfile]:
     data = load_yaml(path, "fault profiles")
     if not isinstance(data, dict) or not isinstance(data.get("profiles"), dict):
         raise ConfigError(f"{path}: expected a mapping with 'profiles'")
-    known = {f.name for f in fields(FaultProfile)} - {"name"}
+    known = {f.name for f in fields(FaultProfile)} - {"name", "description"}
     out = {}
     for name, spec in data["profiles"].items():
         if not isinstance(spec, dict):
             raise ConfigError(f"{path}: profiles.{name}: expected a mapping")
-        values = {}
+        values: dict[str, float] = {}
+        description = spec.get("description", "")
+        if not isinstance(description, str):
+            raise ConfigError(f"{path}: profiles.{name}.description: expected text, "
+                              f"got {description!r}")
         for key, value in spec.items():
+            if key == "description":
+                continue
             if key not in known:
                 raise ConfigError(f"{path}: profiles.{name}.{key}: unknown fault "
                                   f"(known: {', '.join(sorted(known))})")
@@ -71,13 +78,44 @@ def _profiles(path: Path) -> dict[str, FaultProfile]:
                 raise ConfigError(f"{path}: profiles.{name}.{key}: a probability must be <= 1, "
                                   f"got {value!r}")
             values[key] = float(value)
-        out[str(name)] = FaultProfile(name=str(name), **values)
+        out[str(name)] = FaultProfile(name=str(name), description=description, **values)
     return out
 
 
 def profile_names(path: Path | None = None) -> list[str]:
     """Names of the profiles in faults.yaml."""
     return list(_profiles(path or _faults_file()))
+
+
+FAMILIES = ("perception", "grasp", "transport", "navigation", "world-change")
+LEVELS = ("low", "moderate", "high")
+
+
+def family_profile(family: str, level: str = "moderate") -> str:
+    """The name of a family profile, e.g. `grasp-moderate`."""
+    return f"{family}-{level}"
+
+
+def profile_rates(profile: FaultProfile) -> str:
+    """The profile's non-zero settings as `key value, ...` (`blocked_duration_s` only
+    with a blocked path)."""
+    parts = []
+    for f in fields(FaultProfile):
+        value = getattr(profile, f.name)
+        if f.name in ("name", "description") or not value:
+            continue
+        if f.name == "blocked_duration_s" and not profile.blocked_path:
+            continue
+        parts.append(f"{f.name} {value:g}")
+    return ", ".join(parts) or "no faults"
+
+
+def describe_profiles(path: Path | None = None) -> str:
+    """One line per profile: name, description, its non-zero rates."""
+    profiles = _profiles(path or _faults_file())
+    width = max(len(n) for n in profiles)
+    return "\n".join(f"{name:<{width}}  {prof.description or '(no description)'}  "
+                     f"[{profile_rates(prof)}]" for name, prof in profiles.items())
 
 
 def load_profile(name: str, path: Path | None = None) -> FaultProfile:

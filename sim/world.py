@@ -117,8 +117,12 @@ class World:
         self._by_body: dict[int, str] = {}
         self._riders: dict[str, tuple] = {}
         self._slip: tuple[str, float, np.ndarray, float] | None = None
-        self._drops: dict[str, list[float]] = {}  # staged object -> [budget, hazard so far]
+        # staged object -> odometer reading (m) at which it falls off at the current load,
+        # and the hazard budget it had left at the last platform check
+        self._drops: dict[str, float] = {}
+        self._drop_left: dict[str, float] = {}
         self._drop_odometer = 0.0
+        self._drop_hazard = 0.0  # per metre, at the load of the last check
         self._loss_checks: list[tuple[float, FaultEvent]] = []
         self.base = BaseController(self)
         self.base.on_path = self._on_path
@@ -327,6 +331,7 @@ class World:
         """A grasp was made: forget riding, draw the slip fault."""
         self._riders.pop(name, None)
         self._drops.pop(name, None)
+        self._drop_left.pop(name, None)
         travel = self.faults.grasp_slip(name)
         self._slip = None
         if travel is not None:
@@ -423,27 +428,34 @@ class World:
                 self.judge_fault_losses()
 
     def _platform_faults(self) -> None:
-        """Each staged object accumulates hazard per metre driven at the rate for the
-        current load (sim.faults.FaultSampler.drop_hazard) and falls off once it exceeds
-        the budget drawn for that staging."""
+        """Each staged object spends its hazard budget (drawn per staging) at the rate per
+        metre of the load it rides with (sim.faults.FaultSampler.drop_hazard) and falls
+        off once it is spent: `_drops` holds the odometer reading where that happens at
+        the current load, recomputed at every check (the load changes only at stops)."""
         contents = {n for n in self.platform.contents().values() if n is not None}
-        driven = self.base.distance_m - self._drop_odometer
-        self._drop_odometer = self.base.distance_m
+        odometer = self.base.distance_m
+        driven = odometer - self._drop_odometer
+        self._drop_odometer = odometer
         for name in list(self._drops):
             if name not in contents:
                 del self._drops[name]
-        hazard = self.faults.drop_hazard(len(contents))
+                del self._drop_left[name]
         for name in sorted(contents):
-            if name not in self._drops:
-                self._drops[name] = [self.faults.platform_drop_budget(name), 0.0]
-                continue
-            if driven > 0.0 and hazard > 0.0:
-                self._drops[name][1] += math.inf if math.isinf(hazard) else driven * hazard
-            if self._drops[name][1] >= self._drops[name][0]:
+            if name in self._drops and odometer >= self._drops[name]:
                 self._drop_off_platform(name)
+            elif name in self._drop_left:
+                if driven > 0.0 and self._drop_hazard > 0.0:
+                    self._drop_left[name] -= driven * self._drop_hazard
+            else:
+                self._drop_left[name] = self.faults.platform_drop_budget(name)
+        self._drop_hazard = self.faults.drop_hazard(len(self._drop_left))
+        for name, left in self._drop_left.items():
+            self._drops[name] = (odometer + max(left, 0.0) / self._drop_hazard
+                                 if self._drop_hazard > 0.0 else math.inf)
 
     def _drop_off_platform(self, name: str) -> None:
         del self._drops[name]
+        del self._drop_left[name]
         self._riders.pop(name, None)
         obj = self.objects[name]
         otype = self.catalogue[obj.type]

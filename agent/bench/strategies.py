@@ -6,9 +6,13 @@ Runs every combination task x strategy x fault profile x seed as one episode
 
   results.csv   one row per episode with what the seeds determine: task_index, task,
                 strategy, faults, seed, mode, status, goals_total, goals_achieved,
-                sim_time_s, distance_m, actions, failed_actions, replans, plans,
-                fault_events, message. Rows sorted by task index, strategy, fault
-                level, seed. Rerunning with the same arguments reproduces this file
+                goals_ceiling (goals still achievable after objects lost to faults),
+                score (RoboCup@Work 2024 referee points), score_2016, sim_time_s,
+                distance_m, actions, failed_actions, replans, plans, fault_events,
+                faults_lost / _recovered / _unrecovered, recovery_rate,
+                time_to_recover_s (mean sim s), fault_log (every fault as
+                kind:target:outcome[+s]), message. Rows sorted by task index,
+                strategy, fault level, seed. Rerunning with the same arguments reproduces this file
                 byte for byte, on any backend and any number of workers
                 (check with --compare A B).
   timings.csv   the same keys + wall_time_s (episode loop), setup_s (world and KB
@@ -26,7 +30,10 @@ or a path); --task SPEC (repeatable) adds one literal task string, taken whole
 shipped `bench-5` set (five 5-object BTT tasks on the 2015 arena). Task indexes
 count from 1 in the order given (files first, then --task strings).
 Strategies and fault profiles are comma-separated lists; seeds are 0..N-1
-(--first-seed shifts them); every strategy sees the same seeds.
+(--first-seed shifts them); every strategy sees the same seeds and, through common
+random numbers, the same fault on the same logical event (sim/faults.py).
+`--list-faults` lists the profiles (mixed, and per family: perception, grasp,
+transport, navigation, world-change at low / moderate / high) with one line each.
 A crashed episode becomes a row with status ERROR and the exception's message.
 Ctrl-C: the episodes not yet started are dropped, the running ones finish (local
 backend; a second Ctrl-C abandons them) and everything finished so far is
@@ -43,6 +50,7 @@ examples:
   youbot-agent bench strategies --task 'BTT<initialsituation(<S1,R20>);goalsituation(<S5,R20>)>' \\
       --strategies rules-only --seeds 3 --out out/one
   youbot-agent bench strategies --backend dask --workers 2 --seeds 2
+  youbot-agent bench strategies --list-faults
   youbot-agent bench strategies --compare out/run1 out/run2
   youbot-agent bench strategies --report out/bench-strategies     # re-render from CSVs
   youbot-agent bench strategies --planner-report out/bench-planner
@@ -52,6 +60,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -95,11 +104,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                                pictures=False, **extra)
         summary = run_episode(config)
     except Exception as exc:  # a crashed episode is a result, never the end of the sweep
-        row.update(status="ERROR", goals_total=0, goals_achieved=0, sim_time_s=0.0,
-                   distance_m=0.0, actions=0, failed_actions=0, replans=0, plans=0,
-                   fault_events=0, message=f"{type(exc).__name__}: {exc}".replace("\n", " "),
-                   wall_time_s=0.0, setup_s=round(time.perf_counter() - start, 3),
-                   planning_time_s=0.0, rules_time_s=0.0,
+        row.update(error_row(job, exc))
+        row.update(setup_s=round(time.perf_counter() - start, 3),
                    cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
         return row
     total = time.perf_counter() - start
@@ -108,6 +114,13 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                distance_m=float(summary.distance_m), actions=summary.actions,
                failed_actions=summary.failed_actions, replans=summary.replans,
                plans=summary.plans, fault_events=summary.fault_events,
+               goals_ceiling=summary.goals_ceiling, score=summary.score,
+               score_2016=summary.score_2016, faults_lost=summary.faults_lost,
+               faults_recovered=summary.faults_recovered,
+               faults_unrecovered=summary.faults_unrecovered,
+               recovery_rate=float(summary.recovery_rate),
+               time_to_recover_s=float(summary.time_to_recover_s),
+               fault_log=summary.fault_log,
                message=summary.message.replace("\n", " "),
                wall_time_s=float(summary.wall_time_s),
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
@@ -132,6 +145,9 @@ def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
             "faults": job.faults, "seed": job.seed, "mode": job.mode, "status": "ERROR",
             "goals_total": 0, "goals_achieved": 0, "sim_time_s": 0.0, "distance_m": 0.0,
             "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "fault_events": 0,
+            "goals_ceiling": 0, "score": 0, "score_2016": 0, "faults_lost": 0,
+            "faults_recovered": 0, "faults_unrecovered": 0, "recovery_rate": math.nan,
+            "time_to_recover_s": math.nan, "fault_log": "",
             "message": f"{type(exc).__name__}: {exc}".replace("\n", " "),
             "wall_time_s": 0.0, "setup_s": 0.0, "planning_time_s": 0.0, "rules_time_s": 0.0,
             "cpu_time_s": 0.0}
@@ -186,6 +202,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write each episode's trace.jsonl under DIR/episodes/")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--list-faults", action="store_true",
+                        help="list the fault profiles (one line each) and exit")
     parser.add_argument("--compare", nargs=2, type=Path, metavar=("A", "B"), default=None,
                         help="compare two results.csv (or folders); exit 0 when identical")
     parser.add_argument("--report", type=Path, metavar="DIR", default=None,
@@ -344,6 +362,11 @@ def run(args: argparse.Namespace) -> int:
     from agent.bench import report as bench_report
     from sim.faults import profile_names
 
+    if args.list_faults:
+        from sim.faults import describe_profiles
+
+        print(describe_profiles())
+        return 0
     if args.compare:
         diffs = bench_report.compare_results(*args.compare)
         if diffs:

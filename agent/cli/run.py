@@ -32,7 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--strategy", default="replan-on-failure",
                         help="strategy name from rules/strategies.yaml")
     parser.add_argument("--faults", default="none",
-                        help="fault profile: none, light, moderate, harsh (sim/faults.yaml)")
+                        help="fault profile of sim/faults.yaml: mixed none, light, moderate, "
+                             "harsh, or one family alone, e.g. grasp-moderate (list: "
+                             "`youbot-agent bench strategies --list-faults`)")
     parser.add_argument("--seed", type=int, default=0, help="seed for poses and faults")
     parser.add_argument("--mode", choices=("dynamic", "kinematic"), default="dynamic",
                         help="physics fidelity (default dynamic)")

@@ -65,7 +65,11 @@ def _row(strategy: str, faults: str, seed: int, status: str, task_index: int = 1
             "faults": faults, "seed": seed, "mode": "kinematic", "status": status,
             "goals_total": 5, "goals_achieved": achieved, "sim_time_s": sim + seed,
             "distance_m": 12.5, "actions": 30, "failed_actions": seed % 2, "replans": 0,
-            "plans": 1, "fault_events": 0, "message": "", "wall_time_s": wall,
+            "plans": 1, "fault_events": 0, "goals_ceiling": 5,
+            "score": 1900 if status == "COMPLETED" else 600, "score_2016": 1200,
+            "faults_lost": 0, "faults_recovered": 0, "faults_unrecovered": 0,
+            "recovery_rate": math.nan, "time_to_recover_s": math.nan, "fault_log": "",
+            "message": "", "wall_time_s": wall,
             "setup_s": 0.5, "planning_time_s": 1.0, "rules_time_s": 0.5, "cpu_time_s": 9.0}
 
 
@@ -179,6 +183,15 @@ def test_the_shipped_task_set_holds_five_5_object_btt_tasks() -> None:
         assert all(catalogue[t].grasp_width <= catalogue.stock_jaw_m for t in objects), line
         places |= {p.place for p in (*task.initial, *task.goal)}
     assert places == {f"S{k}" for k in range(1, 8)}
+
+
+def test_list_faults_prints_one_line_per_profile(capsys: pytest.CaptureFixture) -> None:
+    from sim.faults import profile_names
+
+    assert main(["bench", "strategies", "--list-faults"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == profile_names()
+    assert any(line.startswith("transport-moderate") and "fuller" in line for line in lines)
 
 
 def test_bad_arguments_name_the_value(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
