@@ -157,3 +157,58 @@ def test_object_moved_and_platform_drop_in_sim(mode):
         verdicts = {e.kind: (e.obj, e.unachievable) for e in w.events}
         assert verdicts == {"object_moved": ("m20-1", False),
                             "platform_drop": ("r20-1", True)}
+
+
+def test_family_profiles_set_one_family_each_at_the_mixed_rates():
+    from sim.faults import FAMILIES, LEVELS, describe_profiles, family_profile
+
+    keys = {"perception": {"perception_miss", "misclassification", "pose_noise_m",
+                           "pose_noise_yaw"},
+            "grasp": {"grasp_slip"},
+            "transport": {"platform_drop_per_m", "platform_drop_per_extra_m"},
+            "navigation": {"blocked_path"},
+            "world-change": {"object_moved"}}
+    rates = set().union(*keys.values())
+    mixed = dict(zip(LEVELS, ("light", "moderate", "harsh"), strict=True))
+    for family in FAMILIES:
+        for level in LEVELS:
+            prof = load_profile(family_profile(family, level))
+            assert prof.description.startswith(f"{family} alone, {level}")
+            assert {k for k in rates if getattr(prof, k)} == keys[family], (family, level)
+            base = load_profile(mixed[level])
+            for k in keys[family] - {"platform_drop_per_extra_m"}:
+                assert getattr(prof, k) == getattr(base, k), (family, level, k)
+        lo, mid, hi = (load_profile(family_profile(family, lv)) for lv in LEVELS)
+        for k in keys[family]:
+            assert getattr(lo, k) < getattr(mid, k) < getattr(hi, k)
+    listing = describe_profiles().splitlines()
+    assert len(listing) == len(profile_names()) == 4 + 15
+    assert [line.split()[0] for line in listing] == profile_names()
+
+
+def test_a_fuller_platform_drops_sooner_in_sim():
+    """transport: the same staging budget is spent faster with three objects aboard."""
+    prof = FaultProfile(name="load", platform_drop_per_m=0.02, platform_drop_per_extra_m=0.2)
+    dropped_at = {}
+    for load in (1, 3):
+        with World(mode="kinematic", seed=5, faults=prof) as w:
+            w.populate({"S2": ["R20", "M20", "F20_20_B"]})
+            names = ["r20-1", "m20-1", "f20_20_b-1"][:load]
+            for name, slot in zip(names, ("platform-middle", "platform-left",
+                                          "platform-right"), strict=False):
+                w.put_on_slot(name, slot)
+            w.step(24)
+            budget = w._drop_left["r20-1"]
+            for _ in range(6):  # drive back and forth until r20-1 falls off
+                for place in ("S1", "S5"):
+                    w.base.command_place(place)
+                    w.run_until_idle(60)
+                    if any(e.obj == "r20-1" for e in w.events):
+                        break
+                if any(e.obj == "r20-1" for e in w.events):
+                    break
+            drop = [e for e in w.events if e.obj == "r20-1" and e.kind == "platform_drop"]
+            assert drop, load
+            dropped_at[load] = (budget, w.base.distance_m)
+    assert dropped_at[1][0] == dropped_at[3][0]  # common random numbers: same budget
+    assert dropped_at[3][1] < dropped_at[1][1]
