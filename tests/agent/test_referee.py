@@ -92,7 +92,7 @@ def test_a_lossy_episode_is_scored_and_its_ceiling_drops(tmp_path: Path):
     assert {"score_2024", "score_2016", "goals_ceiling"} <= set(scores[-1])
     ceilings = [e["goals_ceiling"] for e in scores]
     assert ceilings == sorted(ceilings, reverse=True) and ceilings[0] == summary.goals_total
-    end = [e for e in events if e["kind"] == "episode-end"][0]
+    end = next(e for e in events if e["kind"] == "episode-end")
     assert (end["score"], end["goals_ceiling"]) == (summary.score, summary.goals_ceiling)
 
 
