@@ -635,6 +635,38 @@ def _legend_below(ax: Any, entries: int) -> None:
               ncol=min(entries, 4), frameon=False)
 
 
+def _estimate_points(ax: Any, at: dict[tuple[str, str], Cell], strategies: Sequence[str],
+                     faults: Sequence[str], metric: str, scale: float, label: str) -> None:
+    """One metric's estimates with their intervals: a series per strategy over the fault
+    levels (legend below), or, with one fault level, the strategies along x."""
+    single = len(faults) == 1  # one fault level: strategies along x, no legend needed
+    for k, strategy in enumerate(strategies):
+        xs, ys, lo, hi = [], [], [], []
+        for i, f in enumerate(faults):
+            c = at.get((strategy, f))
+            if c is None or not getattr(c, metric).known:
+                continue
+            xs.append(k if single else i + (k - (len(strategies) - 1) / 2) * 0.06)
+            ys.append(getattr(c, metric).value * scale)
+            low, high = _err(getattr(c, metric), scale)
+            lo.append(low)
+            hi.append(high)
+        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=4, label=strategy,
+                    color=f"C{k}", linestyle="none" if single else "-", markersize=7)
+        for x, y in zip(xs, ys, strict=True):
+            ax.annotate(label.format(y), (x, y), xytext=(7, 0), textcoords="offset points",
+                        fontsize=8, va="center", color=f"C{k}")
+    if single:
+        ax.set_xticks(range(len(strategies)), strategies, fontsize=8)
+        ax.set_xlim(-0.6, len(strategies) - 0.4)
+        ax.set_xlabel(f"strategy (fault profile {faults[0]})")
+    else:
+        ax.set_xticks(range(len(faults)), faults, rotation=20 if len(faults) > 4 else 0)
+        ax.set_xlim(-0.5, len(faults) - 0.5)
+        ax.set_xlabel("fault profile")
+        _legend_below(ax, len(strategies))
+
+
 def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
                 tests: Sequence[PairedTest] | None = None) -> list[Path]:
     """The PNG plots into `out` (`tests`: the paired tests, computed when not given)."""
@@ -647,34 +679,10 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
     faults, strategies = _ordered(cells, fault_order)
     at = {(c.strategy, c.faults): c for c in cells}
     paths = []
-
     single = len(faults) == 1  # one fault level: strategies along x, no legend needed
+
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    for k, strategy in enumerate(strategies):
-        xs, ys, lo, hi = [], [], [], []
-        for i, f in enumerate(faults):
-            c = at.get((strategy, f))
-            if c is None or not c.success.known:
-                continue
-            xs.append(k if single else i + (k - (len(strategies) - 1) / 2) * 0.06)
-            ys.append(c.success.value * 100)
-            low, high = _err(c.success, 100.0)
-            lo.append(low)
-            hi.append(high)
-        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=4, label=strategy,
-                    color=f"C{k}", linestyle="none" if single else "-", markersize=7)
-        for x, y in zip(xs, ys, strict=True):
-            ax.annotate(f"{y:.0f} %", (x, y), xytext=(7, 0), textcoords="offset points",
-                        fontsize=8, va="center", color=f"C{k}")
-    if single:
-        ax.set_xticks(range(len(strategies)), strategies, fontsize=8)
-        ax.set_xlim(-0.6, len(strategies) - 0.4)
-        ax.set_xlabel(f"strategy (fault profile {faults[0]})")
-    else:
-        ax.set_xticks(range(len(faults)), faults)
-        ax.set_xlim(-0.5, len(faults) - 0.5)
-        ax.set_xlabel("fault profile")
-        _legend_below(ax, len(strategies))
+    _estimate_points(ax, at, strategies, faults, "success", 100.0, "{:.0f} %")
     ax.set_ylabel("episodes COMPLETED (%)")
     ax.set_ylim(-5, 105)
     ax.set_title("Success rate against fault level (Wilson 95 % CI)")
@@ -744,26 +752,11 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
     fig.savefig(paths[-1], dpi=110)
     plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(max(7.0, 0.8 * len(faults) + 3), 4.2))
-    for k, strategy in enumerate(strategies):
-        xs, ys, lo, hi = [], [], [], []
-        for i, f in enumerate(faults):
-            c = at.get((strategy, f))
-            if c is None or not c.score.known:
-                continue
-            xs.append(i + (k - (len(strategies) - 1) / 2) * 0.08)
-            ys.append(c.score.value)
-            low, high = _err(c.score)
-            lo.append(low)
-            hi.append(high)
-        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=strategy,
-                    color=f"C{k}", linestyle="none")
-    ax.set_xticks(range(len(faults)), faults, rotation=20, ha="right")
-    ax.set_xlabel("fault profile")
+    fig, ax = plt.subplots(figsize=(max(7.5, 0.8 * len(faults) + 3), 4.6))
+    _estimate_points(ax, at, strategies, faults, "score", 1.0, "{:.0f}")
     ax.set_ylabel("referee score, 2024 rules (points)")
     ax.set_title("RoboCup@Work score against faults (mean, t 95 % CI)")
     ax.grid(alpha=0.3)
-    _legend_below(ax, len(strategies))
     fig.tight_layout()
     paths.append(out / PLOTS[3])
     fig.savefig(paths[-1], dpi=110)
