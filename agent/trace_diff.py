@@ -19,6 +19,9 @@ and on BOTH sides:
   `(watch facts)` a modify is `<== f-N (t ... (slot old) ...)` followed by
   `==> f-N (t ... (slot new) ...)`, which becomes a retract and an assert of the same
   text; both go. (A slot the change added, such as a `holds` kept by new rules.)
+- a run of consecutive asserts of an `unordered` template is compared as a sorted list
+  of texts, the fact ids staying where they are (facts asserted in an order that does
+  not matter, e.g. `path-length` facts read from a cache in another order).
 
 What remains must be equal, event for event; `diff_traces` reports the differences.
 """
@@ -44,6 +47,7 @@ class TraceRules:
     ignore_rules: frozenset[str] = frozenset()
     rules_by_name: frozenset[str] = frozenset()
     ignore_slots: tuple[tuple[str, str], ...] = ()
+    unordered: frozenset[str] = frozenset()
 
     @staticmethod
     def slot(spec: str) -> tuple[str, str]:
@@ -120,7 +124,32 @@ def normalise(events: Iterable[dict[str, Any]], rules: TraceRules,
                 dropped += 2
                 continue
         out.append(event)
-    return out, dropped
+    return _sort_runs(out, rules.unordered), dropped
+
+
+def _template(event: dict[str, Any]) -> str | None:
+    if event.get("kind") != "assert":
+        return None
+    match = re.match(r"\(([^\s()]+)", str(event.get("text", "")))
+    return match.group(1) if match else None
+
+
+def _sort_runs(events: list[dict[str, Any]], templates: frozenset[str]) -> list[dict[str, Any]]:
+    """Sort the texts within each run of consecutive asserts of one of `templates`."""
+    if not templates:
+        return events
+    out = list(events)
+    start = 0
+    while start < len(out):
+        template = _template(out[start])
+        end = start + 1
+        if template in templates:
+            while end < len(out) and _template(out[end]) == template:
+                end += 1
+            texts = sorted(e["text"] for e in out[start:end])
+            out[start:end] = [dict(e, text=x) for e, x in zip(out[start:end], texts, strict=True)]
+        start = end
+    return out
 
 
 def diff_traces(old: Path, new: Path, rules: TraceRules, limit: int = 20) -> TraceDiff:

@@ -4,7 +4,8 @@ OLD is the trace before a change, NEW after it. Renames apply to OLD (whole word
 in keys and values); --ignore-rule drops the firings of rules the change added;
 --rule-by-name compares a rule's firings by name only (its conditions changed);
 --ignore-slot TEMPLATE.SLOT cuts a slot the change added from fact texts and drops
-modifications that changed only that slot. Exit status 1 if the traces differ.
+modifications that changed only that slot; --unordered TEMPLATE compares each run of
+consecutive asserts of TEMPLATE in sorted order. Exit status 1 if the traces differ.
 
 examples:
   youbot-agent trace-diff before/trace.jsonl after/trace.jsonl
@@ -34,6 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="compare firings of RULE by name, not by the facts matched")
     parser.add_argument("--ignore-slot", action="append", default=[], metavar="TEMPLATE.SLOT",
                         help="a slot added by the change: cut it, drop changes of it alone")
+    parser.add_argument("--unordered", action="append", default=[], metavar="TEMPLATE",
+                        help="compare runs of consecutive asserts of TEMPLATE in sorted order")
     parser.add_argument("--limit", type=int, default=10, help="differences to print")
 
 
@@ -48,7 +51,8 @@ def _rules(args: argparse.Namespace) -> TraceRules:
         slots = tuple(TraceRules.slot(s) for s in args.ignore_slot)
     except ValueError as exc:
         raise ConfigError(f"--ignore-slot: {exc}") from None
-    return TraceRules(renames, frozenset(args.ignore_rule), frozenset(args.rule_by_name), slots)
+    return TraceRules(renames, frozenset(args.ignore_rule), frozenset(args.rule_by_name), slots,
+                      frozenset(args.unordered))
 
 
 def run(args: argparse.Namespace) -> int:

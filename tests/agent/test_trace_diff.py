@@ -76,3 +76,13 @@ def test_command_exit_status_and_bad_options(tmp_path: Path, capsys) -> None:
     assert "identical" in capsys.readouterr().out
     assert main(["trace-diff", str(a), str(b), "--ignore-slot", "holds"]) == 1
     assert "template.slot" in capsys.readouterr().err
+
+
+def test_unordered_runs_of_a_template_compare_sorted(tmp_path: Path) -> None:
+    old = [{"kind": "assert", "fact": "f-1", "text": "(path-length (from a) (to b) (cost 1))"},
+           {"kind": "assert", "fact": "f-2", "text": "(path-length (from b) (to a) (cost 1))"},
+           {"kind": "tick"}]
+    new = [dict(old[0], text=old[1]["text"]), dict(old[1], text=old[0]["text"]), old[2]]
+    a, b = _write(tmp_path / "a", old), _write(tmp_path / "b", new)
+    assert not diff_traces(a, b, TraceRules()).identical
+    assert diff_traces(a, b, TraceRules(unordered=frozenset({"path-length"}))).identical
