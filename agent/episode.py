@@ -199,7 +199,7 @@ class Episode:
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
         interrupts.raise_pending()
-        self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
+        self.world = World(arena=self.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
         # domains.task_world does for the fact base (k counts per type across placements).

@@ -31,7 +31,8 @@ INSERT_MIN_PITCH = math.radians(150)
 CONTAINER_BAND_Y = (-0.32, 0.32)
 
 
-def _corners(x: float, y: float, yaw: float, sx: float, sy: float) -> np.ndarray:
+def corners(x: float, y: float, yaw: float, sx: float, sy: float) -> np.ndarray:
+    """The four corners of an sx x sy rectangle centred at (x, y), its x axis at yaw."""
     c, s = math.cos(yaw), math.sin(yaw)
     pts = [(u, v) for u, v in ((sx / 2, sy / 2), (-sx / 2, sy / 2), (-sx / 2, -sy / 2),
                                (sx / 2, -sy / 2))]
@@ -80,6 +81,14 @@ def _insertable(bx: float, by: float, top: float, byaw: float) -> bool:
     return any(ik.solve(bx, by, top + 0.05, byaw, float(p), top).ok for p in pitches)
 
 
+def footprint(x: float, y: float, yaw: float, otype) -> np.ndarray:
+    """The area an object of `otype` at (x, y, yaw) keeps clear of others: GAP all round,
+    and room for the open fingers beside a graspable object."""
+    sx, sy, _ = otype.size
+    width = sy if otype.container else jaw_envelope(sy)
+    return corners(x, y, yaw, sx + GAP, width + GAP)
+
+
 def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray],
           reach_container: bool = True):
     """(world pose, padded footprint) if an object of type t fits at this base-frame pose."""
@@ -89,11 +98,9 @@ def _fits(place, t, bx: float, by: float, byaw: float, taken: list[np.ndarray],
     z = table.height + sz / 2
     wx, wy = place.x + c * bx - s * by, place.y + s * bx + c * by
     wyaw = math.atan2(math.sin(place.theta + byaw), math.cos(place.theta + byaw))
-    if not _inside(table, _corners(wx, wy, wyaw, sx, sy), EDGE_MARGIN):
+    if not _inside(table, corners(wx, wy, wyaw, sx, sy), EDGE_MARGIN):
         return None
-    # Keep room for the open fingers beside a graspable object.
-    width = sy if t.container else jaw_envelope(sy)
-    pts = _corners(wx, wy, wyaw, sx + GAP, width + GAP)
+    pts = footprint(wx, wy, wyaw, t)
     if any(_overlap(pts, q) for q in taken):
         return None
     if not t.container:

@@ -101,6 +101,11 @@ def rest_rotation(otype) -> tuple[float, float, float, float]:
     return (0.0, 0.0, 0.0, 1.0)
 
 
+def rest_orientation(otype, yaw: float) -> tuple[float, float, float, float]:
+    """Orientation of an object of `otype` resting on a flat surface, long axis at `yaw`."""
+    return p.multiplyTransforms((0, 0, 0), quat_yaw(yaw), (0, 0, 0), rest_rotation(otype))[1]
+
+
 def long_axis(otype) -> np.ndarray:
     """The body-frame vector that points along the object's x (its long axis) at rest."""
     if otype.shape == "cylinder" and otype.axis == "x":
@@ -142,7 +147,7 @@ def _shapes(client: int, otype):
 def spawn_object(client: int, otype, x: float, y: float, z: float, yaw: float) -> int:
     """Create an object of catalogue type `otype` resting with its centre at (x, y, z)."""
     col, vis, rgba = _shapes(client, otype)
-    orn = p.multiplyTransforms((0, 0, 0), quat_yaw(yaw), (0, 0, 0), rest_rotation(otype))[1]
+    orn = rest_orientation(otype, yaw)
     body = p.createMultiBody(otype.mass_kg, col, vis, (x, y, z), orn, physicsClientId=client)
     p.changeVisualShape(body, -1, rgbaColor=rgba, physicsClientId=client)
     p.changeDynamics(body, -1, lateralFriction=1.0, spinningFriction=0.001,

@@ -35,10 +35,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--objects", nargs="*", default=["S1=R20,M20,F20_20_B",
                                                           "S2=S40_40_G,M30", "S4=M20_100"])
     args = parser.parse_args(argv)
+    from domains.arena import load_arena
     from sim.world import World
 
     try:
-        with World(arena=args.arena, mode="kinematic", seed=args.seed) as w:
+        with World(arena=load_arena(args.arena), mode="kinematic", seed=args.seed) as w:
             w.populate(_parse_objects(args.objects))
             path = w.snapshot(args.out, view=args.view, width=args.width, height=args.height)
     except AgentError as exc:

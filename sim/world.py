@@ -7,7 +7,9 @@ collision-checked path by resetting its joints, arm joints move at their velocit
 limits in sim time, a held object follows the palm, a released one drops onto
 whatever is below it and rides along when that is the robot's platform.
 `World.step()` ticks every controller once, then physics (or the kinematic
-update), then the faults. Same inputs and seed give the same states
+update), then the faults. The arena is a `domains.arena.Arena` the caller loaded
+(the episode loads it once for the fact base, the planner and the world). Same inputs
+and seed give the same states
 (`state_hash`); `rebuild()` resets the simulation and builds everything again.
 """
 
@@ -24,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 
-from domains.arena import load_arena
+from domains.arena import Arena, load_arena
 from domains.catalogue import load_catalogue
 from domains.errors import SimError
 from sim import camera as cam
@@ -37,7 +39,7 @@ from sim.faults import FaultProfile, FaultSampler, load_profile
 from sim.gripper import Gripper
 from sim.monitors import GraspMonitor, Laser, Odometry, PlatformMonitor
 from sim.perception import Perception
-from sim.placement import table_poses
+from sim.placement import footprint, table_poses
 from sim.robot import Pose, Robot, yaw_of
 
 DT = 1.0 / 240.0
@@ -76,15 +78,18 @@ class FaultEvent:
 class World:
     """Arena + youBot + objects in one PyBullet client (never a module global)."""
 
-    def __init__(self, arena: str = "2015", mode: str = "dynamic", seed: int = 0,
+    def __init__(self, arena: Arena | None = None, mode: str = "dynamic", seed: int = 0,
                  faults: str | FaultProfile = "none", gui: bool = False,
                  start: str = "START", finger_travel: float = m.FINGER_TRAVEL) -> None:
+        """`arena`: a loaded `Arena` (None: the default arena, `load_arena()`)."""
         if mode not in MODES:
             raise SimError(f"unknown fidelity mode {mode!r}; known: {', '.join(MODES)}")
+        if arena is not None and not isinstance(arena, Arena):
+            raise SimError(f"World takes an Arena (domains.arena.load_arena), got {arena!r}")
         self.mode = mode
         self.seed = int(seed)
         self.profile = load_profile(faults) if isinstance(faults, str) else faults
-        self.arena = load_arena(arena)
+        self.arena = arena if arena is not None else load_arena()
         self.catalogue = load_catalogue()
         if start not in self.arena.places:
             raise SimError(f"start place {start!r} is not in arena {self.arena.name}")
@@ -165,7 +170,7 @@ class World:
                 if name is None:
                     raise SimError(f"unknown object type {token!r} for place {place_name}")
                 types.append(self.catalogue[name])
-            taken = [self._footprint(o) for o in self.objects.values()
+            taken = [self.footprint(o) for o in self.objects.values()
                      if self.object_place(o.name) == place_name]
             poses = table_poses(place, types, self.placement_rng, taken)
             for otype, (x, y, z, yaw) in zip(types, poses, strict=True):
@@ -179,15 +184,10 @@ class World:
             self._initial.append((place_name, [t.name for t in types]))
         return made
 
-    def _footprint(self, obj: SimObject) -> np.ndarray:
-        from sim.grasp import jaw_envelope
-        from sim.placement import GAP, _corners
-
+    def footprint(self, obj: SimObject) -> np.ndarray:
+        """The area `obj` keeps clear where it stands now (`sim.placement.footprint`)."""
         pose = self.object_pose(obj.name)
-        otype = self.catalogue[obj.type]
-        sx, sy, _ = otype.size
-        width = sy if otype.container else jaw_envelope(sy)
-        return _corners(pose.x, pose.y, pose.yaw, sx + GAP, width + GAP)
+        return footprint(pose.x, pose.y, pose.yaw, self.catalogue[obj.type])
 
     # --- stepping -----------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -256,8 +256,7 @@ class World:
         """Set-up: put an object straight onto a platform slot (it rides along)."""
         otype = self.catalogue[self.objects[name].type]
         pose = self.robot.slot_pose(slot)
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, pose.yaw)
         p.resetBasePositionAndOrientation(self.objects[name].body,
                                           (pose.x, pose.y, pose.z + otype.size[2] / 2 + 0.001),
                                           orn, physicsClientId=self.client)
@@ -380,8 +379,7 @@ class World:
                     and self._over_table(table, pose.x, pose.y):
                 support_z = table.height
         z = max(support_z, 0.0) + otype.size[2] / 2
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, pose.yaw)
         p.resetBasePositionAndOrientation(obj.body, (pose.x, pose.y, z), orn, physicsClientId=c)
         if hit[0] == self.robot.body:
             bpos, born = self.robot.link_pose("base_link")
@@ -463,8 +461,7 @@ class World:
         sx, sy = m.SLOT_XY[slot]
         x, y, _ = self.robot.base_to_world(sx - 0.30, sy)
         yaw = self.robot.base_pose()[2]
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, yaw)
         p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
                                           physicsClientId=self.client)
         self.fault_event("platform_drop", f"{name} from {slot}", obj=name)
@@ -497,14 +494,13 @@ class World:
         options = sorted(t for t in self.arena.tables() if t not in (src, here, goal))
         dest = options[int(rng.integers(len(options)))]
         otype = self.catalogue[self.objects[name].type]
-        taken = [self._footprint(o) for o in self.objects.values()
+        taken = [self.footprint(o) for o in self.objects.values()
                  if o.name != name and self.object_place(o.name) == dest]
         try:
             (x, y, z, yaw), = table_poses(self.arena.places[dest], [otype], rng, taken)
         except SimError:
             return
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, yaw)
         p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
                                           physicsClientId=self.client)
         self.fault_event("object_moved", f"{name} from {src} to {dest}", obj=name)

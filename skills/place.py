@@ -15,7 +15,7 @@ from typing import ClassVar
 
 from domains.errors import SimError, SkillError
 from sim.grasp import release_tcp_z
-from sim.placement import GAP, _corners, table_poses
+from sim.placement import GAP, corners, table_poses
 from sim.robot import Pose
 from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
@@ -52,8 +52,8 @@ class Place(ManipulationSkill):
         w = self.world
         otype = w.catalogue[w.objects[self.held_name].type]
         table = self.location.table
-        taken = [_corners(s.pose.x, s.pose.y, s.pose.yaw, w.catalogue[s.type].size[0] + GAP,
-                          w.catalogue[s.type].size[1] + GAP)
+        taken = [corners(s.pose.x, s.pose.y, s.pose.yaw, w.catalogue[s.type].size[0] + GAP,
+                         w.catalogue[s.type].size[1] + GAP)
                  for s in self.memory.at(self.location.name)]
         # keyed by what it is for (common random numbers), not by the sim step
         n = w.faults.occurrence("place_spot", self.held_name, self.location.name)

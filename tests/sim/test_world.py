@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from agent.bench import sim as bench
+from domains.arena import load_arena
 from domains.errors import SimError
 from sim.world import World
 
@@ -153,3 +154,11 @@ def test_kinematic_release_just_inside_a_table_top_lands_on_the_table():
         w.on_release(name)
         assert w.object_place(name) == "S1"
         assert w.object_pose(name).z > table.height
+
+
+def test_world_takes_the_arena_object_it_is_given_not_a_name():
+    arena = load_arena("2015")
+    with World(arena=arena, mode="kinematic", seed=0) as w:
+        assert w.arena is arena
+    with pytest.raises(SimError, match="takes an Arena"):
+        World(arena="2015")
