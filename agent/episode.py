@@ -71,6 +71,8 @@ class EpisodeSummary:
     planning_time_s: float
     rules_time_s: float
     plans: int
+    repairs: int  # failures / mismatches handled without a replan (plan-repair facts)
+    plan_changed: int  # actions differing between old and new remaining plans, summed
     task: str
     strategy: str
     faults: str
@@ -97,6 +99,7 @@ class EpisodeSummary:
             ("actions executed", str(self.actions)),
             ("failed actions", str(self.failed_actions)),
             ("plans / replans", f"{self.plans} / {self.replans}"),
+            ("repairs / plan changes", f"{self.repairs} / {self.plan_changed} actions"),
             ("planning time", f"{self.planning_time_s:.2f} s"),
             ("rules time", f"{self.rules_time_s:.2f} s"),
         ]
@@ -179,7 +182,8 @@ class Episode:
             self._plans_seen += 1
             self._emit("plan", goal=call.goal_id, status=call.status, outcome=call.outcome,
                        cost=call.cost, length=call.length, config=call.config,
-                       reason=call.reason, wall_planning_s=round(call.wall_s, 4))
+                       reason=call.reason, changed=call.changed,
+                       wall_planning_s=round(call.wall_s, 4))
         events = self.world.events
         while self._faults_seen < len(events):
             fault = events[self._faults_seen]
@@ -338,7 +342,10 @@ class Episode:
             replans=sum(1 for g in kb.goals if g.parent is not None),
             planning_time_s=round(planning_s, 4),
             rules_time_s=round(max(self.rules_wall_s - planning_s, 0.0), 4),
-            plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
+            plans=sum(1 for c in calls if c.outcome == "EXPANDED"),
+            repairs=kb.repairs,
+            plan_changed=kb.repair_changed + sum(c.changed or 0 for c in calls),
+            task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
             message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
         if self.out is not None:

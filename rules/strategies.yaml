@@ -26,3 +26,8 @@ rules-only:
   expansion: rules
   files: [strategies/rules-only.clp, strategies/give-up-after-k.clp]
   params: {max-goals: 10, give-up-after: 3, max-actions: 200}
+revalidate-suffix:
+  description: after a failure or mismatch, simulate the remaining plan; continue, splice one local repair, or replan
+  expansion: planner
+  files: [strategies/replan-on-failure.clp, strategies/revalidate-suffix.clp]
+  params: {max-goals: 10, max-repairs: 2}

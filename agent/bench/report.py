@@ -31,13 +31,14 @@ KEY_COLUMNS: tuple[str, ...] = ("task_index", "strategy", "faults", "seed")
 RESULT_COLUMNS: tuple[str, ...] = (
     "task_index", "task", "strategy", "faults", "seed", "mode", "status", "goals_total",
     "goals_achieved", "sim_time_s", "distance_m", "actions", "failed_actions", "replans",
-    "plans", "fault_events", "message",
+    "plans", "repairs", "plan_changed", "fault_events", "message",
 )
 TIMING_COLUMNS: tuple[str, ...] = (
     *KEY_COLUMNS, "wall_time_s", "setup_s", "planning_time_s", "rules_time_s", "cpu_time_s",
 )
 INT_COLUMNS = frozenset({"task_index", "seed", "goals_total", "goals_achieved", "actions",
-                         "failed_actions", "replans", "plans", "fault_events"})
+                         "failed_actions", "replans", "plans", "repairs", "plan_changed",
+                         "fault_events"})
 FLOAT_COLUMNS = frozenset({"sim_time_s", "distance_m", "wall_time_s", "setup_s",
                            "planning_time_s", "rules_time_s", "cpu_time_s"})
 RESULTS_FILE = "results.csv"

@@ -7,7 +7,10 @@ Runs every combination task x strategy x fault profile x seed as one episode
   results.csv   one row per episode with what the seeds determine: task_index, task,
                 strategy, faults, seed, mode, status, goals_total, goals_achieved,
                 sim_time_s, distance_m, actions, failed_actions, replans, plans,
-                fault_events, message. Rows sorted by task index, strategy, fault
+                repairs (failures and mismatches handled without a replan: replans
+                avoided), plan_changed (actions that differ between the old and the
+                new remaining plan, summed over repairs and replans after a failure:
+                plan stability), fault_events, message. Rows sorted by task index, strategy, fault
                 level, seed. Rerunning with the same arguments reproduces this file
                 byte for byte, on any backend and any number of workers
                 (check with --compare A B).
@@ -97,6 +100,7 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
     except Exception as exc:  # a crashed episode is a result, never the end of the sweep
         row.update(status="ERROR", goals_total=0, goals_achieved=0, sim_time_s=0.0,
                    distance_m=0.0, actions=0, failed_actions=0, replans=0, plans=0,
+                   repairs=0, plan_changed=0,
                    fault_events=0, message=f"{type(exc).__name__}: {exc}".replace("\n", " "),
                    wall_time_s=0.0, setup_s=round(time.perf_counter() - start, 3),
                    planning_time_s=0.0, rules_time_s=0.0,
@@ -107,7 +111,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                goals_achieved=summary.goals_achieved, sim_time_s=float(summary.sim_time_s),
                distance_m=float(summary.distance_m), actions=summary.actions,
                failed_actions=summary.failed_actions, replans=summary.replans,
-               plans=summary.plans, fault_events=summary.fault_events,
+               plans=summary.plans, repairs=summary.repairs,
+               plan_changed=summary.plan_changed, fault_events=summary.fault_events,
                message=summary.message.replace("\n", " "),
                wall_time_s=float(summary.wall_time_s),
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
@@ -131,7 +136,8 @@ def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
     return {"task_index": job.task_index, "task": job.task, "strategy": job.strategy,
             "faults": job.faults, "seed": job.seed, "mode": job.mode, "status": "ERROR",
             "goals_total": 0, "goals_achieved": 0, "sim_time_s": 0.0, "distance_m": 0.0,
-            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "fault_events": 0,
+            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "repairs": 0,
+            "plan_changed": 0, "fault_events": 0,
             "message": f"{type(exc).__name__}: {exc}".replace("\n", " "),
             "wall_time_s": 0.0, "setup_s": 0.0, "planning_time_s": 0.0, "rules_time_s": 0.0,
             "cpu_time_s": 0.0}

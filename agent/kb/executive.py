@@ -28,6 +28,7 @@ from agent.kb.gateway import Gateway, clips_string
 from agent.kb.pddl_facts import DomainModel, load_domain
 from agent.kb.snapshot import assert_domain, assert_world, dump, restore
 from agent.kb.strategies import Strategy, get_strategy
+from agent.kb.suffix import suffix_check
 from domains.errors import RulesError, SkillError
 from domains.paths import domain_dir
 from domains.skill_contract import Observation, SkillRequest, SkillResult
@@ -57,6 +58,8 @@ class ExecutiveStatus:
     task_goals: tuple[dict[str, Any], ...]
     pending: tuple[SkillRequest, ...]
     actions_final: int
+    repairs: int = 0  # plan-repair facts whose path is not REPLAN (replans avoided)
+    repair_changed: int = 0  # actions those repairs changed (plan stability)
 
     @property
     def done(self) -> bool:
@@ -93,6 +96,7 @@ class Executive:
                                           config=planner_config, replan_config=replan_config,
                                           time_limit_s=time_limit_s)
         self.gateway.set_handler("plan-goal", self.expansion)
+        self.gateway.set_handler("suffix-check", self._suffix_check)
         self.gateway.load(self.strategy.rule_files())
         self.gateway.reset()
         self._issued: dict[int, SkillRequest] = {}
@@ -120,6 +124,14 @@ class Executive:
             return
         self._last_event[key] = event
         self.events.append(event)
+
+    def _suffix_check(self, plan_id: Any, *edits: Any) -> str:
+        """`(suffix-check ?plan-id $?edits)`: edits arrive as strings or multifields."""
+        flat: list[str] = []
+        for edit in edits:
+            flat.extend(str(e) for e in edit) if isinstance(edit, list | tuple) else \
+                flat.append(str(edit))
+        return clips_string(suffix_check(self.gateway, int(plan_id), flat))
 
     # ---- lifecycle ----
     def start(self, task_or_world: Any) -> None:
@@ -207,13 +219,14 @@ class Executive:
         task_goals = tuple({k: (v if not hasattr(v, "strip") else str(v))
                             for k, v in dict(f).items()} for f in gw.facts("task-goal"))
         finals = sum(1 for f in gw.facts("plan-action") if f["state"] == "FINAL")
+        local = [int(f["changed"]) for f in gw.facts("plan-repair") if f["path"] != "REPLAN"]
         return ExecutiveStatus(
             state=str(task["state"]) if task is not None else "NOT-STARTED",
             message=str(task["message"]) if task is not None else "",
             goals=tuple(sorted(goals, key=lambda g: g.id)),
             task_goals=tuple(sorted(task_goals, key=lambda t: t["id"])),
             pending=tuple(self._issued.values()),
-            actions_final=finals,
+            actions_final=finals, repairs=len(local), repair_changed=sum(local),
         )
 
     def new_events(self) -> list[dict[str, Any]]:

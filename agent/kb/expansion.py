@@ -21,6 +21,7 @@ import clips
 
 from agent.kb.gateway import Gateway, clips_string
 from agent.kb.snapshot import planning_world
+from agent.kb.suffix import plan_difference
 from domains.errors import AgentError
 
 log = logging.getLogger(__name__)
@@ -48,6 +49,7 @@ class PlanCall:
     wall_s: float
     reason: str = ""
     config: str = ""
+    changed: int | None = None  # a replan after a FAILED goal: actions differing (plan stability)
 
 
 @dataclass
@@ -88,15 +90,30 @@ class PlannerExpansion:
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
         if status == "solved" and result.valid:
+            old = self._failed_parent_suffix(goal[0]["parent"]) if replan else None
             self._assert_plan(goal_id, result, task_goal_ids)
+            new = [(a.name, *a.args) for a in result.plan]
             call = PlanCall(goal_id, status, "EXPANDED", result.cost, len(result.plan),
-                            result.planning_time_s, wall, config=config)
+                            result.planning_time_s, wall, config=config,
+                            changed=None if old is None else plan_difference(old, new))
             return "EXPANDED", f"plan of {len(result.plan)} actions, cost {result.cost}", call
         outcome = OUTCOMES.get(status, "FAILED")
         reason = result.reason or ("plan failed validation" if status == "solved" else status)
         call = PlanCall(goal_id, status, outcome, None, 0, result.planning_time_s, wall, reason,
                         config)
         return outcome, f"planner {status}: {reason}", call
+
+    def _failed_parent_suffix(self, parent: Any) -> list[tuple[str, ...]] | None:
+        """The actions of a FAILED parent goal's plans that never reached FINAL (None when
+        the parent did not fail, e.g. a continuation after a completed goal)."""
+        gw = self.gateway
+        if not any(f["outcome"] == "FAILED" for f in gw.find("goal", id=int(parent))):
+            return None
+        rows = sorted((float(f["order"]), int(f["id"]),
+                       (str(f["action-name"]), *(str(v) for v in f["param-values"])))
+                      for f in gw.facts("plan-action")
+                      if int(f["goal-id"]) == int(parent) and f["state"] != "FINAL")
+        return [action for _o, _i, action in rows]
 
     def _assert_plan(self, goal_id: int, result: Any, task_goal_ids: list[int]) -> None:
         gw = self.gateway

@@ -39,6 +39,8 @@ PYTHON_FUNCTIONS: dict[str, str] = {
     "log-info": "log a message from the rules (logger agent.rules)",
     "now": "seconds since the gateway was created (float)",
     "trace-event": "record a lifecycle change (goal, plan-action, task) for the trace",
+    "suffix-check": "simulate plan ?p's remaining actions with edits from the beliefs over the "
+                    "domain-* facts; \"\" if valid, else why not (agent/kb/suffix.py)",
 }
 
 _ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")

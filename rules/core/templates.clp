@@ -183,3 +183,20 @@
   (multislot args (type SYMBOL))
   (slot goal-id (type INTEGER SYMBOL) (default nil))
   (slot handled (type SYMBOL) (allowed-symbols FALSE TRUE) (default FALSE)))
+
+;;; ---- plan repair (rules/strategies/revalidate-suffix.clp) ----
+(deftemplate plan-repair
+  "What a strategy did about one failure or belief mismatch of a plan: the path it took
+  (CONTINUE: the remaining plan is still valid; RETRY, PERCEIVE, SUBSTITUTE, FETCH,
+  SKIP-LOST: a local repair spliced in; REPLAN: none worked) and how many actions differ
+  between the old and the new remaining plan (plan stability; a REPLAN's count is in the
+  trace's plan event, known only once the planner answered)."
+  (slot id (type INTEGER))
+  (slot goal-id (type INTEGER))
+  (slot plan-id (type INTEGER))
+  (slot trigger (type SYMBOL) (allowed-symbols FAILURE MISMATCH))
+  (slot action-id (type INTEGER) (default 0))
+  (slot path (type SYMBOL)
+        (allowed-symbols CONTINUE RETRY PERCEIVE SUBSTITUTE FETCH SKIP-LOST REPLAN))
+  (slot changed (type INTEGER) (default 0))
+  (slot detail (type STRING) (default "")))
