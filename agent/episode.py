@@ -28,6 +28,7 @@ from agent.kb.observe import gripper_observation, location_observation, platform
 from agent.kb.snapshot import planning_world
 from agent.trace import TraceWriter
 from domains.errors import AgentError
+from domains.experience import Experience
 from domains.skill_contract import Observation, SkillRequest
 from domains.task import Task
 
@@ -53,6 +54,7 @@ class EpisodeConfig:
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
+    experience: Experience | None = None  # counts the fact base starts from (--experience)
 
 
 @dataclass
@@ -83,6 +85,8 @@ class EpisodeSummary:
     trace_events: int = 0
     fault_events: int = 0
     files: dict[str, str] = field(default_factory=dict)
+    # this episode's own attempt / failure counts, one dict per (action, place, kind)
+    experience: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dict (wall-clock keys start with `wall`)."""
@@ -140,7 +144,8 @@ class Episode:
             self.world.populate({self.task.goal[0].place: [self.world.catalogue.cavity_plate()]})
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
-                                   time_limit_s=config.planner_time_limit_s)
+                                   time_limit_s=config.planner_time_limit_s,
+                                   experience=config.experience)
         self.out = Path(config.out) if config.out is not None else None
         self.trace: TraceWriter | None = None
         if self.out is not None:
@@ -347,10 +352,18 @@ class Episode:
             plan_changed=kb.repair_changed + sum(c.changed or 0 for c in calls),
             task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
-            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events),
+            experience=self._experience_delta())
         if self.out is not None:
             summary.files = self._write_outputs(summary)
         return summary
+
+    def _experience_delta(self) -> list[dict[str, Any]]:
+        """What this episode added to the experience counts, sorted."""
+        start = self.config.experience or Experience()
+        delta = self.executive.experience_now().minus(start)
+        return [{"action": a, "place": p, "kind": k, "attempts": n, "failures": f}
+                for (a, p, k), (n, f) in sorted(delta.items())]
 
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
         import json

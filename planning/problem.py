@@ -224,3 +224,57 @@ def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
         ")",
     ])
     return ProblemText(body + "\n", assignment, containers, locations)
+
+
+# ---- failure-aware costs ----
+PRIOR_FAILURES = 0.25  # Beta prior: a pseudo-failures, b pseudo-successes: mean 5 %, weight 5
+PRIOR_SUCCESSES = 4.75
+FAILURE_COST = 10  # cost units one failed move costs beyond its attempt (waiting, recovery)
+
+
+def failure_rate(attempts: int, failures: int, prior: tuple[float, float] = (
+        PRIOR_FAILURES, PRIOR_SUCCESSES)) -> float:
+    """The posterior mean failure probability under a Beta(a, b) prior."""
+    a, b = prior
+    return (failures + a) / (attempts + a + b)
+
+
+def expected_costs(costs: Costs, counts: Mapping[tuple[str, str, str], tuple[int, int]],
+                   failure_cost: float = FAILURE_COST,
+                   prior: tuple[float, float] = (PRIOR_FAILURES, PRIOR_SUCCESSES),
+                   ) -> dict[tuple[str, str], int]:
+    """Navigation costs turned into expected costs from experience counts.
+
+    `counts` maps (action, place, kind) -> (attempts, failures) (domains.experience).
+    A move into place `b` fails with the posterior mean p of the `move_base_safe`
+    counts at `b` (pooled over kinds); retried until it succeeds it takes 1 / (1 - p)
+    attempts on average, each failure costing `failure_cost` on top. The domain's
+    path lengths stand for a place that fails at the prior mean p0, so
+
+        cost(a -> b) = path(a, b) * (1 - p0) / (1 - p)
+                       + failure_cost * (p / (1 - p) - p0 / (1 - p0))
+
+    rounded to an integer >= 0 (Fast Downward's costs are integers; halves round up).
+    A place without counts has p = p0 and keeps its cost exactly, so the planner only
+    changes its plans where experience says a place fails more (or less) than the
+    prior expects. Self moves keep their cost.
+    Only moves carry a function cost in the domain, so only they can be priced; the
+    assignment of instances to goals is unchanged (in a balanced BTT every instance is
+    needed anyway)."""
+    norm = normalise_costs(costs)
+    p0 = failure_rate(0, 0, prior)
+    pooled: dict[str, tuple[int, int]] = {}
+    for (action, place, _kind), (attempts, failures) in counts.items():
+        if action != "move_base_safe":
+            continue
+        n, f = pooled.get(pddl_name(place), (0, 0))
+        pooled[pddl_name(place)] = (n + int(attempts), f + int(failures))
+    out: dict[tuple[str, str], int] = {}
+    for (a, b), cost in norm.items():
+        if a == b:
+            out[(a, b)] = cost
+            continue
+        p = failure_rate(*pooled.get(b, (0, 0)), prior=prior)
+        value = cost * (1 - p0) / (1 - p) + failure_cost * (p / (1 - p) - p0 / (1 - p0))
+        out[(a, b)] = max(int(value + 0.5), 0)
+    return out

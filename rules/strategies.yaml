@@ -31,3 +31,13 @@ revalidate-suffix:
   expansion: planner
   files: [strategies/replan-on-failure.clp, strategies/revalidate-suffix.clp]
   params: {max-goals: 10, max-repairs: 2}
+learned-costs:
+  description: replan on failure, planning with expected navigation costs learned from the experience counts (failure rate per place, Beta prior)
+  expansion: planner
+  files: [strategies/replan-on-failure.clp, strategies/learned-costs.clp]
+  params: {max-goals: 10, cost-model: expected, failure-cost: 10}
+revalidate-learned:
+  description: hybrid; revalidate-suffix's local repairs for cheap recoveries, the planner with learned expected costs only when no repair works
+  expansion: planner
+  files: [strategies/replan-on-failure.clp, strategies/revalidate-suffix.clp, strategies/learned-costs.clp]
+  params: {max-goals: 10, max-repairs: 2, cost-model: expected, failure-cost: 10}

@@ -43,6 +43,24 @@ class FaultProfile:
     blocked_path: float = 0.0
     blocked_duration_s: float = 30.0
     object_moved: float = 0.0
+    # place-dependent rates: ((PLACE, ((fault, rate), ...)), ...), overriding the rates
+    # above at that place (faults.yaml `places:`; PLACE_FAULTS lists which faults may vary)
+    places: tuple[tuple[str, tuple[tuple[str, float], ...]], ...] = ()
+
+    def rate(self, fault: str, place: str | None) -> float:
+        """The rate of `fault` at `place` (the profile's own rate unless `places` sets one)."""
+        if place is not None:
+            for name, rates in self.places:
+                if name == place.upper():
+                    for key, value in rates:
+                        if key == fault:
+                            return value
+        return float(getattr(self, fault))
+
+
+# Faults whose rate may depend on the place (faults.yaml `places:`): where the object
+# is grasped, where it is perceived, the base goal a path leads to.
+PLACE_FAULTS = ("grasp_slip", "perception_miss", "blocked_path")
 
 
 def _faults_file() -> Path:
@@ -54,12 +72,15 @@ def _profiles(path: Path) -> dict[str, FaultProfile]:
     data = load_yaml(path, "fault profiles")
     if not isinstance(data, dict) or not isinstance(data.get("profiles"), dict):
         raise ConfigError(f"{path}: expected a mapping with 'profiles'")
-    known = {f.name for f in fields(FaultProfile)} - {"name"}
+    known = {f.name for f in fields(FaultProfile)} - {"name", "places"}
     out = {}
     for name, spec in data["profiles"].items():
         if not isinstance(spec, dict):
             raise ConfigError(f"{path}: profiles.{name}: expected a mapping")
-        values = {}
+        values: dict[str, object] = {}
+        spec = dict(spec)
+        if "places" in spec:
+            values["places"] = _place_rates(spec.pop("places"), f"{path}: profiles.{name}")
         for key, value in spec.items():
             if key not in known:
                 raise ConfigError(f"{path}: profiles.{name}.{key}: unknown fault "
@@ -73,6 +94,28 @@ def _profiles(path: Path) -> dict[str, FaultProfile]:
             values[key] = float(value)
         out[str(name)] = FaultProfile(name=str(name), **values)
     return out
+
+
+def _place_rates(spec: object, where: str) -> tuple[tuple[str, tuple[tuple[str, float], ...]],
+                                                    ...]:
+    """`places: {S3: {grasp_slip: 0.4}}` -> the FaultProfile.places tuple (validated)."""
+    if not isinstance(spec, dict):
+        raise ConfigError(f"{where}.places: expected a mapping PLACE -> {{fault: rate}}")
+    out = []
+    for place, rates in spec.items():
+        if not isinstance(rates, dict) or not rates:
+            raise ConfigError(f"{where}.places.{place}: expected a mapping fault -> rate")
+        items = []
+        for key, value in rates.items():
+            if key not in PLACE_FAULTS:
+                raise ConfigError(f"{where}.places.{place}.{key}: not a place-dependent fault "
+                                  f"(those are: {', '.join(PLACE_FAULTS)})")
+            if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value <= 1:
+                raise ConfigError(f"{where}.places.{place}.{key}: expected a probability in "
+                                  f"0..1, got {value!r}")
+            items.append((str(key), float(value)))
+        out.append((str(place).upper(), tuple(items)))
+    return tuple(out)
 
 
 def profile_names(path: Path | None = None) -> list[str]:
@@ -125,7 +168,8 @@ class FaultSampler:
         """For the next sighting of `obj` on `place`: (missed, reported type, pose noise)."""
         n = self.occurrence("perceive", obj, place)
         prof = self.profile
-        missed = bool(self.rng("perception_miss", obj, place, n).random() < prof.perception_miss)
+        missed = bool(self.rng("perception_miss", obj, place, n).random()
+                      < prof.rate("perception_miss", place))
         g = self.rng("misclassification", obj, place, n)
         others = [t for t in types if t != true_type]
         wrong = g.random() < prof.misclassification
@@ -136,11 +180,12 @@ class FaultSampler:
         self._decided("perception", (obj, place, n), (missed, reported, noise))
         return missed, reported, noise
 
-    def grasp_slip(self, obj: str) -> float | None:
-        """For the next grasp of `obj`: the TCP travel (m) after which it slips, or None."""
+    def grasp_slip(self, obj: str, place: str | None = None) -> float | None:
+        """For the next grasp of `obj` (at `place`): the TCP travel (m) after which it
+        slips, or None."""
         n = self.occurrence("grasp", obj)
         g = self.rng("grasp_slip", obj, n)
-        slip = g.random() < self.profile.grasp_slip
+        slip = g.random() < self.profile.rate("grasp_slip", place)
         travel = float(g.uniform(*SLIP_TRAVEL)) if slip else None
         self._decided("grasp_slip", (obj, n), travel)
         return travel
@@ -177,7 +222,7 @@ class FaultSampler:
         """For the next base goal to `goal`: whether an obstacle appears, where (0..1)."""
         n = self.occurrence("base_goal", goal)
         g = self.rng("blocked_path", goal, n)
-        hit = bool(g.random() < self.profile.blocked_path)
+        hit = bool(g.random() < self.profile.rate("blocked_path", goal))
         where = float(g.uniform(0.35, 0.65))
         self._decided("blocked_path", (goal, n), (hit, where))
         return hit, where

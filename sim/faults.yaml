@@ -9,6 +9,10 @@
 #                        blocked_duration_s sim seconds)
 #   object_moved         per base goal: someone moves one object the robot has not handled
 #                        yet from another table
+#   places               place-dependent rates, PLACE: {fault: rate}, overriding the rates
+#                        above at that place, for grasp_slip (where the object is grasped),
+#                        perception_miss (where it is perceived) and blocked_path (the base
+#                        goal the path leads to); the learned-costs profiles below use it
 profiles:
   none:
     perception_miss: 0.0
@@ -50,3 +54,12 @@ profiles:
     blocked_path: 0.15
     blocked_duration_s: 30.0
     object_moved: 0.08
+  # Place-dependent profiles (issue 13: failure-aware costs learned from experience).
+  # Nothing fails anywhere except at S2, which appears in every bench-5 task.
+  blocked-s2:      # 40 % of the drives to S2 meet an obstacle (30 s)
+    blocked_duration_s: 30.0
+    places:
+      S2: {blocked_path: 0.4}
+  grasp-s2:        # 40 % of the grasps at S2 slip during the lift or the transfer
+    places:
+      S2: {grasp_slip: 0.4}

@@ -327,7 +327,7 @@ class World:
         """A grasp was made: forget riding, draw the slip fault."""
         self._riders.pop(name, None)
         self._drops.pop(name, None)
-        travel = self.faults.grasp_slip(name)
+        travel = self.faults.grasp_slip(name, self.object_place(name))
         self._slip = None
         if travel is not None:
             self._slip = (name, travel, self.arm.tcp_world(), 0.0)

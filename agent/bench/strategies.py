@@ -79,6 +79,8 @@ class EpisodeJob:
     budget_s: float = 900.0
     planner_config: str | None = None
     trace_dir: str | None = None  # write trace.jsonl + summary.json there when set
+    # experience counts every episode starts from: ((action, place, kind, attempts, failures),)
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
 
 def run_job(job: EpisodeJob) -> dict[str, Any]:
@@ -90,12 +92,14 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
     }
     try:
         from agent.episode import EpisodeConfig, run_episode
+        from domains.experience import Experience
 
         extra = {"planner_config": job.planner_config} if job.planner_config else {}
+        start_exp = Experience({(a, p, k): (n, f) for a, p, k, n, f in job.experience})
         config = EpisodeConfig(task=job.task, strategy=job.strategy, faults=job.faults,
                                seed=job.seed, mode=job.mode, budget_s=job.budget_s,
                                out=Path(job.trace_dir) if job.trace_dir else None,
-                               pictures=False, **extra)
+                               pictures=False, experience=start_exp, **extra)
         summary = run_episode(config)
     except Exception as exc:  # a crashed episode is a result, never the end of the sweep
         row.update(status="ERROR", goals_total=0, goals_achieved=0, sim_time_s=0.0,
@@ -118,7 +122,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
                planning_time_s=float(summary.planning_time_s),
                rules_time_s=float(summary.rules_time_s),
-               cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
+               cpu_time_s=round(_cpu_seconds() - cpu_start, 3),
+               experience=summary.experience)
     return row
 
 
@@ -188,6 +193,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="sim-time budget per episode in seconds (default 900)")
     parser.add_argument("--planner-config", default=None, metavar="NAME",
                         help="planner configuration for the planner strategies")
+    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+                        help="experience file (JSON): every episode starts from its counts; "
+                             "the sweep's counts are added and saved at the end (created if "
+                             "missing). Seeds it was trained on (same fault profile) may not "
+                             "be test seeds of this sweep")
     parser.add_argument("--traces", action="store_true",
                         help="write each episode's trace.jsonl under DIR/episodes/")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
@@ -212,6 +222,7 @@ class Sweep:
     mode: str
     budget_s: float
     planner_config: str | None = None
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
     def jobs(self, trace_root: Path | None = None) -> list[EpisodeJob]:
         """Every combination, in report order."""
@@ -223,7 +234,8 @@ class Sweep:
                         trace = (str(trace_root / f"t{t}-{strategy}-{faults}-s{seed}")
                                  if trace_root else None)
                         out.append(EpisodeJob(t, task, strategy, faults, seed, self.mode,
-                                              self.budget_s, self.planner_config, trace))
+                                              self.budget_s, self.planner_config, trace,
+                                              self.experience))
         return out
 
 
@@ -277,9 +289,22 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
     if args.budget <= 0:
         raise ConfigError(f"--budget must be > 0, got {args.budget}")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
+    if getattr(args, "experience", None) is not None:
+        from domains.experience import load_experience
+
+        exp = load_experience(args.experience)
+        for profile in args.faults:
+            overlap = sorted(exp.seeds(profile) & set(seeds))
+            if overlap:
+                raise ConfigError(
+                    f"--experience {args.experience}: it was trained on seeds "
+                    f"{', '.join(map(str, overlap))} of fault profile {profile!r}, which this "
+                    f"sweep would test on; keep training and test seeds apart (--first-seed)")
+        experience = tuple((a, p, k, n, f) for (a, p, k), (n, f) in sorted(exp.counts.items()))
     return Sweep(tuple(resolve_tasks(args.tasks, args.task)), tuple(dict.fromkeys(strategies)),
                  tuple(dict.fromkeys(args.faults)), seeds, args.mode, args.budget,
-                 args.planner_config)
+                 args.planner_config, experience)
 
 
 def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
@@ -333,6 +358,38 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
     return [rows[i] for i in sorted(rows)], interrupted
 
 
+def save_sweep_experience(path: Path, sweep: Sweep, rows: list[dict[str, Any]]) -> str:
+    """Add every finished episode's counts (in report order) to the experience file the
+    sweep started from and save it; the header line that says which seeds were which."""
+    from domains.experience import Experience, counts_from_rows, load_experience, save_experience
+
+    before = load_experience(path)
+    trained = sorted(before.seeds())
+    exp = Experience(dict(before.counts), list(before.sources))
+    for row in rows:
+        if row.get("status") == "ERROR":
+            continue
+        exp.add(counts_from_rows(row.get("experience", [])),
+                {"task": row["task"], "faults": row["faults"], "seed": row["seed"],
+                 "strategy": row["strategy"]})
+    save_experience(path, exp)
+    n0 = sum(a for a, _f in before.counts.values())
+    n1 = sum(a for a, _f in exp.counts.values())
+    was = (f"trained on seeds {_span(trained)}" if trained else "empty")
+    return (f"\n- experience {path}: loaded {n0} attempts ({was}); this sweep's seeds "
+            f"{_span(list(sweep.seeds))} are test seeds of the loaded counts and added "
+            f"{n1 - n0} attempts; saved")
+
+
+def _span(seeds: list[int]) -> str:
+    seeds = sorted(set(seeds))
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}..{seeds[-1]}" if len(seeds) > 1 else str(seeds[0])
+    return ", ".join(map(str, seeds))
+
+
 def _header(sweep: Sweep, backend: str, workers: int, elapsed: float, total: int) -> str:
     return "\n".join([
         f"- command: `youbot-agent bench strategies {' '.join(sys.argv[3:])}`"
@@ -377,10 +434,15 @@ def run(args: argparse.Namespace) -> int:
     rows, interrupted = run_sweep(sweep, args.backend, workers, args.out, args.scheduler,
                                   not args.quiet, args.traces)
     elapsed = time.perf_counter() - start
+    experience_line = ""
+    if getattr(args, "experience", None) is not None:
+        experience_line = save_sweep_experience(args.experience, sweep, rows)
+        print(experience_line.lstrip("- "), file=sys.stderr)
     note = (f"INCOMPLETE: interrupted after {len(rows)} of {total} episodes"
             if interrupted else "")
     paths = bench_report.write_report(args.out, rows, order,
-                                      _header(sweep, args.backend, workers, elapsed, total),
+                                      _header(sweep, args.backend, workers, elapsed, total)
+                                      + experience_line,
                                       note, plots=not args.no_plots, workers=workers)
     (args.out / "sweep.json").write_text(json.dumps(
         {**asdict(sweep), "backend": args.backend, "workers": workers,

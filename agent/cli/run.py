@@ -43,6 +43,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="sim-time budget in seconds (default 900)")
     parser.add_argument("--planner-config", default=None,
                         help="planner configuration (see `youbot-agent plan --list-configs`)")
+    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+                        help="experience file (JSON): attempt / failure counts loaded at the "
+                             "start and saved with this episode's counts at the end "
+                             "(created if missing)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
@@ -59,9 +63,12 @@ def run(args: argparse.Namespace) -> int:
         for name, strategy in load_strategies().items():
             print(f"{name:20} {strategy.expansion:8} {strategy.description}")
         return 0
+    from domains.experience import counts_from_rows, load_experience, save_experience
+
+    experience = load_experience(args.experience) if args.experience else None
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
-                           out=args.out, budget_s=args.budget,
+                           out=args.out, budget_s=args.budget, experience=experience,
                            **({"planner_config": args.planner_config}
                               if args.planner_config else {}))
 
@@ -69,5 +76,10 @@ def run(args: argparse.Namespace) -> int:
         print(line, file=sys.stderr, flush=True)
 
     summary = run_episode(config, None if args.quiet else progress)
+    if experience is not None:
+        experience.add(counts_from_rows(summary.experience),
+                       {"task": summary.task, "faults": summary.faults, "seed": summary.seed,
+                        "strategy": summary.strategy})
+        print(f"experience: {save_experience(args.experience, experience)}", file=sys.stderr)
     print(json.dumps(summary.to_json()) if args.json else summary.format())
     return 0 if summary.status == "COMPLETED" else 3

@@ -23,13 +23,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from agent.kb.expansion import PlannerExpansion
+from agent.kb.expansion import PlannerExpansion, experience_counts
 from agent.kb.gateway import Gateway, clips_string
 from agent.kb.pddl_facts import DomainModel, load_domain
 from agent.kb.snapshot import assert_domain, assert_world, dump, restore
 from agent.kb.strategies import Strategy, get_strategy
 from agent.kb.suffix import suffix_check
 from domains.errors import RulesError, SkillError
+from domains.experience import Experience
 from domains.paths import domain_dir
 from domains.skill_contract import Observation, SkillRequest, SkillResult
 from domains.world import WorldState
@@ -80,7 +81,8 @@ class Executive:
                  arena: Any = None, planner_config: str = "default",
                  replan_config: str | None = "fast",
                  time_limit_s: float = 10.0, run_limit: int = 100_000,
-                 strategies_path: str | Path | None = None) -> None:
+                 strategies_path: str | Path | None = None,
+                 experience: Experience | None = None) -> None:
         self.strategy = strategy if isinstance(strategy, Strategy) else get_strategy(
             strategy, strategies_path)
         self.domain_path = Path(domain) if domain is not None else domain_dir() / "domain.pddl"
@@ -95,6 +97,14 @@ class Executive:
         self.expansion = PlannerExpansion(self.gateway, costs=self.costs, arena=arena,
                                           config=planner_config, replan_config=replan_config,
                                           time_limit_s=time_limit_s)
+        params = self.strategy.params
+        cost_model = str(params.get("cost-model", "plain"))
+        if cost_model not in ("plain", "expected"):
+            raise RulesError(f"strategy {self.strategy.name}: param cost-model must be plain "
+                             f"or expected, got {cost_model!r}")
+        self.expansion.cost_model = cost_model
+        self.expansion.failure_cost = float(params.get("failure-cost", 10))
+        self.experience = experience if experience is not None else Experience()
         self.gateway.set_handler("plan-goal", self.expansion)
         self.gateway.set_handler("suffix-check", self._suffix_check)
         self.gateway.load(self.strategy.rule_files())
@@ -156,6 +166,9 @@ class Executive:
         for name, value in self.strategy.params.items():
             gw.assert_fact("strategy-param", name=name, value=value)
         assert_world(gw, world, self.costs)
+        for (action, place, kind), (attempts, failures) in sorted(self.experience.counts.items()):
+            gw.assert_fact("experience", action=action, place=place, kind=kind,
+                           attempts=attempts, failures=failures)
         for index, wp in enumerate(getattr(task_or_world, "waypoints", ()), start=1):
             gw.assert_fact("task-waypoint", index=index, place=wp.place.lower(),
                            heading=f"heading-{wp.orientation.lower()}", pause=f"pause-{wp.pause}")
@@ -233,6 +246,10 @@ class Executive:
         """Trace events since the previous call (for the episode trace writer)."""
         start, self._cursor = self._cursor, len(self.events)
         return self.events[start:]
+
+    def experience_now(self) -> Experience:
+        """The loaded experience plus this episode's counts (the experience facts)."""
+        return Experience(experience_counts(self.gateway), list(self.experience.sources))
 
     # ---- results for comparisons ----
     def executed_actions(self) -> list[str]:

@@ -24,6 +24,13 @@ from agent.kb.snapshot import planning_world
 from agent.kb.suffix import plan_difference
 from domains.errors import AgentError
 
+
+def experience_counts(gw: Gateway) -> dict[tuple[str, str, str], tuple[int, int]]:
+    """The experience facts as (action, place, kind) -> (attempts, failures)."""
+    return {(str(f["action"]), str(f["place"]), str(f["kind"])):
+            (int(f["attempts"]), int(f["failures"])) for f in gw.facts("experience")}
+
+
 log = logging.getLogger(__name__)
 
 # PlanStatus value -> goal outcome when there is no usable plan.
@@ -63,6 +70,8 @@ class PlannerExpansion:
     replan_config: str | None = "fast"  # for goals with a parent (replans); None: `config`
     time_limit_s: float = 10.0
     domain: Path | None = None
+    cost_model: str = "plain"  # "expected": navigation costs from the experience facts
+    failure_cost: float = 10.0
     calls: list[PlanCall] = field(default_factory=list)
 
     def __call__(self, goal_id: Any) -> list[Any]:
@@ -85,7 +94,7 @@ class PlannerExpansion:
         goal = self.gateway.find("goal", id=goal_id)
         replan = bool(goal) and goal[0]["parent"] != "nil"
         config = self.replan_config if replan and self.replan_config else self.config
-        result = plan_world(world, arena=self.arena, costs=self.costs, config=config,
+        result = plan_world(world, arena=self.arena, costs=self._costs(), config=config,
                             time_limit_s=self.time_limit_s, domain=self.domain)
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
@@ -102,6 +111,15 @@ class PlannerExpansion:
         call = PlanCall(goal_id, status, outcome, None, 0, result.planning_time_s, wall, reason,
                         config)
         return outcome, f"planner {status}: {reason}", call
+
+    def _costs(self) -> Mapping[tuple[str, str], int] | None:
+        """The navigation costs for this call: as given, or (cost model `expected`) turned
+        into expected costs from the fact base's experience counts."""
+        if self.cost_model != "expected" or self.costs is None:
+            return self.costs
+        from planning.problem import expected_costs
+
+        return expected_costs(self.costs, experience_counts(self.gateway), self.failure_cost)
 
     def _failed_parent_suffix(self, parent: Any) -> list[tuple[str, ...]] | None:
         """The actions of a FAILED parent goal's plans that never reached FINAL (None when

@@ -20,6 +20,7 @@ from domains.yaml_files import load_yaml
 CORE_FILES: tuple[str, ...] = (
     "core/templates.clp",
     "core/functions.clp",
+    "core/experience.clp",
     "core/trace.clp",
     "core/monitor.clp",
     "core/task.clp",

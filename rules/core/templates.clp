@@ -200,3 +200,13 @@
         (allowed-symbols CONTINUE RETRY PERCEIVE SUBSTITUTE FETCH SKIP-LOST REPLAN))
   (slot changed (type INTEGER) (default 0))
   (slot detail (type STRING) (default "")))
+
+;;; ---- experience (rules/core/experience.clp, domains/experience.py) ----
+(deftemplate experience
+  "How often action was dispatched at place on an object of kind (- when it names none),
+  and how often its skill failed; loaded from and saved to an --experience file."
+  (slot action (type SYMBOL))
+  (slot place (type SYMBOL))
+  (slot kind (type SYMBOL))
+  (slot attempts (type INTEGER) (default 0))
+  (slot failures (type INTEGER) (default 0)))

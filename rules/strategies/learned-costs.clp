@@ -1,0 +1,33 @@
+;;; learned-costs.clp -- plan with failure-aware costs learned from experience. The core
+;;; counts attempts and failures of every skill per action, place and object kind
+;;; (core/experience.clp; loaded from and saved to an --experience file). With the param
+;;; cost-model expected (strategies.yaml), the planner expansion (agent/kb/expansion.py)
+;;; hands those counts to the problem generator (planning/problem.py: expected_costs),
+;;; which prices a move into a place by its posterior failure rate (Beta prior):
+;;; path / (1 - p) scaled to the prior, plus failure-cost per expected failure. The
+;;; planner then avoids visiting failure-prone places more often than it must. Failures
+;;; are handled by the file loaded before this one (replan-on-failure.clp, or
+;;; revalidate-suffix.clp in the hybrid). This file only records, for the trace, what
+;;; experience each plan is made with.
+
+(defglobal
+  ?*SALIENCE-LC-NOTE* = 1)  ; before expand-goal-with-planner (0) takes the SELECTED goal
+
+(deftemplate lc-noted
+  "The experience behind goal-id's expected costs was logged."
+  (slot goal-id (type INTEGER)))
+
+(defrule lc-plan-with-experience
+  "A goal is about to be expanded: log how much experience the expected costs rest on."
+  (declare (salience ?*SALIENCE-LC-NOTE*))
+  (goal (id ?id) (mode SELECTED))
+  (not (lc-noted (goal-id ?id)))
+  =>
+  (bind ?n 0)
+  (bind ?f 0)
+  (do-for-all-facts ((?e experience)) (eq ?e:action move_base_safe)
+    (bind ?n (+ ?n ?e:attempts))
+    (bind ?f (+ ?f ?e:failures)))
+  (log-info "learned-costs: goal " ?id " planned with expected move costs from " ?n
+            " moves, " ?f " failed")
+  (assert (lc-noted (goal-id ?id))))
