@@ -107,7 +107,7 @@ def test_pick_fails_once_perceives_again_without_replanning() -> None:
     histories = action_histories(ex)
     perceives = [a for a, _ in histories if a == "(perceive_location s1 youbot gripper)"]
     assert len(perceives) == 2  # the planned one and the spliced one
-    pick = [s for a, s in histories if a == PICK][0]
+    pick = next(s for a, s in histories if a == PICK)
     assert pick.count("RUNNING") == 2 and pick[-1] == "FINAL"
     assert len(skills.requests) == 21  # 19 + the failed pick's retry + one perceive
     assert ex.status().repairs == 1 and ex.status().repair_changed == 1

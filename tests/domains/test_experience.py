@@ -65,4 +65,4 @@ def test_expected_costs_follow_the_posterior_failure_rate() -> None:
     assert out[("s2", "s1")] == 4  # moves into s1 never failed; picks are not moves
     assert out[("s1", "s1")] == 100
     # many successes lower a cost (never below 0)
-    assert expected_costs(costs, {("move_base_safe", "s2", "-"): (500, 0)})[("s1", "s2")] == 4
+    assert expected_costs(costs, {("move_base_safe", "s2", "-"): (500, 0)})[("s1", "s2")] == 3
