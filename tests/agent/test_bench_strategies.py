@@ -65,7 +65,8 @@ def _row(strategy: str, faults: str, seed: int, status: str, task_index: int = 1
             "faults": faults, "seed": seed, "mode": "kinematic", "status": status,
             "goals_total": 5, "goals_achieved": achieved, "sim_time_s": sim + seed,
             "distance_m": 12.5, "actions": 30, "failed_actions": seed % 2, "replans": 0,
-            "plans": 1, "fault_events": 0, "message": "", "wall_time_s": wall,
+            "plans": 1, "repairs": 0, "plan_changed": 0, "fault_events": 0, "message": "",
+            "wall_time_s": wall,
             "setup_s": 0.5, "planning_time_s": 1.0, "rules_time_s": 0.5, "cpu_time_s": 9.0}
 
 

@@ -18,7 +18,9 @@ from planning.reference import load_cost_table
 def test_registry_lists_the_strategies() -> None:
     known = load_strategies()
     assert set(known) == {"replan-on-failure", "retry-then-replan", "replan-on-mismatch",
-                          "give-up-after-k", "rules-only"}
+                          "give-up-after-k", "rules-only", "revalidate-suffix", "learned-costs",
+                          "revalidate-learned"}
+    assert known["learned-costs"].params["cost-model"] == "expected"
     assert known["rules-only"].expansion == "rules"
     assert known["retry-then-replan"].params["max-retries"] == 2
     files = [p.name for p in known["replan-on-mismatch"].rule_files()]
@@ -29,7 +31,7 @@ def test_registry_lists_the_strategies() -> None:
 
 def test_unknown_strategy_lists_the_known_ones() -> None:
     with pytest.raises(ConfigError, match=r"unknown strategy 'yolo'; known strategies: "
-                                          r"give-up-after-k, replan-on-failure"):
+                                          r"give-up-after-k, learned-costs, replan-on-failure"):
         get_strategy("yolo")
     with pytest.raises(ConfigError, match="unknown strategy"):
         Executive("yolo")
