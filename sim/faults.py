@@ -147,7 +147,12 @@ def profile_rates(profile: FaultProfile) -> str:
         value = getattr(profile, f.name)
         if f.name in ("name", "description") or not value:
             continue
-        if f.name == "blocked_duration_s" and not profile.blocked_path:
+        if f.name == "blocked_duration_s" and not (
+                profile.blocked_path or any(k == "blocked_path" for _p, rates in profile.places
+                                            for k, _v in rates)):
+            continue
+        if f.name == "places":
+            parts += [f"{k} {v:g} at {place}" for place, rates in value for k, v in rates]
             continue
         parts.append(f"{f.name} {value:g}")
     return ", ".join(parts) or "no faults"

@@ -182,7 +182,7 @@ def test_family_profiles_set_one_family_each_at_the_mixed_rates():
         for k in keys[family]:
             assert getattr(lo, k) < getattr(mid, k) < getattr(hi, k)
     listing = describe_profiles().splitlines()
-    assert len(listing) == len(profile_names()) == 4 + 15
+    assert len(listing) == len(profile_names()) == 4 + 15 + 2  # + blocked-s2, grasp-s2
     assert [line.split()[0] for line in listing] == profile_names()
 
 
