@@ -14,7 +14,17 @@ from dataclasses import dataclass
 
 from domains.errors import PlanningError
 from planning.pddl_eval import Facts, Universe, bindings
-from planning.pddl_formula import And, Atom, Formula, Imply, Not, Or, Param, conjuncts
+from planning.pddl_formula import (
+    And,
+    Atom,
+    Formula,
+    Imply,
+    Not,
+    Or,
+    Param,
+    Quantified,
+    conjuncts,
+)
 
 
 @dataclass(frozen=True)
@@ -74,24 +84,50 @@ def stratify(axioms: list[Axiom], source: str) -> list[list[Axiom]]:
     return [strata[k] for k in sorted(strata)]
 
 
+def _rules(ax: Axiom) -> list[tuple[tuple[Param, ...], list[Formula]]]:
+    """The axiom as join rules (free variables, conjuncts): a top-level `or` splits into
+    one rule per alternative, and an `exists` among the conjuncts lends its variables to
+    the rule (when no name clashes), so the join can bind them through the state."""
+    alternatives = list(ax.body.parts) if isinstance(ax.body, Or) else [ax.body]
+    rules = []
+    for alt in alternatives:
+        free = list(ax.params)
+        parts = conjuncts(alt)
+        changed = True
+        while changed:
+            changed = False
+            out: list[Formula] = []
+            for part in parts:
+                names = {v for v, _ in free}
+                if isinstance(part, Quantified) and part.kind == "exists" \
+                        and not names & {v for v, _ in part.params}:
+                    free += part.params
+                    out += conjuncts(part.body)
+                    changed = True
+                else:
+                    out.append(part)
+            parts = out
+        rules.append((tuple(free), parts))
+    return rules
+
+
 def derive(strata: list[list[Axiom]], facts: Facts, uni: Universe) -> None:
-    """Add every derived atom to `facts` (which must hold none yet), stratum by stratum."""
-    bodies = {id(ax): conjuncts(ax.body) for stratum in strata for ax in stratum}
+    """Add every derived atom to `facts` (which must hold none yet), stratum by stratum.
+    New atoms are visible to the next rule at once; a stratum ends when a pass adds none."""
     for stratum in strata:
+        rules = [(ax, free, parts) for ax in stratum for free, parts in _rules(ax)]
         for ax in stratum:
             facts.setdefault(ax.pred, set())
-        while True:
-            new: list[tuple[str, tuple[str, ...]]] = []
-            for ax in stratum:
+        added = True
+        while added:
+            added = False
+            for ax, free, parts in rules:
                 known = facts[ax.pred]
-                for b in bindings(bodies[id(ax)], {}, ax.params, facts, uni):
-                    args = tuple(b[v] for v, _ in ax.params)
-                    if args not in known:
-                        new.append((ax.pred, args))
-            if not new:
-                break
-            for pred, args in new:
-                facts[pred].add(args)
+                found = {tuple(b[v] for v, _ in ax.params)
+                         for b in bindings(parts, {}, free, facts, uni)}
+                if not found <= known:
+                    known |= found
+                    added = True
 
 
 def without_derived(facts: Facts, derived: set[str]) -> Facts:

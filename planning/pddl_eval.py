@@ -120,11 +120,19 @@ def bindings(parts: list[Formula], binding: Binding, free: tuple[Param, ...] | l
     if not free:
         yield binding
         return
-    for index, p in enumerate(rest):
+    best, score = -1, None
+    for index, p in enumerate(rest):  # join on the atom with most bound terms, fewest facts
         if not _joinable(p, uni):
             continue
         assert isinstance(p, Atom)
-        others = rest[:index] + rest[index + 1:]
+        bound = sum(1 for a in p.args if a not in names)
+        key = (-bound, len(facts.get(p.pred, ())))
+        if score is None or key < score:
+            best, score = index, key
+    if best >= 0:
+        p = rest[best]
+        assert isinstance(p, Atom)
+        others = rest[:best] + rest[best + 1:]
         types = dict(free)
         for args in list(facts.get(p.pred, ())):
             new = dict(binding)

@@ -207,3 +207,21 @@ def test_cli_json_has_cost_and_metric(capsys):
                  "--time-limit", "8", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "SOLVED" and out["valid"] and (out["cost"], out["metric"]) == (20, 27)
+
+
+def test_recursive_axioms_on_a_long_chain_stay_fast():
+    import time
+
+    domain = load_domain(DATA / "power-domain.pddl")
+    chain = ["source", *(f"n{i}" for i in range(1, 25))]
+    links = " ".join(f"(link {a} {b})" for a, b in zip(chain, chain[1:], strict=False))
+    problem = parse_problem(f"(define (problem chain) (:domain power) (:objects "
+                            f"{' '.join(chain[1:])} - node) (:init {links} (faulty n24)) "
+                            "(:goal (and (fed n23) (not (unsafe)))))", "chain.pddl", domain)
+    plan = [GroundAction("close", (a, b)) for a, b in zip(chain[:-2], chain[1:-1], strict=True)]
+    start = time.perf_counter()
+    verdict = replay(domain, problem, plan)
+    assert verdict.valid and verdict.cost == 23
+    assert time.perf_counter() - start < 5.0  # 0.4 s on an idle core
+    bad = replay(domain, problem, [*plan, GroundAction("close", ("n23", "n24"))])
+    assert bad.valid is False and "goal not reached: (not (unsafe))" in bad.reason
