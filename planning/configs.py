@@ -16,6 +16,13 @@
   limit; every plan found is kept with the time it was found.
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
+- `portfolio` (what `default` means for a user's own PDDL files, `plan --domain
+  --problem`): `wastar3-compact` (lazy w-A* w = 3, 2, 1 without the greedy phase)
+  and `default` at once, one process per core; on the compact reformulation when
+  the domain is the 2016 atwork model (planning.reformulate), else on the files.
+  Measured in docs/measurements.md ("Plan quality on user PDDL").
+- A configuration may also be an external planner (`command`, from
+  `plan --planner-cmd` or a YAML file named as `FILE.yaml:NAME`).
 - `bounded`: the anytime phases w = 5, 3, 2, 1 run once each, no repeat: the search
   ends by itself (0.1-0.2 s up to 8 objects), so the plan does not depend on how
   fast the machine is. Episodes use it for first plans, because a time-bounded
@@ -110,18 +117,21 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
 
 
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
-                   repeat_last: bool = True) -> tuple[str, ...]:
-    """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight;
-    `repeat_last` keeps searching with the last weight until the time limit."""
-    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights)
+                   repeat_last: bool = True, greedy: bool = True) -> tuple[str, ...]:
+    """lama-first's greedy phase (unless not `greedy`), then lazy w-A* (plus-one heuristics)
+    for each weight; `repeat_last` keeps searching with the last weight until the time
+    limit."""
+    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})"
+                      for w in weights)
+    first = ("lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
+             "reopen_closed=false)," if greedy else "")
     return (
         "--search",
         f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
         "let(hff1,eval_modify_costs(ff(),cost_type=one),"
         f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
         "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
-        "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
-        f"reopen_closed=false),{phases}],repeat_last={str(repeat_last).lower()})))))",
+        f"iterated([{first}{phases}],repeat_last={str(repeat_last).lower()})))))",
     )
 
 
@@ -159,6 +169,8 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime=True, variant="compact"),
         PlannerConfig("lama-first-compact", "lama-first on the compact domain", LAMA_FIRST,
                       variant="compact"),
+        PlannerConfig("wastar3-compact", "lazy w-A* w=3,2,1 (no greedy phase), compact",
+                      anytime_search((3, 2, 1), greedy=False), anytime=True, variant="compact"),
         PlannerConfig("lama-2011-compact", "seq-sat-lama-2011 on the compact domain",
                       _lama("true"), anytime=True, variant="compact"),
     ]
@@ -173,9 +185,9 @@ CONFIGS["bounded"] = PlannerConfig(
     "stops by itself, so its plans do not depend on machine speed (episodes use it)",
     anytime_search((5, 3, 2, 1), repeat_last=False), variant="compact")
 CONFIGS["portfolio"] = PlannerConfig(
-    "portfolio", "user PDDL default: default and lama-2011-compact at once, one process per "
+    "portfolio", "user PDDL default: wastar3-compact and default at once, one process per "
     "core, on the compact reformulation when the domain is the 2016 atwork model; best plan",
-    anytime=True, members=("default", "lama-2011-compact"))
+    anytime=True, members=("wastar3-compact", "default"))
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 

@@ -4,6 +4,7 @@ cost = the sum Fast Downward reports, metric = initial total-cost + cost."""
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -214,11 +215,11 @@ def test_recursive_axioms_on_a_long_chain_stay_fast():
 
     domain = load_domain(DATA / "power-domain.pddl")
     chain = ["source", *(f"n{i}" for i in range(1, 25))]
-    links = " ".join(f"(link {a} {b})" for a, b in zip(chain, chain[1:], strict=False))
+    links = " ".join(f"(link {a} {b})" for a, b in itertools.pairwise(chain))
     problem = parse_problem(f"(define (problem chain) (:domain power) (:objects "
                             f"{' '.join(chain[1:])} - node) (:init {links} (faulty n24)) "
                             "(:goal (and (fed n23) (not (unsafe)))))", "chain.pddl", domain)
-    plan = [GroundAction("close", (a, b)) for a, b in zip(chain[:-2], chain[1:-1], strict=True)]
+    plan = [GroundAction("close", pair) for pair in itertools.pairwise(chain[:-1])]
     start = time.perf_counter()
     verdict = replay(domain, problem, plan)
     assert verdict.valid and verdict.cost == 23

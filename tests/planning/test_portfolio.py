@@ -69,4 +69,4 @@ def test_default_on_other_domains_runs_both_members_on_the_users_files():
     result = plan_files(DATA / "briefcase-domain.pddl", DATA / "briefcase-problem.pddl",
                         time_limit_s=4)
     assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 7
-    assert result.config in ("portfolio: default", "portfolio: lama-2011-compact")
+    assert result.config in ("portfolio: default", "portfolio: wastar3-compact")
