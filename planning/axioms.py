@@ -14,17 +14,7 @@ from dataclasses import dataclass
 
 from domains.errors import PlanningError
 from planning.pddl_eval import Facts, Universe, bindings
-from planning.pddl_formula import (
-    And,
-    Atom,
-    Formula,
-    Imply,
-    Not,
-    Or,
-    Param,
-    Quantified,
-    conjuncts,
-)
+from planning.pddl_formula import And, Atom, Formula, Imply, Not, Or, Param, Quantified, conjuncts
 
 
 @dataclass(frozen=True)
