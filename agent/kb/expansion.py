@@ -67,7 +67,7 @@ class PlannerExpansion:
     costs: Mapping[tuple[str, str], int] | None = None
     arena: Any = None
     config: str = "default"
-    replan_config: str | None = "fast"  # for goals with a parent (replans); None: `config`
+    replan_config: str | None = "fast"  # for goals that replan another; None: `config`
     time_limit_s: float = 10.0
     domain: Path | None = None
     cost_model: str = "plain"  # "expected": navigation costs from the experience facts
@@ -92,14 +92,14 @@ class PlannerExpansion:
 
         world, task_goal_ids = planning_world(self.gateway)
         goal = self.gateway.find("goal", id=goal_id)
-        replan = bool(goal) and goal[0]["parent"] != "nil"
+        replan = bool(goal) and goal[0]["replans"] != "nil"
         config = self.replan_config if replan and self.replan_config else self.config
         result = plan_world(world, arena=self.arena, costs=self._costs(), config=config,
                             time_limit_s=self.time_limit_s, domain=self.domain)
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
         if status == "solved" and result.valid:
-            old = self._failed_parent_suffix(goal[0]["parent"]) if replan else None
+            old = self._failed_parent_suffix(goal[0]["replans"]) if replan else None
             self._assert_plan(goal_id, result, task_goal_ids)
             new = [(a.name, *a.args) for a in result.plan]
             call = PlanCall(goal_id, status, "EXPANDED", result.cost, len(result.plan),
@@ -122,8 +122,9 @@ class PlannerExpansion:
         return expected_costs(self.costs, experience_counts(self.gateway), self.failure_cost)
 
     def _failed_parent_suffix(self, parent: Any) -> list[tuple[str, ...]] | None:
-        """The actions of a FAILED parent goal's plans that never reached FINAL (None when
-        the parent did not fail, e.g. a continuation after a completed goal)."""
+        """The actions of the plans of the goal this one replans (`parent`) that never
+        reached FINAL, when that goal FAILED (None otherwise, e.g. a continuation after a
+        completed goal)."""
         gw = self.gateway
         if not any(f["outcome"] == "FAILED" for f in gw.find("goal", id=int(parent))):
             return None

@@ -4,8 +4,6 @@
 ;;; strategies with the param cost-model expected turn them into planner costs
 ;;; (planning/problem.py: expected_costs).
 
-(defglobal
-  ?*SALIENCE-EXPERIENCE* = 40)  ; before pa-skill-failed / pa-skill-succeeded consume the result
 
 (deffunction experience-place
   "Where action ?name with arguments $?args happens: its last location argument (a move's

@@ -10,8 +10,6 @@
 ;;; revalidate-suffix.clp in the hybrid). This file only records, for the trace, what
 ;;; experience each plan is made with.
 
-(defglobal
-  ?*SALIENCE-LC-NOTE* = 1)  ; before expand-goal-with-planner (0) takes the SELECTED goal
 
 (deftemplate lc-noted
   "The experience behind goal-id's expected costs was logged."

@@ -16,20 +16,9 @@
 ;;; Every decision is a plan-repair fact (path, actions changed), counted per episode.
 ;;; PERCEIVE and RETRY are bounded per action by the param max-repairs (default 2).
 ;;; The decision waits for the sensing barrier and for the running action, if any: it is
-;;; taken between actions, on the beliefs after the
-;;; last skill's readings.
-
-(defglobal
-  ?*SALIENCE-RV-FOUND* = 21     ; above the monitor (20): see the sighting before it is applied
-  ?*SALIENCE-RV-CLAIM* = 10     ; take failures and mismatches before the core defaults
-  ?*SALIENCE-RV-NOTHING-LEFT* = 9
-  ?*SALIENCE-RV-CONTINUE* = 8
-  ?*SALIENCE-RV-PERCEIVE* = 7
-  ?*SALIENCE-RV-RETRY* = 6
-  ?*SALIENCE-RV-SUBSTITUTE* = 5
-  ?*SALIENCE-RV-FETCH* = 4
-  ?*SALIENCE-RV-SKIP-LOST* = 3
-  ?*SALIENCE-RV-REPLAN* = 2)
+;;; taken between actions, on the beliefs after the last skill's readings. Saliences:
+;;; ?*SALIENCE-RV-...* in core/saliences.clp. A spliced action goes in before the action it
+;;; repairs (rv-splice); plan-append (core/functions.clp) only appends, so it cannot.
 
 (deftemplate revalidation
   "A plan whose remaining actions must be checked: after the failure of action-id
