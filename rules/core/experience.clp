@@ -5,9 +5,10 @@
 ;;; (planning/problem.py: expected_costs).
 
 
+;; its last location argument (a move's destination), else where the robot is believed to
+;; be.
 (deffunction experience-place
-  "Where action ?name with arguments $?args happens: its last location argument (a move's
-  destination), else where the robot is believed to be."
+  "Where action ?name with arguments $?args happens."
   (?name $?args)
   (bind ?place nil)
   (foreach ?a ?args

@@ -209,12 +209,12 @@
   (slot handled (type SYMBOL) (allowed-symbols FALSE TRUE) (default FALSE)))
 
 ;;; ---- plan repair (rules/strategies/revalidate-suffix.clp) ----
+;; It records the path taken (CONTINUE: the remaining plan is still valid; RETRY, PERCEIVE,
+;; SUBSTITUTE, FETCH, SKIP-LOST: a local repair spliced in; REPLAN: none worked) and how
+;; many actions differ between the old and the new remaining plan (plan stability; a
+;; REPLAN's count is in the trace's plan event, known only once the planner answered).
 (deftemplate plan-repair
-  "What a strategy did about one failure or belief mismatch of a plan: the path it took
-  (CONTINUE: the remaining plan is still valid; RETRY, PERCEIVE, SUBSTITUTE, FETCH,
-  SKIP-LOST: a local repair spliced in; REPLAN: none worked) and how many actions differ
-  between the old and the new remaining plan (plan stability; a REPLAN's count is in the
-  trace's plan event, known only once the planner answered)."
+  "What a strategy did about one failure or belief mismatch of a plan."
   (slot id (type INTEGER))
   (slot goal-id (type INTEGER))
   (slot plan-id (type INTEGER))
@@ -226,9 +226,10 @@
   (slot detail (type STRING) (default "")))
 
 ;;; ---- experience (rules/core/experience.clp, domains/experience.py) ----
+;; kind is - when the action names no object; the counts are loaded from and saved to an
+;; --experience file.
 (deftemplate experience
-  "How often action was dispatched at place on an object of kind (- when it names none),
-  and how often its skill failed; loaded from and saved to an --experience file."
+  "How often action was dispatched at place on an object of kind, and how often it failed."
   (slot action (type SYMBOL))
   (slot place (type SYMBOL))
   (slot kind (type SYMBOL))

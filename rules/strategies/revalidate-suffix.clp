@@ -20,9 +20,10 @@
 ;;; ?*SALIENCE-RV-...* in core/saliences.clp. A spliced action goes in before the action it
 ;;; repairs (rv-splice); plan-append (core/functions.clp) only appends, so it cannot.
 
+;; after the failure of action-id (held back in PENDING until the decision) or after a
+;; belief mismatch (action-id 0).
 (deftemplate revalidation
-  "A plan whose remaining actions must be checked: after the failure of action-id
-  (held back in PENDING until the decision) or after a belief mismatch (action-id 0)."
+  "A plan whose remaining actions must be checked."
   (slot plan-id (type INTEGER))
   (slot goal-id (type INTEGER))
   (slot action-id (type INTEGER) (default 0))
@@ -50,8 +51,7 @@
   ?s)
 
 (deffunction rv-first-broken-pick
-  "The id of the first PENDING pick of plan ?p whose object is not believed on its table
-  (0 if none)."
+  "The id of the first PENDING pick of plan ?p whose object is not believed on its table (0 if none)."
   (?p)
   (bind ?best 0)
   (bind ?best-order 0)
@@ -63,9 +63,9 @@
       then (bind ?best ?a:id) (bind ?best-order ?a:order)))
   ?best)
 
+;; the failed action if it is a pick, else the first broken pick of the plan (0 if none).
 (deffunction rv-pick-to-repair
-  "The pick a repair works on: the failed action if it is a pick, else the first broken
-  pick of the plan (0 if none)."
+  "The pick a repair works on."
   (?rv-action ?p)
   (if (and (> ?rv-action 0)
            (any-factp ((?a plan-action)) (and (eq ?a:id ?rv-action) (eq ?a:action-name pick))))
@@ -87,9 +87,10 @@
   (do-for-fact ((?a plan-action)) (eq ?a:id ?id) (bind ?n ?a:attempts))
   ?n)
 
+;; forget the perception, assume a missed object is still there, insert perceive_location
+;; before the pick.
 (deffunction rv-perceive-edits
-  "suffix-check edits for perceiving again before pick ?pick: forget the perception,
-  assume a missed object is still there, insert perceive_location before the pick."
+  "suffix-check edits for perceiving again before pick ?pick."
   (?pick)
   (bind ?o (rv-action-arg ?pick 1))
   (bind ?l (rv-action-arg ?pick 2))
@@ -105,8 +106,7 @@
                                      (member$ ?o ?a:param-values))))
 
 (deffunction rv-spare-instance
-  "Another usable instance of the kind of pick ?pick's object, on the same table, that no
-  open task goal and no remaining action uses (nil if none)."
+  "Another usable instance of the kind of pick ?pick's object, on the same table, that no open task goal and no remaining action uses (nil if none)."
   (?p ?pick)
   (bind ?o (rv-action-arg ?pick 1))
   (bind ?l (rv-action-arg ?pick 2))
@@ -124,8 +124,7 @@
   ?spare)
 
 (deffunction rv-fetch-target
-  "The first PENDING unstage of plan ?p whose object is not on the platform but believed on
-  a table, as (action-id object slot table); empty if none."
+  "The first PENDING unstage of plan ?p whose object is not on the platform but believed on a table, as (action-id object slot table); empty if none."
   (?p)
   (bind ?out (create$))
   (do-for-all-facts ((?a plan-action) (?f wm-fact))
@@ -138,9 +137,9 @@
                                (nth$ 2 ?f:args)))))
   ?out)
 
+;; ?o ?slot ?table), returning to where the robot is: one string per action.
 (deffunction rv-fetch-actions
-  "The detour that fetches object ?o from ?table back onto platform slot ?slot (\$?spec:
-  ?o ?slot ?table), returning to where the robot is: one string per action."
+  "The detour that fetches object ?o from ?table back onto platform slot ?slot (\$?spec."
   ($?spec)
   (bind ?o (nth$ 1 ?spec))
   (bind ?slot (nth$ 2 ?spec))
@@ -167,8 +166,7 @@
   ?out)
 
 (deffunction rv-lost-actions
-  "Ids of the PENDING actions of plan ?p that name an object now LOST or GIVEN-UP and
-  neither held nor staged."
+  "Ids of the PENDING actions of plan ?p that name an object now LOST or GIVEN-UP and neither held nor staged."
   (?p)
   (bind ?out (create$))
   (do-for-all-facts ((?a plan-action)) (and (eq ?a:plan-id ?p) (eq ?a:state PENDING))
@@ -191,8 +189,7 @@
 ;;; ---- applying a decision ----
 
 (deffunction rv-splice
-  "Insert the grounded action ?words (\"name a b\") into ?anchor's plan, just before
-  ?anchor and after anything already before it."
+  "Insert the grounded action ?words (\"name a b\") into ?anchor's plan, just before ?anchor and after anything already before it."
   (?anchor ?words)
   (bind ?p 0) (bind ?g 0) (bind ?o 0)
   (do-for-fact ((?a plan-action)) (eq ?a:id ?anchor)
@@ -255,9 +252,10 @@
   (assert (revalidation (plan-id ?p) (goal-id ?g) (action-id ?id) (trigger FAILURE)
                         (reason ?why))))
 
+;; revalidate its remaining actions (one revalidation per plan covers every mismatch of
+;; the same readings).
 (defrule rv-claim-mismatch
-  "An observation removed a belief while a plan is dispatched: revalidate its remaining
-  actions (one revalidation per plan covers every mismatch of the same readings)."
+  "An observation removed a belief while a plan is dispatched."
   (declare (salience ?*SALIENCE-RV-CLAIM*))
   ?m <- (belief-mismatch (handled FALSE) (goal-id ?g))
   (goal (id ?g) (mode DISPATCHED))
@@ -303,8 +301,7 @@
   (rv-decide ?rv CONTINUE (if (> ?a 0) then 1 else 0) ""))
 
 (defrule rv-perceive-before-pick
-  "Perceive the pick's table again first (the object may have been missed or moved a
-  little), then pick."
+  "Perceive the pick's table again first (the object may have been missed or moved a little), then pick."
   (declare (salience ?*SALIENCE-RV-PERCEIVE*))
   (not (sensing-pending))
   ?rv <- (revalidation (plan-id ?p) (action-id ?a))
@@ -371,9 +368,9 @@
   (rv-decide ?rv FETCH (length$ ?actions)
              (str-cat "fetch " (nth$ 2 ?target) " from " (nth$ 4 ?target))))
 
+;; the rest of the plan still serves the other task goals.
 (defrule rv-skip-lost
-  "Leave out the actions of objects now LOST: the rest of the plan still serves the other
-  task goals."
+  "Leave out the actions of objects now LOST."
   (declare (salience ?*SALIENCE-RV-SKIP-LOST*))
   (not (sensing-pending))
   ?rv <- (revalidation (plan-id ?p))
