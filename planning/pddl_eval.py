@@ -111,6 +111,8 @@ def bindings(parts: list[Formula], binding: Binding, free: tuple[Param, ...] | l
              facts: Facts, uni: Universe) -> Iterator[Binding]:
     """Every extension of `binding` to the typed variables `free` under which all `parts` hold."""
     names = {v for v, _ in free}
+    if names & binding.keys():  # a quantifier's variable shadows an outer one
+        binding = {k: v for k, v in binding.items() if k not in names}
     rest: list[Formula] = []
     for p in parts:  # parts without open variables prune at once
         if names & free_vars(p):

@@ -226,3 +226,13 @@ def test_recursive_axioms_on_a_long_chain_stay_fast():
     assert time.perf_counter() - start < 5.0  # 0.4 s on an idle core
     bad = replay(domain, problem, [*plan, GroundAction("close", ("n23", "n24"))])
     assert bad.valid is False and "goal not reached: (not (unsafe))" in bad.reason
+
+
+def test_a_quantifier_variable_shadows_an_outer_one():
+    domain = parse_domain("(define (domain s) (:predicates (link ?x ?y) (q ?x) (r ?y))\n"
+                          " (:derived (r ?y) (and (exists (?m) (link ?m ?y))\n"
+                          "   (exists (?m) (and (q ?m) (link ?y ?m))))))", "s.pddl")
+    problem = parse_problem("(define (problem s) (:domain s) (:objects a b c)"
+                            " (:init (link a c) (q b) (link c b)) (:goal (r c)))", "s.pddl",
+                            domain)
+    assert replay(domain, problem, ()).valid
