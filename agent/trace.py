@@ -96,8 +96,12 @@ def read_trace(path: Path) -> Iterator[dict[str, Any]]:
             yield event
 
 
+class _BadConstant(ValueError):
+    """NaN or Infinity in a trace line."""
+
+
 def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number JSON allows")
+    raise _BadConstant(f"{name} is not a number JSON allows")
 
 
 def _event(raw: bytes) -> dict[str, Any]:
@@ -112,6 +116,10 @@ def _event(raw: bytes) -> dict[str, Any]:
         raise ValueError(f"not a JSON event ({exc.msg} at column {exc.colno})") from None
     except RecursionError:
         raise ValueError("not a JSON event (nested too deeply)") from None
+    except _BadConstant:
+        raise
+    except ValueError:  # e.g. an integer of more than 4300 digits
+        raise ValueError("not a JSON event (a number too long to read)") from None
     if not isinstance(event, dict):
         raise ValueError(f"expected a JSON object, got {_kind(event)}")
     kind = event.get("kind")
@@ -126,7 +134,7 @@ def _event(raw: bytes) -> dict[str, Any]:
     if kind in ("assert", "retract"):
         for key in ("fact", "text") if kind == "assert" else ("fact",):
             if not isinstance(event.get(key), str):
-                raise ValueError(f"a {kind} event needs a string '{key}', got "
+                raise ValueError(f"an {kind} event needs a string '{key}', got "
                                  f"{_kind(event.get(key))}")
     return event
 

@@ -134,53 +134,91 @@ def load_catalogue(path: str | Path | None = None) -> Catalogue:
     types = {str(n).upper(): _object_type(file, f"types.{n}", str(n).upper(), spec)
              for n, spec in data["types"].items()}
     aliases = {}
-    for alias, target in (data.get("aliases") or {}).items():
+    for alias, target in _mapping(file, "aliases", data.get("aliases")).items():
         if str(target).upper() not in types:
             raise ConfigError(f"{file}: aliases.{alias}: unknown type {target!r}")
         aliases[str(alias).upper()] = str(target).upper()
-    generic = data.get("generic") or {}
+    generic = _mapping(file, "generic", data.get("generic"))
     template = None
+    pattern = generic.get("pattern")
+    if pattern is not None:
+        try:
+            re.compile(str(pattern))
+        except re.error as exc:
+            raise ConfigError(f"{file}: generic.pattern: not a regular expression "
+                              f"({exc})") from None
     if generic:
         template = replace(
             _object_type(file, "generic.template", "generic", generic.get("template")),
             generic=True)
-    gripper = data.get("gripper") or {}
-    return Catalogue(types, aliases, generic.get("pattern"), template,
-                     jaw_m=float(gripper.get("jaw_m", 0.023)),
-                     stock_jaw_m=float(gripper.get("stock_jaw_m", 0.023)), source=file)
+    gripper = _mapping(file, "gripper", data.get("gripper"))
+    jaw = {key: _bounded(file, f"gripper.{key}", gripper.get(key, 0.023), 0.5)
+           for key in ("jaw_m", "stock_jaw_m")}
+    return Catalogue(types, aliases, None if pattern is None else str(pattern), template,
+                     jaw_m=jaw["jaw_m"], stock_jaw_m=jaw["stock_jaw_m"], source=file)
+
+
+def _mapping(file: Path, where: str, value: Any) -> dict[Any, Any]:
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ConfigError(f"{file}: {where}: expected a mapping, got {_short(value)}")
+    return value
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _bounded(file: Path, where: str, value: Any, high: float, low: float = 0.0) -> float:
+    """A number in (low, high] (rgba: [0, 1]); ConfigError naming the key otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (
+            low < value <= high or (low == value == 0.0 and high == 1.0)):
+        raise ConfigError(f"{file}: {where}: expected a number in ({low:g}, {high:g}], got "
+                          f"{_short(value)}")
+    return float(value)
 
 
 def _object_type(file: Path, where: str, name: str, spec: Any) -> ObjectType:
     if not isinstance(spec, dict):
-        raise ConfigError(f"{file}: {where}: expected a mapping, got {spec!r}")
+        raise ConfigError(f"{file}: {where}: expected a mapping, got {_short(spec)}")
 
-    def floats(key: str, n: int) -> tuple[float, ...]:
+    def floats(key: str, n: int, high: float) -> tuple[float, ...]:
         value = spec.get(key)
         if (not isinstance(value, list) or len(value) != n
                 or not all(isinstance(v, int | float) and not isinstance(v, bool)
                            for v in value)):
             raise ConfigError(f"{file}: {where}.{key}: expected a list of {n} numbers, "
-                              f"got {value!r}")
-        return tuple(float(v) for v in value)
+                              f"got {_short(value)}")
+        if key == "rgba":
+            return tuple(_bounded(file, f"{where}.{key}", v, 1.0, 0.0) if v else 0.0
+                         for v in value)
+        return tuple(_bounded(file, f"{where}.{key}", v, high) if v > 0 else float(v)
+                     for v in value)
 
     shape = spec.get("shape")
     if shape not in SHAPES:
         raise ConfigError(f"{file}: {where}.shape: expected one of {SHAPES}, got {shape!r}")
-    size = floats("size", 3)
+    size = floats("size", 3, 2.0)
     if min(size) <= 0:
         raise ConfigError(f"{file}: {where}.size: sizes must be positive, got {list(size)}")
     mass = spec.get("mass_kg")
     if isinstance(mass, bool) or not isinstance(mass, int | float) or mass <= 0:
-        raise ConfigError(f"{file}: {where}.mass_kg: expected a positive number, got {mass!r}")
+        raise ConfigError(f"{file}: {where}.mass_kg: expected a positive number, got "
+                          f"{_short(mass)}")
+    _bounded(file, f"{where}.mass_kg", mass, 100.0)
     container = bool(spec.get("container", False))
     grasp = spec.get("grasp_width")
     if not container and not isinstance(grasp, int | float):
         raise ConfigError(f"{file}: {where}.grasp_width: missing for a graspable type")
+    if grasp is not None:
+        _bounded(file, f"{where}.grasp_width", grasp, 0.5)
     axis = spec.get("axis", "z")
     if axis not in ("x", "z"):
         raise ConfigError(f"{file}: {where}.axis: expected 'x' or 'z', got {axis!r}")
     return ObjectType(
         name=name, shape=shape, size=size,  # type: ignore[arg-type]
-        mass_kg=float(mass), rgba=floats("rgba", 4),  # type: ignore[arg-type]
+        mass_kg=float(mass), rgba=floats("rgba", 4, 1.0),  # type: ignore[arg-type]
         container=container, cavity_plate=bool(spec.get("cavity_plate", False)),
         grasp_width=float(grasp) if grasp is not None else None, axis=axis)

@@ -85,11 +85,13 @@ def check_names(strategy: str | None = None, faults: str | None = None,
             raise ConfigError(f"--faults {_quoted(faults)}: unknown fault profile; known: "
                               f"{', '.join(names)}")
     if planner_config is not None:
-        from planning.configs import CONFIGS
+        from domains.errors import AgentError
+        from planning.configs import get_config
 
-        if planner_config not in CONFIGS:
-            raise ConfigError(f"--planner-config {_quoted(planner_config)}: unknown; known: "
-                              f"{', '.join(sorted(CONFIGS))}")
+        try:
+            get_config(planner_config)
+        except AgentError as exc:
+            raise ConfigError(f"--planner-config: {exc}") from None
 
 
 def check_display() -> None:

@@ -22,6 +22,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from agent.cli import args as types
+
 EXIT_NOT_SOLVED = 3
 
 
@@ -41,7 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run an external planner instead: an argument list with {domain} "
                              "{problem} {plan} (no shell); its plan files plan, plan.1, ... "
                              "are all validated")
-    parser.add_argument("--time-limit", type=float, default=10.0, metavar="S",
+    parser.add_argument("--time-limit", type=types.seconds, default=10.0, metavar="S",
                         help="planner time limit in seconds (default 10)")
     parser.add_argument("--pddl-out", type=Path, metavar="DIR",
                         help="keep problem, plan and planner log in DIR")
@@ -70,11 +72,15 @@ def run(args: argparse.Namespace) -> int:
     if args.planner_cmd:
         from planning.configs import command_config
         args.config = command_config(args.planner_cmd)
+    else:
+        from planning.configs import get_config
+        get_config(args.config)  # an unknown name is an error before any work
     if (args.domain is None) != (args.problem is None):
         raise PlanningError("--domain and --problem go together")
     out: Path | None = args.pddl_out
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        from agent.run_folder import check_writable
+        check_writable(out, "--pddl-out")
     if args.domain is not None:
         result = plan_files(args.domain, args.problem, config=args.config,
                             time_limit_s=args.time_limit, log_dir=out)
