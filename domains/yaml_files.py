@@ -75,9 +75,10 @@ def parse_yaml(text: str | bytes, path: str | Path) -> Any:
             text = text.decode("utf-8")
         except UnicodeDecodeError as exc:
             raise ConfigError(f"{path}: not UTF-8 text (byte {exc.start})") from None
-    loader = _StrictLoader(text)
-    loader.path = str(path)
+    loader: _StrictLoader | None = None
     try:
+        loader = _StrictLoader(text)  # reads the first characters: may raise already
+        loader.path = str(path)
         return loader.get_single_data()
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
@@ -87,7 +88,8 @@ def parse_yaml(text: str | bytes, path: str | Path) -> Any:
     except RecursionError:
         raise ConfigError(f"{path}: nested too deeply to read") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def load_yaml(path: str | Path, what: str = "file") -> Any:
