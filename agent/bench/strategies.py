@@ -268,8 +268,17 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
         if name not in profiles:
             raise ConfigError(f"--faults: unknown fault profile {name!r}; known: "
                               f"{', '.join(profiles)}")
-    if args.budget <= 0:
-        raise ConfigError(f"--budget must be > 0, got {args.budget}")
+    import math
+
+    if not math.isfinite(args.budget) or args.budget <= 0:
+        raise ConfigError(f"--budget must be a finite number > 0, got {args.budget}")
+    if args.first_seed < 0 or args.seeds < 1:
+        raise ConfigError(f"--first-seed must be >= 0 and --seeds >= 1, got "
+                          f"{args.first_seed} and {args.seeds}")
+    if args.planner_config:
+        from agent.cli.args import check_names
+
+        check_names(planner_config=args.planner_config)
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     return Sweep(tuple(resolve_tasks(args.tasks, args.task)), tuple(dict.fromkeys(strategies)),
                  tuple(dict.fromkeys(args.faults)), seeds, args.mode, args.budget,
@@ -283,8 +292,9 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
     from tqdm import tqdm
 
     from agent.bench.backends import make_backend
+    from agent.run_folder import check_writable
 
-    out.mkdir(parents=True, exist_ok=True)
+    check_writable(out)
     jobs = sweep.jobs(out / "episodes" if traces else None)
     rows: dict[int, dict[str, Any]] = {}
     interrupted = False
@@ -312,6 +322,9 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
                 for index, result in backend.results():
                     record(index, result)
             except KeyboardInterrupt:
+                from domains import interrupts
+
+                interrupts.consume()  # handled here: the report says INCOMPLETE
                 interrupted = True
                 dropped = backend.cancel()
                 print(f"\ninterrupted: {dropped} episodes dropped; waiting for the running "

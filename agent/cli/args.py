@@ -22,6 +22,14 @@ def _quoted(text: str) -> str:
     return repr(text if len(text) <= QUOTE_MAX else text[: QUOTE_MAX - 3] + "...")
 
 
+def verbose_parent() -> argparse.ArgumentParser:
+    """`-v` after a command word too (counts add to those given before it)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                        dest="verbose_after", help="more log output (-v info, -vv debug)")
+    return parent
+
+
 def seed(text: str) -> int:
     """An integer >= 0."""
     try:

@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 import importlib
 
+from agent.cli.args import verbose_parent
+
 # bench name -> module defining add_arguments(parser) and run(args) -> int
 BENCHES: dict[str, tuple[str, str]] = {
     "planner": ("agent.bench.planner",
@@ -24,18 +26,35 @@ BENCHES: dict[str, tuple[str, str]] = {
 }
 
 
+# bench name -> examples shown by `youbot-agent bench NAME --help` (after the module's
+# own description, unless its docstring already has an examples section).
+EXAMPLES: dict[str, tuple[str, ...]] = {
+    "planner": ("youbot-agent bench planner --quick", "youbot-agent bench planner --out out/p"),
+    "kb": ("youbot-agent bench kb", "youbot-agent bench kb --json --runs 3"),
+    "sim": ("youbot-agent bench sim", "youbot-agent bench sim --json"),
+    "strategies": ("youbot-agent bench strategies --seeds 5 --faults none,moderate",),
+    "skills": ("youbot-agent bench skills --runs 3",),
+}
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """One sub-parser per benchmark; each benchmark module adds its own options."""
+    """One sub-parser per benchmark, described by its module's docstring and examples;
+    each benchmark module adds its own options."""
     sub = parser.add_subparsers(dest="bench", metavar="BENCH", required=True)
     for name, (module_name, help_text) in BENCHES.items():
-        bench = sub.add_parser(name, help=help_text)
-        bench.set_defaults(_bench_module=module_name)
         try:
             module = importlib.import_module(module_name)
         except ModuleNotFoundError as exc:
             if exc.name != module_name:
                 raise
             continue  # that benchmark has not landed yet; the others still work
+        doc = (module.__doc__ or help_text).strip()
+        epilog = None if "examples:" in doc else "examples:\n" + "\n".join(
+            f"  {line}" for line in EXAMPLES.get(name, ()))
+        bench = sub.add_parser(name, help=help_text, description=doc, epilog=epilog,
+                               parents=[verbose_parent()],
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
+        bench.set_defaults(_bench_module=module_name)
         module.add_arguments(bench)
 
 

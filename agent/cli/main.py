@@ -16,6 +16,7 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
+from agent.cli.args import verbose_parent
 from domains import interrupts
 from domains.errors import AgentError
 
@@ -49,13 +50,6 @@ def _root_parser() -> argparse.ArgumentParser:
                         help="more log output (-v info, -vv debug)")
     return parser
 
-
-def _verbose_parent() -> argparse.ArgumentParser:
-    """`-v` after the command word too (counts add to those given before it)."""
-    parent = argparse.ArgumentParser(add_help=False)
-    parent.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
-                        dest="verbose_after", help="more log output (-v info, -vv debug)")
-    return parent
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -101,7 +95,7 @@ def _parser(chosen: str | None) -> tuple[ModuleType | None, argparse.ArgumentPar
         if name == chosen and module is not None:
             cmd = sub.add_parser(
                 name,
-                parents=[_verbose_parent()],
+                parents=[verbose_parent()],
                 help=help_text,
                 description=(module.__doc__ or help_text).strip(),
                 formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -162,3 +162,24 @@ def test_a_second_run_on_a_busy_folder_refuses(tmp_path: Path) -> None:
     assert second.returncode == 1
     lines = second.stderr.strip().splitlines()
     assert len(lines) == 1 and "in use by another run" in lines[0], second.stderr
+
+
+def test_sigint_to_bench_strategies_keeps_finished_episodes(tmp_path: Path) -> None:
+    out = tmp_path / "bench"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "agent", "bench", "strategies", "--task",
+         "BTT<initialsituation(<S1,R20>);goalsituation(<S5,R20>)>", "--strategies",
+         "rules-only", "--faults", "none", "--seeds", "4", "--workers", "1", "--mode",
+         "kinematic", "--no-plots", "--quiet", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    log = out / "episodes.jsonl"
+    _wait_for(proc, lambda: log.is_file() and log.read_text(encoding="utf-8").count("\n") >= 1,
+              "the first finished episode")
+    os.kill(proc.pid, signal.SIGINT)
+    rc, _stdout, stderr = _finish(proc)
+    assert rc == 130, stderr
+    assert "Traceback" not in stderr, stderr
+    summary = (out / "summary.md").read_text(encoding="utf-8")
+    assert "INCOMPLETE: interrupted after" in summary
+    rows = (out / "results.csv").read_text(encoding="utf-8").strip().splitlines()
+    assert 2 <= len(rows) <= 4  # the header and the finished episodes, not all four
