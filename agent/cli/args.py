@@ -22,6 +22,14 @@ def _quoted(text: str) -> str:
     return repr(text if len(text) <= QUOTE_MAX else text[: QUOTE_MAX - 3] + "...")
 
 
+def verbose_parent() -> argparse.ArgumentParser:
+    """`-v` after a command word too (counts add to those given before it)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                        dest="verbose_after", help="more log output (-v info, -vv debug)")
+    return parent
+
+
 def seed(text: str) -> int:
     """An integer >= 0."""
     try:
@@ -85,11 +93,13 @@ def check_names(strategy: str | None = None, faults: str | None = None,
             raise ConfigError(f"--faults {_quoted(faults)}: unknown fault profile; known: "
                               f"{', '.join(names)}")
     if planner_config is not None:
-        from planning.configs import CONFIGS
+        from domains.errors import AgentError
+        from planning.configs import get_config
 
-        if planner_config not in CONFIGS:
-            raise ConfigError(f"--planner-config {_quoted(planner_config)}: unknown; known: "
-                              f"{', '.join(sorted(CONFIGS))}")
+        try:
+            get_config(planner_config)
+        except AgentError as exc:
+            raise ConfigError(f"--planner-config: {exc}") from None
 
 
 def check_display() -> None:
