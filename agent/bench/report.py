@@ -45,16 +45,16 @@ KEY_COLUMNS: tuple[str, ...] = ("task_index", "strategy", "faults", "seed")
 RESULT_COLUMNS: tuple[str, ...] = (
     "task_index", "task", "strategy", "faults", "seed", "mode", "status", "goals_total",
     "goals_achieved", "goals_ceiling", "score", "score_2016", "sim_time_s", "distance_m",
-    "actions", "failed_actions", "replans", "plans", "fault_events", "faults_lost",
-    "faults_recovered", "faults_unrecovered", "recovery_rate", "time_to_recover_s",
-    "fault_log", "message",
+    "actions", "failed_actions", "replans", "plans", "repairs", "plan_changed", "fault_events",
+    "faults_lost", "faults_recovered", "faults_unrecovered", "recovery_rate",
+    "time_to_recover_s", "fault_log", "message",
 )
 TIMING_COLUMNS: tuple[str, ...] = (
     *KEY_COLUMNS, "wall_time_s", "setup_s", "planning_time_s", "rules_time_s", "cpu_time_s",
 )
 INT_COLUMNS = frozenset({"task_index", "seed", "goals_total", "goals_achieved", "actions",
-                         "failed_actions", "replans", "plans", "fault_events",
-                         "goals_ceiling", "score", "score_2016", "faults_lost",
+                         "failed_actions", "replans", "plans", "repairs", "plan_changed",
+                         "fault_events", "goals_ceiling", "score", "score_2016", "faults_lost",
                          "faults_recovered", "faults_unrecovered"})
 FLOAT_COLUMNS = frozenset({"sim_time_s", "distance_m", "wall_time_s", "setup_s",
                            "planning_time_s", "rules_time_s", "cpu_time_s", "recovery_rate",

@@ -27,6 +27,7 @@ VOCABULARY_FILES: tuple[str, ...] = (
 # Loaded first, in this order, for every strategy (paths relative to rules/).
 CORE_FILES: tuple[str, ...] = (
     *VOCABULARY_FILES,
+    "core/experience.clp",
     "core/trace.clp",
     "core/monitor.clp",
     "core/task.clp",

@@ -12,6 +12,8 @@
 (defglobal
   ;; trace.clp: every new version of a goal, plan action or task is reported first
   ?*SALIENCE-TRACE* = 100
+  ;; experience.clp: count a skill's attempt and failure before its result is consumed
+  ?*SALIENCE-EXPERIENCE* = 40
   ;; plan-execution.clp: ground a new plan action's preconditions (or fail an unknown action)
   ?*SALIENCE-PA-GROUND* = 30
   ;; plan-execution.clp: keep each grounded precondition's `holds` in step with the beliefs,
@@ -19,6 +21,8 @@
   ?*SALIENCE-PA-CHECK* = 28
   ;; task.clp: a task goal is achieved as soon as the beliefs show it
   ?*SALIENCE-TASK-PROGRESS* = 25
+  ;; revalidate-suffix.clp: see a sighting of a LOST object before the monitor applies it
+  ?*SALIENCE-RV-FOUND* = 21
   ;; monitor.clp: observations correct the beliefs; navigation.clp: a waypoint is visited
   ?*SALIENCE-MONITOR* = 20
   ;; monitor.clp: an observation is retracted after every monitor rule has seen it
@@ -29,6 +33,17 @@
   ?*SALIENCE-EXPAND-CORE* = 10
   ;; replan-on-mismatch.clp: a contradicted belief fails the plan before its next action
   ?*SALIENCE-MISMATCH* = 10
+  ;; revalidate-suffix.clp: take a failed action or a mismatch before the core defaults,
+  ;; then decide between actions, in this order of preference (before pa-select-next at 0)
+  ?*SALIENCE-RV-CLAIM* = 10
+  ?*SALIENCE-RV-NOTHING-LEFT* = 9
+  ?*SALIENCE-RV-CONTINUE* = 8
+  ?*SALIENCE-RV-PERCEIVE* = 7
+  ?*SALIENCE-RV-RETRY* = 6
+  ?*SALIENCE-RV-SUBSTITUTE* = 5
+  ?*SALIENCE-RV-FETCH* = 4
+  ?*SALIENCE-RV-SKIP-LOST* = 3
+  ?*SALIENCE-RV-REPLAN* = 2
   ;; search.clp: record a finished perceive before the tour's goal is checked
   ;; rules-only.clp: an idle incremental plan completes or runs out of budget before a
   ;; next action is added
@@ -44,6 +59,8 @@
   ?*SALIENCE-RO-UNSTAGE* = 3
   ?*SALIENCE-RO-PICK* = 2
   ?*SALIENCE-RO-MOVE* = 1
+  ;; learned-costs.clp: log the experience behind a plan before the planner expands the goal
+  ?*SALIENCE-LC-NOTE* = 1
   ?*SALIENCE-RO-STUCK* = -1
   ;; plan-execution.clp: a skill result nobody waits for is dropped after the others ran
   ?*SALIENCE-RESULT-UNKNOWN* = -5

@@ -65,7 +65,7 @@ def _row(strategy: str, faults: str, seed: int, status: str, task_index: int = 1
             "faults": faults, "seed": seed, "mode": "kinematic", "status": status,
             "goals_total": 5, "goals_achieved": achieved, "sim_time_s": sim + seed,
             "distance_m": 12.5, "actions": 30, "failed_actions": seed % 2, "replans": 0,
-            "plans": 1, "fault_events": 0, "goals_ceiling": 5,
+            "plans": 1, "repairs": 0, "plan_changed": 0, "fault_events": 0, "goals_ceiling": 5,
             "score": 1900 if status == "COMPLETED" else 600, "score_2016": 1200,
             "faults_lost": 0, "faults_recovered": 0, "faults_unrecovered": 0,
             "recovery_rate": math.nan, "time_to_recover_s": math.nan, "fault_log": "",
