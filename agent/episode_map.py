@@ -194,7 +194,8 @@ def plot_episode_map(events: Iterable[dict[str, Any]], path: Path, title: str = 
         side.text(0, y, f"... and {len(lines) - MAX_FAILURES_LISTED} more (see the trace)",
                   fontsize=8.5, va="top")
         y -= 0.03
-    replans = [g for g in story.goals.values() if g.get("parent") is not None]
+    replans = [g for g in story.goals.values()
+               if g.get("replans", g.get("parent")) is not None]
     if replans:
         y -= 0.04
         side.text(0, y, f"Replans: {len(replans)} (a new plan after a failure)", fontsize=10,

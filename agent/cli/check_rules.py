@@ -2,8 +2,8 @@
 
 With no FILES, checks every strategy of the strategy registry (core files, the
 expansion, the strategy's files, in load order, one environment each). With FILES,
-loads the core templates and functions first (so rules may use the vocabulary),
-then each FILE in order into one environment.
+loads the core salience register, templates and functions first (so rules may use
+them), then each FILE in order into one environment.
 
 Each file is first only read: an unbalanced construct (reported at the line where
 it starts), a string that never ends, or a call of a function that runs programs,
@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="*", type=Path, metavar="FILES",
                         help=".clp files to check (default: every strategy's files)")
     parser.add_argument("--bare", action="store_true",
-                        help="do not load the core templates and functions before FILES")
+                        help="do not load the core saliences, templates and functions before FILES")
     parser.add_argument("--time-limit", type=types.seconds, default=20.0, metavar="S",
                         help="seconds the loading may take in the child (default 20)")
 
@@ -43,10 +43,10 @@ def check_files(files: list[Path], bare: bool = False,
                 time_limit_s: float = 20.0) -> list[str]:
     """Problems found loading `files` (after the core vocabulary unless `bare`)."""
     from agent.kb.clp_check import LoadSet, check
-    from agent.kb.strategies import CORE_FILES
+    from agent.kb.strategies import VOCABULARY_FILES
     from domains.paths import rules_dir
 
-    prefix = [] if bare else [rules_dir() / f for f in CORE_FILES[:2]]
+    prefix = [] if bare else [rules_dir() / f for f in VOCABULARY_FILES]
     resolved = {p.resolve() for p in prefix}
     own = [str(p) for p in files if p.resolve() not in resolved]
     return check([LoadSet("", tuple(map(str, prefix)), tuple(own))], time_limit_s)

@@ -49,7 +49,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--strategy", default="replan-on-failure",
                         help="strategy name from rules/strategies.yaml")
     parser.add_argument("--faults", default="none",
-                        help="fault profile: none, light, moderate, harsh (sim/faults.yaml)")
+                        help="fault profile of sim/faults.yaml: mixed none, light, moderate, "
+                             "harsh, or one family alone, e.g. grasp-moderate (list: "
+                             "`youbot-agent bench strategies --list-faults`)")
     parser.add_argument("--seed", type=types.seed, default=0,
                         help="seed for poses and faults (an integer >= 0)")
     parser.add_argument("--mode", choices=("dynamic", "kinematic"), default="dynamic",
@@ -63,6 +65,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="wall-clock limit in seconds (default 1800)")
     parser.add_argument("--planner-config", default=None,
                         help="planner configuration (see `youbot-agent plan --list-configs`)")
+    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+                        help="experience file (JSON): attempt / failure counts loaded at the "
+                             "start and saved with this episode's counts at the end "
+                             "(created if missing)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
@@ -160,10 +166,12 @@ def on_interrupt(args: argparse.Namespace, exc: KeyboardInterrupt) -> None:
 def _play(args: argparse.Namespace) -> int:
     """Build and play the episode, print the summary; the exit code."""
     from domains import interrupts
+    from domains.experience import counts_from_rows, load_experience, save_experience
 
     with interrupts.deferred():  # a signal mid-import would leave half-imported modules
         from agent.episode import EpisodeConfig, EpisodeInterrupted, run_episode
 
+    experience = load_experience(args.experience) if args.experience else None
     extra: dict[str, Any] = {"planner_config": args.planner_config} \
         if args.planner_config else {}
     if args.wall_limit is not None:
@@ -171,7 +179,7 @@ def _play(args: argparse.Namespace) -> int:
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
                            out=args.out, budget_s=args.budget, video=args.video,
-                           **extra)
+                           experience=experience, **extra)
 
     def progress(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
@@ -182,5 +190,10 @@ def _play(args: argparse.Namespace) -> int:
     except EpisodeInterrupted as exc:
         print(json.dumps(exc.summary.to_json()) if args.json else exc.summary.format())
         raise
+    if experience is not None:
+        experience.add(counts_from_rows(summary.experience),
+                       {"task": summary.task, "faults": summary.faults, "seed": summary.seed,
+                        "strategy": summary.strategy})
+        print(f"experience: {save_experience(args.experience, experience)}", file=sys.stderr)
     print(json.dumps(summary.to_json()) if args.json else summary.format())
     return 0 if summary.status == "COMPLETED" else 3

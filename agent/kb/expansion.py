@@ -21,7 +21,15 @@ import clips
 
 from agent.kb.gateway import Gateway, clips_string
 from agent.kb.snapshot import planning_world
+from agent.kb.suffix import plan_difference
 from domains.errors import AgentError
+
+
+def experience_counts(gw: Gateway) -> dict[tuple[str, str, str], tuple[int, int]]:
+    """The experience facts as (action, place, kind) -> (attempts, failures)."""
+    return {(str(f["action"]), str(f["place"]), str(f["kind"])):
+            (int(f["attempts"]), int(f["failures"])) for f in gw.facts("experience")}
+
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +56,7 @@ class PlanCall:
     wall_s: float
     reason: str = ""
     config: str = ""
+    changed: int | None = None  # a replan after a FAILED goal: actions differing (plan stability)
 
 
 @dataclass
@@ -58,9 +67,11 @@ class PlannerExpansion:
     costs: Mapping[tuple[str, str], int] | None = None
     arena: Any = None
     config: str = "default"
-    replan_config: str | None = "fast"  # for goals with a parent (replans); None: `config`
+    replan_config: str | None = "fast"  # for goals that replan another; None: `config`
     time_limit_s: float = 10.0
     domain: Path | None = None
+    cost_model: str = "plain"  # "expected": navigation costs from the experience facts
+    failure_cost: float = 10.0
     calls: list[PlanCall] = field(default_factory=list)
 
     def __call__(self, goal_id: Any) -> list[Any]:
@@ -81,22 +92,47 @@ class PlannerExpansion:
 
         world, task_goal_ids = planning_world(self.gateway)
         goal = self.gateway.find("goal", id=goal_id)
-        replan = bool(goal) and goal[0]["parent"] != "nil"
+        replan = bool(goal) and goal[0]["replans"] != "nil"
         config = self.replan_config if replan and self.replan_config else self.config
-        result = plan_world(world, arena=self.arena, costs=self.costs, config=config,
+        result = plan_world(world, arena=self.arena, costs=self._costs(), config=config,
                             time_limit_s=self.time_limit_s, domain=self.domain)
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
         if status == "solved" and result.valid:
+            old = self._failed_parent_suffix(goal[0]["replans"]) if replan else None
             self._assert_plan(goal_id, result, task_goal_ids)
+            new = [(a.name, *a.args) for a in result.plan]
             call = PlanCall(goal_id, status, "EXPANDED", result.cost, len(result.plan),
-                            result.planning_time_s, wall, config=config)
+                            result.planning_time_s, wall, config=config,
+                            changed=None if old is None else plan_difference(old, new))
             return "EXPANDED", f"plan of {len(result.plan)} actions, cost {result.cost}", call
         outcome = OUTCOMES.get(status, "FAILED")
         reason = result.reason or ("plan failed validation" if status == "solved" else status)
         call = PlanCall(goal_id, status, outcome, None, 0, result.planning_time_s, wall, reason,
                         config)
         return outcome, f"planner {status}: {reason}", call
+
+    def _costs(self) -> Mapping[tuple[str, str], int] | None:
+        """The navigation costs for this call: as given, or (cost model `expected`) turned
+        into expected costs from the fact base's experience counts."""
+        if self.cost_model != "expected" or self.costs is None:
+            return self.costs
+        from planning.problem import expected_costs
+
+        return expected_costs(self.costs, experience_counts(self.gateway), self.failure_cost)
+
+    def _failed_parent_suffix(self, parent: Any) -> list[tuple[str, ...]] | None:
+        """The actions of the plans of the goal this one replans (`parent`) that never
+        reached FINAL, when that goal FAILED (None otherwise, e.g. a continuation after a
+        completed goal)."""
+        gw = self.gateway
+        if not any(f["outcome"] == "FAILED" for f in gw.find("goal", id=int(parent))):
+            return None
+        rows = sorted((float(f["order"]), int(f["id"]),
+                       (str(f["action-name"]), *(str(v) for v in f["param-values"])))
+                      for f in gw.facts("plan-action")
+                      if int(f["goal-id"]) == int(parent) and f["state"] != "FINAL")
+        return [action for _o, _i, action in rows]
 
     def _assert_plan(self, goal_id: int, result: Any, task_goal_ids: list[int]) -> None:
         gw = self.gateway
