@@ -8,13 +8,16 @@ change, skill request and result, plan and observation.
 
 The episode ends when the task fact leaves RUNNING, when the rules stop asking
 for actions, or when the sim-time budget or the wall-clock limit is spent. Its
-status comes from the simulation's ground truth (which goal objects really stand
-where they should): COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the planner proved the
-task impossible) or TIMEOUT; ERROR when a rule's actions failed (the rule and its
-file:line in the message and a `rule-error` trace event); INTERRUPTED on SIGINT or
-SIGTERM (`run_episode` writes the summary of what was achieved so far and raises
-`EpisodeInterrupted`). Every status but COMPLETED comes with a message saying which
-goals were not achieved and why.
+status comes from the simulation's ground truth as the referee (agent.referee) judges
+it (which goal objects really stand where they should): COMPLETED, PARTIAL, FAILED,
+UNSOLVABLE (the planner proved the task impossible) or TIMEOUT; ERROR when a rule's
+actions failed (the rule and its file:line in the message and a `rule-error` trace
+event); INTERRUPTED on SIGINT or SIGTERM (`run_episode` writes the summary of what was
+achieved so far and raises `EpisodeInterrupted`). Every status but COMPLETED comes with
+a message saying which goals were not achieved and why. The referee also scores the run
+(RoboCup@Work 2024 and 2016 rules; a `score` trace event after every skill shows the
+points so far), and agent.fault_record follows every fault that fired: lost goals,
+`goals_ceiling`, recovery and time to recover.
 
 With an output folder, `run_episode` first locks it and writes `summary.json` with
 status RUNNING (atomically, `agent.run_folder`), and replaces it at the end, so a
@@ -23,19 +26,21 @@ run killed even by SIGKILL leaves a summary and a readable trace prefix.
 
 from __future__ import annotations
 
+import math
 import re
 import signal
 import time
-from collections import Counter
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from agent.fault_record import FaultRecord
 from agent.kb.executive import Executive
 from agent.kb.gateway import RuleRuntimeError
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
+from agent.referee import Referee, btt_level
 from agent.run_folder import RunFolder
 from agent.trace import TraceWriter
 from agent.trace_world import (
@@ -49,6 +54,7 @@ from agent.trace_world import (
 )
 from domains import interrupts
 from domains.errors import AgentError, RulesError
+from domains.experience import Experience
 from domains.skill_contract import Observation, SkillRequest
 from domains.task import Task
 
@@ -78,6 +84,7 @@ class EpisodeConfig:
     planner_time_limit_s: float = 20.0
     pictures: bool = True
     video: Path | None = None  # .gif or .mp4 from the overhead camera (agent.episode_video)
+    experience: Experience | None = None  # counts the fact base starts from (--experience)
 
 
 @dataclass
@@ -96,6 +103,8 @@ class EpisodeSummary:
     planning_time_s: float
     rules_time_s: float
     plans: int
+    repairs: int  # failures / mismatches handled without a replan (plan-repair facts)
+    plan_changed: int  # actions differing between old and new remaining plans, summed
     task: str
     strategy: str
     faults: str
@@ -105,23 +114,44 @@ class EpisodeSummary:
     kb_state: str = ""
     trace_events: int = 0
     fault_events: int = 0
+    goals_ceiling: int = 0
+    score: int = 0  # RoboCup@Work 2024 rules
+    score_2016: int = 0
+    test_level: str = ""  # BTT1 / BTT2 (decides the 2024 time limit), or the test name
+    faults_lost: int = 0  # faults that made a goal unachievable
+    faults_recovered: int = 0
+    faults_unrecovered: int = 0
+    recovery_rate: float = math.nan  # recovered / (recovered + unrecovered)
+    time_to_recover_s: float = math.nan  # mean over the recovered faults
+    fault_log: str = ""  # kind:target:outcome[+s];... (agent.fault_record)
+    faults_fired: list[dict[str, Any]] = field(default_factory=list)
+    score_items: dict[str, dict[str, Any]] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)
+    # this episode's own attempt / failure counts, one dict per (action, place, kind)
+    experience: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
-        """A JSON-ready dict (wall-clock keys start with `wall`)."""
-        return asdict(self)
+        """A JSON-ready dict (wall-clock keys start with `wall`; nan becomes null)."""
+        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                for k, v in asdict(self).items()}
 
     def format(self) -> str:
         """The human-readable summary block."""
         rows = [
             ("status", f"{self.status}  ({self.message})" if self.message else self.status),
-            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"),
+            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"
+                               f" (ceiling {self.goals_ceiling})"),
+            ("score", f"{self.score} (RoboCup@Work 2024, {self.test_level}); "
+                      f"{self.score_2016} (2016 rules)"),
+            ("faults", f"{self.fault_events} fired: {self.faults_lost} lost a goal, "
+                       f"{self.faults_recovered} recovered, {self.faults_unrecovered} not"),
             ("sim time", f"{self.sim_time_s:.1f} s"),
             ("wall time", f"{self.wall_time_s:.1f} s"),
             ("distance driven", f"{self.distance_m:.2f} m"),
             ("actions executed", str(self.actions)),
             ("failed actions", str(self.failed_actions)),
             ("plans / replans", f"{self.plans} / {self.replans}"),
+            ("repairs / plan changes", f"{self.repairs} / {self.plan_changed} actions"),
             ("planning time", f"{self.planning_time_s:.2f} s"),
             ("rules time", f"{self.rules_time_s:.2f} s"),
         ]
@@ -145,7 +175,8 @@ def starting_summary(config: EpisodeConfig, status: str = "RUNNING",
     the world was being built)."""
     return EpisodeSummary(status=status, goals_total=0, goals_achieved=0, sim_time_s=0.0,
                           wall_time_s=0.0, distance_m=0.0, actions=0, failed_actions=0,
-                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0,
+                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0, repairs=0,
+                          plan_changed=0,
                           task=config.task, strategy=config.strategy, faults=config.faults,
                           seed=config.seed, mode=config.mode, message=message)
 
@@ -178,7 +209,7 @@ class Episode:
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
         interrupts.raise_pending()
-        self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
+        self.world = World(arena=self.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
         # domains.task_world does for the fact base (k counts per type across placements).
@@ -189,7 +220,8 @@ class Episode:
         interrupts.raise_pending()
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
-                                   time_limit_s=config.planner_time_limit_s)
+                                   time_limit_s=config.planner_time_limit_s,
+                                   experience=config.experience)
         self.out = Path(config.out) if config.out is not None else None
         self.video = None
         if config.video is not None:
@@ -205,8 +237,9 @@ class Episode:
         self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
+        self.referee = Referee(self.task, self.arena, self.world)
+        self.fault_record = FaultRecord(self.world, self.referee)
         self.actions = 0
-        self.waypoints_reached = 0
         self.failed_actions = 0
         self.rules_wall_s = 0.0
         self._wall_start: float | None = None
@@ -242,12 +275,14 @@ class Episode:
             self._plans_seen += 1
             self._emit("plan", goal=call.goal_id, status=call.status, outcome=call.outcome,
                        cost=call.cost, length=call.length, config=call.config,
-                       reason=call.reason, wall_planning_s=round(call.wall_s, 4))
+                       reason=call.reason, changed=call.changed,
+                       wall_planning_s=round(call.wall_s, 4))
         events = self.world.events
         while self._faults_seen < len(events):
             fault = events[self._faults_seen]
             self._faults_seen += 1
-            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time)
+            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time,
+                       obj=fault.obj, goal=fault.goal)
 
     def _emit_world(self, request: SkillRequest | None = None) -> None:
         """Ground truth after a skill (and the arm-camera frame after a perception)."""
@@ -313,42 +348,9 @@ class Episode:
         return observations
 
     # ---- ground truth ----
-    def _check_waypoint(self, request: SkillRequest) -> None:
-        """Count a BNT waypoint when the real base pose is at the next one, facing its way."""
-        import math
-
-        from sim.angles import wrap
-        from skills.align_base import HEADINGS
-
-        if self.waypoints_reached >= len(self.task.waypoints):
-            return
-        wp = self.task.waypoints[self.waypoints_reached]
-        if request.args[:2] != (wp.place.lower(), f"heading-{wp.orientation.lower()}"):
-            return
-        place = self.arena.places[wp.place]
-        x, y, theta = self.world.robot.base_pose()
-        turn = wrap(HEADINGS[wp.orientation.lower()] - theta)
-        if math.hypot(place.x - x, place.y - y) <= 0.05 and abs(turn) <= 0.05:
-            self.waypoints_reached += 1
-
     def goals_achieved(self) -> tuple[int, int]:
-        """(achieved, total) task goals, judged on where the simulated objects really are
-        (BNT: waypoints the base really reached, in order, facing the right way)."""
-        if self.task.test == "BNT":
-            return self.waypoints_reached, len(self.task.waypoints)
-        wanted, present = self._wanted_present()
-        achieved = sum(min(n, present[key]) for key, n in wanted.items())
-        return achieved, sum(wanted.values())
-
-    def _wanted_present(self) -> tuple[Counter[tuple[str, str]], Counter[tuple[str, str]]]:
-        """(place, type) -> how many the goals want, and how many the sim has there."""
-        wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
-        present: Counter[tuple[str, str]] = Counter()
-        for name, obj in self.world.objects.items():
-            place = self.world.object_place(name)
-            if place is not None:
-                present[(place, obj.type)] += 1
-        return wanted, present
+        """(achieved, total) task goals, judged by the referee on the simulation's truth."""
+        return self.referee.goals_achieved()
 
     # ---- the loop ----
     def run(self) -> EpisodeSummary:
@@ -394,6 +396,7 @@ class Episode:
                 request = queue.pop(0)
                 skill = create(request.action, self.world)
                 skill.initialise(request.args)
+                self.referee.skill_started(request)
                 running = (request, skill)
                 self.progress(f"[{self.world.time:7.1f} s] goal {request.goal_id} "
                               f"{request}")
@@ -411,8 +414,12 @@ class Episode:
                                end_s=round(outcome.sim_end, 6), states=list(outcome.states),
                                wall_s=round(outcome.wall_s, 4))
                     self._emit_world(request)
-                    if outcome.succeeded and request.action == "align_base":
-                        self._check_waypoint(request)
+                    tally = self.referee.observe(request, outcome.succeeded)
+                    self.fault_record.update()
+                    self._emit("score", **self.referee.score_so_far(),
+                               goals_achieved=tally.goals_achieved,
+                               goals_ceiling=self.fault_record.goals_ceiling(),
+                               lost=tally.lost)
                     if not outcome.succeeded:
                         self._last_failure = (f"{request.action} {' '.join(request.args)} "
                                               f"failed: {outcome.reason} {outcome.message}")
@@ -446,6 +453,8 @@ class Episode:
         if self._finished is not None and ending is None:
             return self._finished
         cfg = self.config
+        self._drain_kb_events()
+        self.fault_record.finish()
         achieved, total = self.goals_achieved()
         kb = self.executive.status()
         calls = self.executive.expansion.calls
@@ -470,12 +479,17 @@ class Episode:
             wall_time_s=round(time.perf_counter() - wall_start, 3),
             distance_m=round(self.world.odometry.distance_m, 3), actions=self.actions,
             failed_actions=self.failed_actions,
-            replans=sum(1 for g in kb.goals if g.parent is not None),
+            replans=sum(1 for g in kb.goals if g.replans is not None),
             planning_time_s=round(planning_s, 4),
             rules_time_s=round(max(self.rules_wall_s - planning_s, 0.0), 4),
-            plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
+            plans=sum(1 for c in calls if c.outcome == "EXPANDED"),
+            repairs=kb.repairs,
+            plan_changed=kb.repair_changed + sum(c.changed or 0 for c in calls),
+            task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
-            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events),
+            experience=self._experience_delta())
+        self._judge(summary)
         video = self.video.close() if self.video is not None else None
         if video is not None:
             summary.files["video"] = str(video)
@@ -492,6 +506,30 @@ class Episode:
         self._finished = summary
         return summary
 
+    def _experience_delta(self) -> list[dict[str, Any]]:
+        """What this episode added to the experience counts, sorted."""
+        start = self.config.experience or Experience()
+        delta = self.executive.experience_now().minus(start)
+        return [{"action": a, "place": p, "kind": k, "attempts": n, "failures": f}
+                for (a, p, k), (n, f) in sorted(delta.items())]
+
+    def _judge(self, summary: EpisodeSummary) -> None:
+        """The referee's scores and the fault record into the summary."""
+        record = self.fault_record
+        score_2024, score_2016 = self.referee.scores()
+        counts = record.counts()
+        summary.goals_ceiling = record.goals_ceiling()
+        summary.score, summary.score_2016 = score_2024.points, score_2016.points
+        summary.score_items = {"2024": score_2024.to_json(), "2016": score_2016.to_json()}
+        summary.test_level = btt_level(self.task)
+        summary.faults_lost = counts["lost"]
+        summary.faults_recovered = counts["recovered"]
+        summary.faults_unrecovered = counts["unrecovered"]
+        summary.recovery_rate = record.recovery_rate()
+        summary.time_to_recover_s = record.mean_time_to_recover()
+        summary.fault_log = record.log()
+        summary.faults_fired = [f.to_json() for f in record.outcomes]
+
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
         from agent.episode_map import plot_episode_map
         from agent.timeline import plot_timeline
@@ -499,7 +537,8 @@ class Episode:
 
         assert self.out is not None and self.trace is not None and self.folder is not None
         self._emit("episode-end", status=summary.status, goals_achieved=summary.goals_achieved,
-                   goals_total=summary.goals_total, message=summary.message)
+                   goals_total=summary.goals_total, goals_ceiling=summary.goals_ceiling,
+                   score=summary.score, score_2016=summary.score_2016, message=summary.message)
         summary.trace_events = self.trace.events_written
         self.trace.close()
         files = {"trace": str(self.out / "trace.jsonl")}
@@ -516,11 +555,12 @@ class Episode:
     def missing_goals(self) -> list[str]:
         """The task goals the sim's ground truth does not show achieved ('2 x R20 at S5')."""
         if self.task.test == "BNT":
-            left = self.task.waypoints[self.waypoints_reached:]
-            return [f"waypoint {self.waypoints_reached + 1 + k} ({wp.place} facing "
+            reached = self.referee.waypoints_reached
+            left = self.task.waypoints[reached:]
+            return [f"waypoint {reached + 1 + k} ({wp.place} facing "
                     f"{wp.orientation})" for k, wp in enumerate(left[:3])] + (
                         [f"{len(left) - 3} more waypoints"] if len(left) > 3 else [])
-        wanted, present = self._wanted_present()
+        wanted, present = self.referee.wanted, self.referee.present()
         return [f"{n - present[key]} x {key[1]} at {key[0]}" for key, n in wanted.items()
                 if present[key] < n]
 

@@ -45,7 +45,7 @@ def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str,
         goal = story.goals.get(int(plan.get("goal", -1)), {})
         length = plan.get("length", "?")
         status = "" if plan.get("status") == "solved" else f", {plan.get('status')}"
-        if goal.get("parent") is None and k == 1:
+        if _replanned(goal) is None and k == 1:
             out.append((t, f"P{k}", f"P{k} t={t:6.1f} s  first plan: {length} actions{status}",
                         False))
             continue
@@ -55,10 +55,15 @@ def _plan_notes(story: Story, numbers: dict[int, int]) -> list[tuple[float, str,
     return out
 
 
+def _replanned(goal: dict[str, Any]) -> Any:
+    """The goal a goal replans (`replans`; traces before the rename: `parent`), or None."""
+    return goal.get("replans", goal.get("parent"))
+
+
 def _cause(story: Story, goal: dict[str, Any], t: float, failed: list[tuple[float, int]],
            numbers: dict[int, int]) -> str:
-    """Why a replan happened: the parent goal's failed action, else the last failed skill."""
-    parent = goal.get("parent")
+    """Why a replan happened: the replanned goal's failed action, else the last failed skill."""
+    parent = _replanned(goal)
     if parent is not None and str(parent).isdigit():
         bad = [a for a in story.actions.values()
                if int(a.get("goal", -1)) == int(parent) and a.get("state") == "FAILED"]

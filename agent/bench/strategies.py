@@ -6,9 +6,16 @@ Runs every combination task x strategy x fault profile x seed as one episode
 
   results.csv   one row per episode with what the seeds determine: task_index, task,
                 strategy, faults, seed, mode, status, goals_total, goals_achieved,
-                sim_time_s, distance_m, actions, failed_actions, replans, plans,
-                fault_events, message. Rows sorted by task index, strategy, fault
-                level, seed. Rerunning with the same arguments reproduces this file
+                goals_ceiling (goals still achievable after objects lost to faults),
+                score (RoboCup@Work 2024 referee points), score_2016, sim_time_s,
+                distance_m, actions, failed_actions, replans, plans, repairs (failures
+                and mismatches handled without a replan: replans avoided), plan_changed
+                (actions that differ between the old and the new remaining plan, summed
+                over repairs and replans after a failure: plan stability), fault_events,
+                faults_lost / _recovered / _unrecovered, recovery_rate,
+                time_to_recover_s (mean sim s), fault_log (every fault as
+                kind:target:outcome[+s]), message. Rows sorted by task index,
+                strategy, fault level, seed. Rerunning with the same arguments reproduces this file
                 byte for byte, on any backend and any number of workers
                 (check with --compare A B).
   timings.csv   the same keys + wall_time_s (episode loop), setup_s (world and KB
@@ -26,7 +33,10 @@ or a path); --task SPEC (repeatable) adds one literal task string, taken whole
 shipped `bench-5` set (five 5-object BTT tasks on the 2015 arena). Task indexes
 count from 1 in the order given (files first, then --task strings).
 Strategies and fault profiles are comma-separated lists; seeds are 0..N-1
-(--first-seed shifts them); every strategy sees the same seeds.
+(--first-seed shifts them); every strategy sees the same seeds and, through common
+random numbers, the same fault on the same logical event (sim/faults.py).
+`--list-faults` lists the profiles (mixed, and per family: perception, grasp,
+transport, navigation, world-change at low / moderate / high) with one line each.
 A crashed episode becomes a row with status ERROR and the exception's message.
 Ctrl-C: the episodes not yet started are dropped, the running ones finish (local
 backend; a second Ctrl-C abandons them) and everything finished so far is
@@ -43,6 +53,7 @@ examples:
   youbot-agent bench strategies --task 'BTT<initialsituation(<S1,R20>);goalsituation(<S5,R20>)>' \\
       --strategies rules-only --seeds 3 --out out/one
   youbot-agent bench strategies --backend dask --workers 2 --seeds 2
+  youbot-agent bench strategies --list-faults
   youbot-agent bench strategies --compare out/run1 out/run2
   youbot-agent bench strategies --report out/bench-strategies     # re-render from CSVs
   youbot-agent bench strategies --planner-report out/bench-planner
@@ -52,6 +63,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -76,6 +88,8 @@ class EpisodeJob:
     budget_s: float = 900.0
     planner_config: str | None = None
     trace_dir: str | None = None  # write trace.jsonl + summary.json there when set
+    # experience counts every episode starts from: ((action, place, kind, attempts, failures),)
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
 
 def run_job(job: EpisodeJob) -> dict[str, Any]:
@@ -87,19 +101,18 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
     }
     try:
         from agent.episode import EpisodeConfig, run_episode
+        from domains.experience import Experience
 
         extra = {"planner_config": job.planner_config} if job.planner_config else {}
+        start_exp = Experience({(a, p, k): (n, f) for a, p, k, n, f in job.experience})
         config = EpisodeConfig(task=job.task, strategy=job.strategy, faults=job.faults,
                                seed=job.seed, mode=job.mode, budget_s=job.budget_s,
                                out=Path(job.trace_dir) if job.trace_dir else None,
-                               pictures=False, **extra)
+                               pictures=False, experience=start_exp, **extra)
         summary = run_episode(config)
     except Exception as exc:  # a crashed episode is a result, never the end of the sweep
-        row.update(status="ERROR", goals_total=0, goals_achieved=0, sim_time_s=0.0,
-                   distance_m=0.0, actions=0, failed_actions=0, replans=0, plans=0,
-                   fault_events=0, message=f"{type(exc).__name__}: {exc}".replace("\n", " "),
-                   wall_time_s=0.0, setup_s=round(time.perf_counter() - start, 3),
-                   planning_time_s=0.0, rules_time_s=0.0,
+        row.update(error_row(job, exc))
+        row.update(setup_s=round(time.perf_counter() - start, 3),
                    cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
         return row
     total = time.perf_counter() - start
@@ -107,13 +120,22 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                goals_achieved=summary.goals_achieved, sim_time_s=float(summary.sim_time_s),
                distance_m=float(summary.distance_m), actions=summary.actions,
                failed_actions=summary.failed_actions, replans=summary.replans,
-               plans=summary.plans, fault_events=summary.fault_events,
+               plans=summary.plans, repairs=summary.repairs,
+               plan_changed=summary.plan_changed, fault_events=summary.fault_events,
+               goals_ceiling=summary.goals_ceiling, score=summary.score,
+               score_2016=summary.score_2016, faults_lost=summary.faults_lost,
+               faults_recovered=summary.faults_recovered,
+               faults_unrecovered=summary.faults_unrecovered,
+               recovery_rate=float(summary.recovery_rate),
+               time_to_recover_s=float(summary.time_to_recover_s),
+               fault_log=summary.fault_log,
                message=summary.message.replace("\n", " "),
                wall_time_s=float(summary.wall_time_s),
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
                planning_time_s=float(summary.planning_time_s),
                rules_time_s=float(summary.rules_time_s),
-               cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
+               cpu_time_s=round(_cpu_seconds() - cpu_start, 3),
+               experience=summary.experience)
     return row
 
 
@@ -131,7 +153,11 @@ def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
     return {"task_index": job.task_index, "task": job.task, "strategy": job.strategy,
             "faults": job.faults, "seed": job.seed, "mode": job.mode, "status": "ERROR",
             "goals_total": 0, "goals_achieved": 0, "sim_time_s": 0.0, "distance_m": 0.0,
-            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "fault_events": 0,
+            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "repairs": 0,
+            "plan_changed": 0, "fault_events": 0,
+            "goals_ceiling": 0, "score": 0, "score_2016": 0, "faults_lost": 0,
+            "faults_recovered": 0, "faults_unrecovered": 0, "recovery_rate": math.nan,
+            "time_to_recover_s": math.nan, "fault_log": "",
             "message": f"{type(exc).__name__}: {exc}".replace("\n", " "),
             "wall_time_s": 0.0, "setup_s": 0.0, "planning_time_s": 0.0, "rules_time_s": 0.0,
             "cpu_time_s": 0.0}
@@ -182,10 +208,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="sim-time budget per episode in seconds (default 900)")
     parser.add_argument("--planner-config", default=None, metavar="NAME",
                         help="planner configuration for the planner strategies")
+    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+                        help="experience file (JSON): every episode starts from its counts; "
+                             "the sweep's counts are added and saved at the end (created if "
+                             "missing). Seeds it was trained on (same fault profile) may not "
+                             "be test seeds of this sweep")
     parser.add_argument("--traces", action="store_true",
                         help="write each episode's trace.jsonl under DIR/episodes/")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--list-faults", action="store_true",
+                        help="list the fault profiles (one line each) and exit")
     parser.add_argument("--compare", nargs=2, type=Path, metavar=("A", "B"), default=None,
                         help="compare two results.csv (or folders); exit 0 when identical")
     parser.add_argument("--report", type=Path, metavar="DIR", default=None,
@@ -206,6 +239,7 @@ class Sweep:
     mode: str
     budget_s: float
     planner_config: str | None = None
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
     def jobs(self, trace_root: Path | None = None) -> list[EpisodeJob]:
         """Every combination, in report order."""
@@ -217,7 +251,8 @@ class Sweep:
                         trace = (str(trace_root / f"t{t}-{strategy}-{faults}-s{seed}")
                                  if trace_root else None)
                         out.append(EpisodeJob(t, task, strategy, faults, seed, self.mode,
-                                              self.budget_s, self.planner_config, trace))
+                                              self.budget_s, self.planner_config, trace,
+                                              self.experience))
         return out
 
 
@@ -268,12 +303,34 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
         if name not in profiles:
             raise ConfigError(f"--faults: unknown fault profile {name!r}; known: "
                               f"{', '.join(profiles)}")
-    if args.budget <= 0:
-        raise ConfigError(f"--budget must be > 0, got {args.budget}")
+    import math
+
+    if not math.isfinite(args.budget) or args.budget <= 0:
+        raise ConfigError(f"--budget must be a finite number > 0, got {args.budget}")
+    if args.first_seed < 0 or args.seeds < 1:
+        raise ConfigError(f"--first-seed must be >= 0 and --seeds >= 1, got "
+                          f"{args.first_seed} and {args.seeds}")
+    if args.planner_config:
+        from agent.cli.args import check_names
+
+        check_names(planner_config=args.planner_config)
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
+    if getattr(args, "experience", None) is not None:
+        from domains.experience import load_experience
+
+        exp = load_experience(args.experience)
+        for profile in args.faults:
+            overlap = sorted(exp.seeds(profile) & set(seeds))
+            if overlap:
+                raise ConfigError(
+                    f"--experience {args.experience}: it was trained on seeds "
+                    f"{', '.join(map(str, overlap))} of fault profile {profile!r}, which this "
+                    f"sweep would test on; keep training and test seeds apart (--first-seed)")
+        experience = tuple((a, p, k, n, f) for (a, p, k), (n, f) in sorted(exp.counts.items()))
     return Sweep(tuple(resolve_tasks(args.tasks, args.task)), tuple(dict.fromkeys(strategies)),
                  tuple(dict.fromkeys(args.faults)), seeds, args.mode, args.budget,
-                 args.planner_config)
+                 args.planner_config, experience)
 
 
 def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
@@ -283,8 +340,9 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
     from tqdm import tqdm
 
     from agent.bench.backends import make_backend
+    from agent.run_folder import check_writable
 
-    out.mkdir(parents=True, exist_ok=True)
+    check_writable(out)
     jobs = sweep.jobs(out / "episodes" if traces else None)
     rows: dict[int, dict[str, Any]] = {}
     interrupted = False
@@ -312,6 +370,9 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
                 for index, result in backend.results():
                     record(index, result)
             except KeyboardInterrupt:
+                from domains import interrupts
+
+                interrupts.consume()  # handled here: the report says INCOMPLETE
                 interrupted = True
                 dropped = backend.cancel()
                 print(f"\ninterrupted: {dropped} episodes dropped; waiting for the running "
@@ -325,6 +386,38 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
         bar.close()
         log.close()
     return [rows[i] for i in sorted(rows)], interrupted
+
+
+def save_sweep_experience(path: Path, sweep: Sweep, rows: list[dict[str, Any]]) -> str:
+    """Add every finished episode's counts (in report order) to the experience file the
+    sweep started from and save it; the header line that says which seeds were which."""
+    from domains.experience import Experience, counts_from_rows, load_experience, save_experience
+
+    before = load_experience(path)
+    trained = sorted(before.seeds())
+    exp = Experience(dict(before.counts), list(before.sources))
+    for row in rows:
+        if row.get("status") == "ERROR":
+            continue
+        exp.add(counts_from_rows(row.get("experience", [])),
+                {"task": row["task"], "faults": row["faults"], "seed": row["seed"],
+                 "strategy": row["strategy"]})
+    save_experience(path, exp)
+    n0 = sum(a for a, _f in before.counts.values())
+    n1 = sum(a for a, _f in exp.counts.values())
+    was = (f"trained on seeds {_span(trained)}" if trained else "empty")
+    return (f"\n- experience {path}: loaded {n0} attempts ({was}); this sweep's seeds "
+            f"{_span(list(sweep.seeds))} are test seeds of the loaded counts and added "
+            f"{n1 - n0} attempts; saved")
+
+
+def _span(seeds: list[int]) -> str:
+    seeds = sorted(set(seeds))
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}..{seeds[-1]}" if len(seeds) > 1 else str(seeds[0])
+    return ", ".join(map(str, seeds))
 
 
 def _header(sweep: Sweep, backend: str, workers: int, elapsed: float, total: int) -> str:
@@ -344,6 +437,11 @@ def run(args: argparse.Namespace) -> int:
     from agent.bench import report as bench_report
     from sim.faults import profile_names
 
+    if args.list_faults:
+        from sim.faults import describe_profiles
+
+        print(describe_profiles())
+        return 0
     if args.compare:
         diffs = bench_report.compare_results(*args.compare)
         if diffs:
@@ -371,10 +469,15 @@ def run(args: argparse.Namespace) -> int:
     rows, interrupted = run_sweep(sweep, args.backend, workers, args.out, args.scheduler,
                                   not args.quiet, args.traces)
     elapsed = time.perf_counter() - start
+    experience_line = ""
+    if getattr(args, "experience", None) is not None:
+        experience_line = save_sweep_experience(args.experience, sweep, rows)
+        print(experience_line.lstrip("- "), file=sys.stderr)
     note = (f"INCOMPLETE: interrupted after {len(rows)} of {total} episodes"
             if interrupted else "")
     paths = bench_report.write_report(args.out, rows, order,
-                                      _header(sweep, args.backend, workers, elapsed, total),
+                                      _header(sweep, args.backend, workers, elapsed, total)
+                                      + experience_line,
                                       note, plots=not args.no_plots, workers=workers)
     (args.out / "sweep.json").write_text(json.dumps(
         {**asdict(sweep), "backend": args.backend, "workers": workers,

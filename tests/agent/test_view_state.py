@@ -36,7 +36,7 @@ def _events() -> list[dict]:
         {"kind": "assert", "fact": "f-5", "text": "(pa-precondition (action-id 5) (predicate "
                                                   "on) (args r20-1 s1) (negated FALSE))"},
         {"kind": "kb-goal", "id": 1, "mode": "DISPATCHED", "outcome": "UNKNOWN",
-         "parent": None, "message": ""},
+         "replans": None, "message": ""},
         {"kind": "plan", "goal": 1, "status": "solved", "length": 1, "sim_time_s": 0.0},
         {"kind": "kb-plan-action", "id": 5, "goal": 1, "state": "RUNNING", "reason": None,
          "message": "", "action": "(pick r20-1 s1 youbot gripper)"},
@@ -47,7 +47,7 @@ def _events() -> list[dict]:
          "start_s": 1.0, "end_s": 3.0, "sim_time_s": 3.0},
         {"kind": "kb-plan-action", "id": 5, "goal": 1, "state": "FAILED",
          "reason": "GRASP_FAILED", "message": "", "action": "(pick r20-1 s1 youbot gripper)"},
-        {"kind": "kb-goal", "id": 2, "mode": "EXPANDED", "outcome": "UNKNOWN", "parent": 1,
+        {"kind": "kb-goal", "id": 2, "mode": "EXPANDED", "outcome": "UNKNOWN", "replans": 1,
          "message": ""},
         {"kind": "plan", "goal": 2, "status": "solved", "length": 1, "sim_time_s": 3.0},
         {"kind": "kb-plan-action", "id": 6, "goal": 2, "state": "PENDING", "reason": None,
@@ -84,7 +84,7 @@ def test_beliefs_next_to_truth_mark_the_mismatch():
 def test_replans_name_the_failed_action_and_the_score_shows():
     state = render(*state_at(_events()))
     (replan,) = state["replans"]
-    assert replan["goal"] == 2 and replan["parent"] == 1
+    assert replan["goal"] == 2 and replan["replans"] == 1
     assert replan["failed"]["action"] == "(pick r20-1 s1 youbot gripper)"
     assert replan["failed"]["reason"] == "GRASP_FAILED"
     assert state["score"]["points"] == 75
@@ -125,7 +125,7 @@ def test_video_from_the_overhead_camera(tmp_path):
     from domains.errors import ConfigError
     from sim.world import World
 
-    with World(arena="2015", mode="kinematic") as world:
+    with World(mode="kinematic") as world:  # the default arena (2015)
         with pytest.raises(ConfigError, match=r"\.gif or \.mp4"):
             VideoRecorder(world, tmp_path / "x.avi")
         for name in ("episode.gif", "episode.mp4"):
