@@ -7,6 +7,10 @@ compact-domain plans back to executable main-domain actions and validates those
 again against `domain.pddl`. A solved-but-invalid plan is returned as ERROR with
 the reason, never as SOLVED. Only misuse raises `PlanningError`.
 
+Runs of configurations that stop by themselves are cached on disk (planning.plan_cache,
+key: domain + problem text + config + planner version); a cached plan is validated
+like a fresh one.
+
 `plan_files` does the same for any IPC-style STRIPS domain/problem pair.
 """
 
@@ -17,6 +21,7 @@ import logging
 import shutil
 import tempfile
 from dataclasses import dataclass, field, replace
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +40,7 @@ from planning.pddl_model import (
     parse_problem,
 )
 from planning.plan import GroundAction
+from planning.plan_cache import cached_run
 from planning.problem import Costs, write_problem
 from planning.validate import replay, validate_with_up
 
@@ -93,6 +99,16 @@ def _domain(path: Path) -> Domain:
     if key not in _DOMAINS:
         _DOMAINS[key] = load_domain(path)
     return _DOMAINS[key]
+
+
+@cache
+def _domain_text_at(path: str, mtime: float) -> str:
+    return Path(path).read_text(encoding="utf-8")
+
+
+def _domain_text(path: Path) -> str:
+    """A domain file's text (the plan cache key includes it), read once per version."""
+    return _domain_text_at(str(Path(path).resolve()), Path(path).stat().st_mtime)
 
 
 def default_domain(variant: str = "main") -> Path:
@@ -169,8 +185,9 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
         problem_path = work / "problem.pddl"
         problem_path.write_text(written.text, encoding="utf-8")
         problem = parse_problem(written.text, str(problem_path))
-        run = run_planner(domain_path, problem_path, cfg, time_limit_s=time_limit_s,
-                          log_dir=None if own_dir else work)
+        run = cached_run(_domain_text(domain_path), written.text, cfg, lambda: run_planner(
+            domain_path, problem_path, cfg, time_limit_s=time_limit_s,
+            log_dir=None if own_dir else work))
         expand = main = None
         if cfg.variant == "compact" and domain is None:
             main_text = write_problem(world, costs, variant="main").text
