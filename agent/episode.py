@@ -308,8 +308,25 @@ class Episode:
                 if running is not None:
                     running[1].stop()
                 break
-            self.world.step()
+            if cfg.mode == "kinematic":
+                self.world.advance(*self._jump(running[1] if running else None))
+            else:
+                self.world.step()
         return self._finish(wall_start, timed_out)
+
+    def _jump(self, skill: Any) -> tuple[int, int]:
+        """Kinematic mode: (most steps the world may jump, steps to the skill's wake time):
+        never past the episode budget or the running skill's deadline."""
+        import math
+
+        w = self.world
+        limit = math.ceil((self.config.budget_s - w.time) / w.dt - 1e-9)
+        idle = 1
+        if skill is not None:
+            limit = min(limit, math.floor((skill.deadline - w.time) / w.dt) + 1)
+            if skill.wake_time is not None:
+                idle = math.ceil((skill.wake_time - w.time) / w.dt - 1e-9)
+        return max(1, limit), max(1, idle)
 
     def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
         cfg = self.config

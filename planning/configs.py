@@ -16,10 +16,17 @@
   limit; every plan found is kept with the time it was found.
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
-- `bounded`: the anytime phases w = 5, 3, 2, 1 run once each, no repeat: the search
-  ends by itself (0.1-0.2 s up to 8 objects), so the plan does not depend on how
-  fast the machine is. Episodes use it for first plans, because a time-bounded
-  anytime search would make traces differ between identical runs.
+- `bounded`: lama-first's greedy phase, a plus-one greedy phase, then lazy w-A* with
+  w = 5, 3, 2, each run once and NOT bounded by the best cost so far: every phase
+  finds a plan of its own and stops, so the search ends by itself and the plan does
+  not depend on how fast the machine is. Episodes use it for first plans, because a
+  time-bounded anytime search would make traces differ between identical runs.
+  Why unbounded: a phase bounded by the best cost must exhaust the space below it
+  when there is no cheaper plan, and that blew up (the former w = 5, 3, 2, 1 chain
+  took 5-22 s on bench-5 task 1 and 4, and a bounded w = 5 phase hit a 60 s limit at
+  15 objects). Measured on the loaded machine (14 Dec 2026, `bounded` now against
+  before): bench-5 costs 46 / 54 / 48 / 46 / 58 against 44 / 49 / 42 / 46 / 51, in
+  0.3-0.6 s each; random 15 / 25 objects in 0.8-1.6 s (seeds 0-2).
 
 Why (measured on this machine, random BTT tasks on the 2015 arena, median of 3
 seeds, 10 s limit, `youbot-agent bench planner --configs ... --runs 3`): the first
@@ -102,10 +109,16 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
 
 
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
-                   repeat_last: bool = True) -> tuple[str, ...]:
+                   repeat_last: bool = True, pass_bound: bool = True) -> tuple[str, ...]:
     """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight;
-    `repeat_last` keeps searching with the last weight until the time limit."""
+    `repeat_last` keeps searching with the last weight until the time limit.
+    `pass_bound=False`: a plus-one greedy phase after the first, and no phase is bounded
+    by the best cost so far (each finds a plan of its own and stops; Fast Downward
+    still reports only plans cheaper than the best)."""
     phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights)
+    if not pass_bound:
+        phases = "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false)," + phases
+    bound = "" if pass_bound else ",pass_bound=false"
     return (
         "--search",
         f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
@@ -113,7 +126,7 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
         f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
         "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
         "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
-        f"reopen_closed=false),{phases}],repeat_last={str(repeat_last).lower()})))))",
+        f"reopen_closed=false),{phases}],repeat_last={str(repeat_last).lower()}{bound})))))",
     )
 
 
@@ -159,9 +172,10 @@ CONFIGS: dict[str, PlannerConfig] = _registry()
 CONFIGS["default"] = PlannerConfig("default", "anytime-compact: " + CONFIGS["anytime"].description,
                                    anytime_search(), anytime=True, variant="compact")
 CONFIGS["bounded"] = PlannerConfig(
-    "bounded", "lama-first, then lazy w-A* w=5,3,2,1 once each, on the compact domain: "
-    "stops by itself, so its plans do not depend on machine speed (episodes use it)",
-    anytime_search((5, 3, 2, 1), repeat_last=False), variant="compact")
+    "bounded", "lama-first, plus-one greedy, then lazy w-A* w=5,3,2, each unbounded and once, "
+    "on the compact domain: stops by itself, so its plans do not depend on machine speed "
+    "(episodes use it)",
+    anytime_search((5, 3, 2), repeat_last=False, pass_bound=False), variant="compact")
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 

@@ -10,6 +10,7 @@ analytic IK, so they stay consistent with the model's numbers).
 
 from __future__ import annotations
 
+import math
 from functools import cache
 
 import numpy as np
@@ -169,6 +170,20 @@ class ArmController:
         else:
             self.status = Control(RUNNING, progress=round(1.0 - err / self._start_span, 4))
         return self.status
+
+    def steps_left(self) -> int | None:
+        """Kinematic mode: steps until the running motion arrives (or times out), so the
+        world may jump there in one update (the same joint values as step by step); 1 in
+        dynamic mode; None when nothing runs."""
+        if self.status.state != RUNNING or self.target is None:
+            return None
+        if self.world.mode != "kinematic":
+            return 1
+        dist = np.abs(np.array(self.target) - np.array(self.robot.arm_q()))
+        per = self._speeds * self.world.dt
+        k = float(np.max(np.where(dist >= JOINT_TOL, np.floor((dist - JOINT_TOL) / per) + 1, 0)))
+        timeout = math.floor((self._budget - self._elapsed) / self.world.dt) + 1
+        return max(1, int(min(k, timeout)))
 
     def hold_current(self) -> None:
         """Dynamic mode: keep the joints where they are (after set-up teleports)."""

@@ -44,6 +44,16 @@ HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
+TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
+TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
+TRACK_CHECK_RAD = 0.05  # ... and this often while turning
+_ZERO = (0.0, 0.0, 0.0)
+_hypot = np.hypot  # C hypot on floats: the same values the array version gave
+
+
+def _clip(value: float, limit: float) -> float:
+    """`value` clipped to [-limit, limit] (np.clip's result on floats)."""
+    return min(max(value, -limit), limit)
 
 
 
@@ -114,7 +124,7 @@ class BaseController:
         self.goal: tuple[float, float, float] | None = None
         self.distance_m = 0.0
         self.on_path: Callable[[list[tuple[float, float]]], None] | None = None
-        self._vel = np.zeros(3)
+        self._vel = [0.0, 0.0, 0.0]
         self._idx = 0
         self._phase = ""
         self._elapsed = 0.0
@@ -128,6 +138,10 @@ class BaseController:
         self._tick_heading = 0
         self._footprint = Footprint(world.arena)
         self._map = world.arena.occupancy(MAP_MATCH)
+        self._virtual: list[float] | None = None  # the pose while a track is precomputed
+        self._track: list[tuple[float, float, float, float, Control]] | None = None
+        self._track_steps = 0
+        self._track_d0 = 0.0
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
@@ -164,9 +178,12 @@ class BaseController:
         self._elapsed = 0.0
         self._blocked_for = 0.0
         self._budget = 20.0 + 3.0 * self._length / m.BASE_NAV_SPEED
+        self._track = None
         self.status = Control(RUNNING, progress=0.0)
         if self.on_path is not None and not resume:
             self.on_path(self.path)
+        if self._trackable():
+            self._plan_track()
         return self.status
 
     def command_place(self, name: str, resume: bool = False) -> Control:
@@ -179,16 +196,18 @@ class BaseController:
         self.goal = None
         self.path = []
         self._vel_cmd = (float(vx), float(vy), float(wz), float(duration))
+        self._track = None
         self._elapsed = 0.0
         self.status = Control(RUNNING)
         return self.status
 
     def stop(self) -> None:
         """Stop now; the command ends IDLE."""
-        self._vel[:] = 0.0
+        self._vel = [0.0, 0.0, 0.0]
         self._vel_cmd = None
+        self._track = None
         self.goal = None
-        self._apply(np.zeros(3), self.world.dt)
+        self._apply(_ZERO, self.world.dt)
         self.status = Control(IDLE)
 
     # --- tick ---------------------------------------------------------------------------
@@ -196,18 +215,20 @@ class BaseController:
         """Advance the running command by one step of dt seconds."""
         if self.status.state != RUNNING:
             if self.world.mode == "dynamic" and not self._parked:
-                self._apply(np.zeros(3), dt)
+                self._apply(_ZERO, dt)
                 self._parked = True
             return self.status
         self._parked = False
+        if self._track is not None:
+            return self._follow_track(dt)
         self._elapsed += dt
-        x, y, th = self.robot.base_pose()
+        x, y, th = self._pose()
         if self._vel_cmd is not None:
             vx, vy, wz, duration = self._vel_cmd
             c, s = math.cos(th), math.sin(th)
-            want = np.array([c * vx - s * vy, s * vx + c * vy, wz])
+            want = [c * vx - s * vy, s * vx + c * vy, wz]
             if self._elapsed >= duration:
-                want[:] = 0.0
+                want = [0.0, 0.0, 0.0]
                 self.status = Control(DONE, progress=1.0)
             self._drive(want, dt)
             return self.status
@@ -222,18 +243,18 @@ class BaseController:
             elif self._blocked(want, remaining, dt):
                 return self._fail("BLOCKED", dt)
         if self._phase == "align":
-            err = np.array([gx - x, gy - y])
+            ex, ey = gx - x, gy - y
             yaw_err = wrap(gth - th)
-            dist = float(np.hypot(*err))
-            if dist < POS_TOL and abs(yaw_err) < YAW_TOL and np.abs(self._vel).max() < 0.02:
-                self._drive(np.zeros(3), dt)
+            dist = float(_hypot(ex, ey))
+            if dist < POS_TOL and abs(yaw_err) < YAW_TOL and max(map(abs, self._vel)) < 0.02:
+                self._drive(_ZERO, dt)
                 self.status = Control(DONE, progress=1.0)
                 return self.status
-            lin = err * 2.0
-            n = float(np.hypot(*lin))
+            lx, ly = ex * 2.0, ey * 2.0
+            n = float(_hypot(lx, ly))
             if n > ALIGN_SPEED:
-                lin *= ALIGN_SPEED / n
-            want = np.array([lin[0], lin[1], float(np.clip(2.0 * yaw_err, -0.5, 0.5))])
+                lx, ly = lx * (ALIGN_SPEED / n), ly * (ALIGN_SPEED / n)
+            want = [lx, ly, _clip(2.0 * yaw_err, 0.5)]
             remaining = dist
         if self._drive(want, dt):
             return self._fail("COLLISION", dt)
@@ -264,7 +285,7 @@ class BaseController:
         # Driving towards point k, the next stop is to_stop[k] beyond it (0 if k turns).
         self._to_stop = [*self._to_stop[1:], 0.0] if n > 1 else [0.0]
 
-    def _follow(self, x: float, y: float, th: float) -> tuple[np.ndarray, float]:
+    def _follow(self, x: float, y: float, th: float) -> tuple[list[float], float]:
         pts, hs = self._samples, self._headings
         while self._idx < len(pts) - 1 and math.dist((x, y), pts[self._idx]) < (
                 TURN_POINT_TOL if self._turns[self._idx] else WAYPOINT_TOL):
@@ -275,27 +296,31 @@ class BaseController:
         remaining = to_target + self._rest[k]
         heading = hs[k - 1] if k > 0 else hs[0]
         err = wrap(heading - th)
-        w = float(np.clip(2.5 * err, -m.BASE_MAX_YAW_RATE, m.BASE_MAX_YAW_RATE))
+        w = _clip(2.5 * err, m.BASE_MAX_YAW_RATE)
         stop = to_target + self._to_stop[k]
         if self._turns[k]:
             stop = to_target
         speed = min(m.BASE_NAV_SPEED, STOP_SPEED + math.sqrt(2 * 0.8 * ACCEL * stop))
         speed *= max(0.0, 1.0 - abs(err) / TURN_GATE)
-        lin = np.array([tx - x, ty - y]) / to_target * speed if to_target > 1e-09 else np.zeros(2)
-        return np.array([lin[0], lin[1], w]), remaining
+        if to_target > 1e-09:
+            return [(tx - x) / to_target * speed, (ty - y) / to_target * speed, w], remaining
+        return [0.0, 0.0, w], remaining
 
-    def _blocked(self, want: np.ndarray, remaining: float, dt: float) -> bool:
-        """Something in the corridor ahead: laser points or the proximity field (obstacles)."""
+    def _blocked(self, want: list[float], remaining: float, dt: float) -> bool:
+        """Something in the corridor ahead: laser points or the proximity field (obstacles).
+        A precomputed track has nothing unmapped to see (`_trackable`): no check."""
+        if self._virtual is not None:
+            return False
         self._tick += 1
         if remaining < 0.5 or self._tick % LASER_PERIOD:
             if self._blocked_for > 0:
-                want[:] = 0.0
+                want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
-        speed = float(np.hypot(want[0], want[1]))
-        seen = speed > 1e-6 and self._obstacle_ahead(want[:2] / speed)
+        speed = float(_hypot(want[0], want[1]))
+        seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += dt * LASER_PERIOD
-            want[:] = 0.0
+            want[:] = _ZERO
         else:
             self._blocked_for = 0.0
         return self._blocked_for > BLOCK_WAIT
@@ -337,24 +362,31 @@ class BaseController:
         return ~inside | occ
 
     def _fail(self, reason: str, dt: float) -> Control:
-        self._vel[:] = 0.0
-        self._apply(np.zeros(3), dt)
+        self._vel = [0.0, 0.0, 0.0]
+        self._apply(_ZERO, dt)
         self.status = Control(FAILED, reason, self.status.progress)
         return self.status
 
-    def _drive(self, want: np.ndarray, dt: float) -> bool:
+    def _drive(self, want: list[float], dt: float) -> bool:
         """Rate-limit towards `want` and apply; True if the kinematic move collided."""
-        dv = want - self._vel
-        lin = dv[:2]
-        n = float(np.hypot(*lin))
+        v = self._vel
+        dx, dy, dw = want[0] - v[0], want[1] - v[1], want[2] - v[2]
+        n = float(_hypot(dx, dy))
         if n > ACCEL * dt:
-            lin = lin * (ACCEL * dt / n)
-        dw = float(np.clip(dv[2], -YAW_ACCEL * dt, YAW_ACCEL * dt))
-        self._vel = self._vel + np.array([lin[0], lin[1], dw])
+            dx, dy = dx * (ACCEL * dt / n), dy * (ACCEL * dt / n)
+        dw = _clip(dw, YAW_ACCEL * dt)
+        self._vel = [v[0] + dx, v[1] + dy, v[2] + dw]
         return self._apply(self._vel, dt)
 
-    def _apply(self, vel: np.ndarray, dt: float) -> bool:
+    def _apply(self, vel: list[float], dt: float) -> bool:
         robot, client = self.robot, self.world.client
+        if self._virtual is not None:  # precomputing a track: no pybullet, no collision test
+            if any(vel):
+                x, y, th = self._virtual
+                nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
+                self._virtual = [nx, ny, math.atan2(math.sin(nth), math.cos(nth))]
+                self.distance_m += math.hypot(nx - x, ny - y)
+            return False
         if self.world.mode == "dynamic":
             before = robot.base_pose()
             forces = (m.BASE_FORCE, m.BASE_FORCE, m.BASE_TORQUE)
@@ -364,16 +396,116 @@ class BaseController:
             self._last = before
             return False
         x, y, th = robot.base_pose()
-        if not np.any(vel):
+        if not any(vel):
             return False
         nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
         robot.set_base_pose(nx, ny, nth)
         if self.world.base_in_collision():
             robot.set_base_pose(x, y, th)
-            self._vel[:] = 0.0
+            self._vel = [0.0, 0.0, 0.0]
             return True
         self.distance_m += math.hypot(nx - x, ny - y)
         return False
+
+    # --- kinematic tracks -------------------------------------------------------------
+    def _pose(self) -> tuple[float, float, float]:
+        return tuple(self._virtual) if self._virtual is not None else self.robot.base_pose()
+
+    def _trackable(self) -> bool:
+        """Kinematic mode drives a precomputed track when nothing unmapped can block the way:
+        no obstacle has appeared and no object lies on the floor in the arena (what the
+        laser's blocked check would see). Otherwise it steps the law with the laser."""
+        w = self.world
+        if w.mode != "kinematic" or self._virtual is not None or w.obstacles:
+            return False
+        x0, y0, x1, y1 = w.arena.bounds
+        for name, obj in w.objects.items():
+            px, py, pz = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
+            if pz < 0.10 and x0 <= px <= x1 and y0 <= py <= y1 and w.object_place(name) == "floor":
+                return False
+        return True
+
+    def _plan_track(self) -> None:
+        """Run this command's control law ahead at 60 Hz on a virtual pose (the same law,
+        no pybullet), test the footprint along the result, and keep the poses: `update`
+        then only looks the pose up, and `steps_left` says when the command ends."""
+        saved_vel, d0 = self._vel, self.distance_m
+        start = self.robot.base_pose()
+        self._virtual = list(start)
+        dt = TRACK_STEPS * self.world.dt
+        rows: list[tuple[float, float, float, float, Control]] = []
+        try:
+            while self.status.state == RUNNING:
+                self.update(dt)
+                x, y, th = self._virtual
+                rows.append((x, y, th, self.distance_m - d0, self.status))
+        finally:
+            self._virtual = None
+        rows = self._clear_rows(start, rows)
+        self._vel, self.distance_m = saved_vel, d0
+        self._elapsed = 0.0
+        self._idx = 1 if len(self._samples) > 1 else 0
+        self._phase = "follow"
+        self.status = Control(RUNNING, progress=0.0)
+        self._track, self._track_steps, self._track_d0 = rows, 0, d0
+
+    def _clear_rows(self, start: tuple[float, float, float], rows: list) -> list:
+        """The rows up to the first pose whose footprint touches the arena (tested every
+        TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION."""
+        robot = self.robot
+        last = start
+        try:
+            for i, (x, y, th, _, status) in enumerate(rows):
+                final = i == len(rows) - 1
+                if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
+                        and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
+                    continue
+                robot.set_base_pose(x, y, th)
+                if self.world.base_in_collision():
+                    keep = rows[:i]
+                    px, py, pth, dist, before = keep[-1] if keep else (*start, 0.0, status)
+                    failed = Control(FAILED, "COLLISION", before.progress)
+                    return [*keep, (px, py, pth, dist, failed)]
+                last = (x, y, th)
+        finally:
+            robot.set_base_pose(*start)
+        return rows
+
+    def _follow_track(self, dt: float) -> Control:
+        n = max(1, round(dt / self.world.dt))
+        self._track_steps += n
+        self._elapsed += dt
+        track = self._track
+        assert track is not None
+        j = min(self._track_steps // TRACK_STEPS, len(track)) - 1
+        if j >= 0:
+            x, y, th, dist, status = track[j]
+            self.robot.set_base_pose(x, y, th)
+            self.distance_m = self._track_d0 + dist
+            self.status = status if j == len(track) - 1 else Control(RUNNING, status.progress)
+        if self.status.state != RUNNING:
+            self._track = None
+            self._vel = [0.0, 0.0, 0.0]
+        return self.status
+
+    def steps_left(self) -> int | None:
+        """Kinematic mode: steps until the running command may change its status (a track's
+        end; 1 when the law is stepped); None when nothing runs."""
+        if self.status.state != RUNNING:
+            return None
+        if self._track is None:
+            return 1
+        return max(1, len(self._track) * TRACK_STEPS - self._track_steps)
+
+    def steps_to_distance(self, distance_m: float) -> int | None:
+        """Steps until the total distance reaches `distance_m` on the running track (None:
+        not on this track, or no track)."""
+        if self._track is None or self.status.state != RUNNING:
+            return None
+        for j, row in enumerate(self._track):
+            if self._track_d0 + row[3] >= distance_m:
+                return max(1, (j + 1) * TRACK_STEPS - self._track_steps)
+        return None
 
     def after_physics(self) -> None:
         """Dynamic mode: accumulate the distance driven during the physics step."""

@@ -94,12 +94,13 @@ class Gripper:
 
     # --- tick ---------------------------------------------------------------------------
     def update(self, dt: float) -> Control:
-        """Advance the finger motion; on a finished close, try to grasp."""
+        """Advance the finger motion; on a finished close, try to grasp. Kinematic mode may
+        advance several steps at once (dt a multiple of the world's step)."""
         if self.status.state != RUNNING:
             return self.status
-        q = self.robot.finger_q()
         if self.world.mode == "kinematic":
-            q = self._kinematic_step(q, dt)
+            return self._kinematic_update(max(1, round(dt / self.world.dt)))
+        q = self.robot.finger_q()
         # Stalled: less than STALL_MOTION over the last STALL_STEPS steps (fingers jitter a
         # little against an object in dynamic mode).
         self._still += 1
@@ -115,6 +116,77 @@ class Gripper:
             self.status = Control(DONE, progress=1.0)
         return self.status
 
+    def steps_left(self) -> int | None:
+        """Kinematic mode: steps until the running move ends (at its target, or STALL_STEPS
+        after the fingers stopped on an object); 1 in dynamic mode; None when idle."""
+        if self.status.state != RUNNING:
+            return None
+        if self.world.mode != "kinematic":
+            return 1
+        q = self.robot.finger_q()
+        to_target = self._steps_to_target(q)
+        stop = self._contact_step(q, to_target)
+        if stop is None:
+            return max(1, to_target)
+        return max(1, stop + STALL_STEPS - self._still)
+
+    # --- internals ----------------------------------------------------------------------
+    def _steps_to_target(self, q: tuple[float, float]) -> int:
+        per = m.FINGER_VELOCITY * self.world.dt
+        d = max(abs(q[0] - self._target), abs(q[1] - self._target))
+        return int((d - 2e-4) // per) + 1 if d >= 2e-4 else 0
+
+    def _after(self, q: tuple[float, float], steps: int) -> float:
+        """Finger position after `steps` kinematic steps from q towards the target."""
+        step = m.FINGER_VELOCITY * self.world.dt * steps
+        return q[0] + float(np.clip(self._target - q[0], -step, step))
+
+    def _contact_step(self, q: tuple[float, float], steps: int) -> int | None:
+        """While closing on nothing: the first of the next `steps` steps whose finger
+        position has both fingers on one object (the fingers stop there), or None. Contact
+        only grows as the fingers close, so a bisection finds it."""
+        if not self._closing or self.holding is not None:
+            return None
+        key = (self.world.steps, q, steps)
+        if getattr(self, "_contact_cache", (None,))[0] == key:
+            return self._contact_cache[1]
+
+        def touching(k: int) -> bool:
+            self.robot.set_finger_q(self._after(q, k))
+            left, right = self.finger_contacts()
+            return bool(left & right)
+
+        found: int | None = None
+        if touching(0):
+            found = 0
+        elif steps > 0 and touching(steps):
+            lo, hi = 0, steps  # touching(lo) false, touching(hi) true
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if touching(mid):
+                    hi = mid
+                else:
+                    lo = mid
+            found = hi
+        self.robot.set_finger_q(q[0])
+        self._contact_cache = (key, found)
+        return found
+
+    def _kinematic_update(self, n: int) -> Control:
+        q = self.robot.finger_q()
+        stop = self._contact_step(q, n)
+        moved = n if stop is None else stop
+        new = self._after(q, moved)
+        if new != q[0]:
+            self.robot.set_finger_q(new)
+        self._still = self._still + n - moved if stop is not None else 0
+        at_target = abs(new - self._target) < 2e-4
+        if at_target or self._still >= STALL_STEPS:
+            if self._closing:
+                self._try_grasp()
+            self.status = Control(DONE, progress=1.0)
+        return self.status
+
     def follow(self) -> None:
         """Kinematic mode: put the held object where the palm carries it."""
         if self.holding is None or self.rel is None or self._constraint is not None:
@@ -124,7 +196,6 @@ class Gripper:
         body = self.world.objects[self.holding].body
         p.resetBasePositionAndOrientation(body, wp, wo, physicsClientId=self.world.client)
 
-    # --- internals ----------------------------------------------------------------------
     def _move(self, target: float, closing: bool) -> Control:
         self._target = target
         self._closing = closing
@@ -138,18 +209,6 @@ class Gripper:
                                         physicsClientId=self.world.client)
         self.status = Control(RUNNING)
         return self.status
-
-    def _kinematic_step(self, q: tuple[float, float], dt: float) -> tuple[float, float]:
-        step = m.FINGER_VELOCITY * dt
-        new = []
-        for qi in q:
-            new.append(qi + float(np.clip(self._target - qi, -step, step)))
-        if self._closing and self.holding is None:
-            left, right = self.finger_contacts()
-            if left & right:  # both touch one object: stop where they are
-                return q
-        self.robot.set_finger_q(new[0])
-        return (new[0], new[0])
 
     def _candidates(self, body: int | None) -> list[int]:
         if body is not None:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -66,23 +67,35 @@ def _tf(rot: np.ndarray, xyz) -> np.ndarray:
     return t
 
 
-def _joint_tf(spec: m.JointSpec, q: float) -> np.ndarray:
+@cache
+def _joint_static(spec: m.JointSpec) -> tuple[np.ndarray, str, float]:
+    """A joint's fixed part, computed once: origin rotation, axis name, axis sign."""
     r, p, y = spec.rpy
-    rot = _rot("z", y) @ _rot("y", p) @ _rot("x", r)
     ax = np.asarray(spec.axis, dtype=float)
-    axis_name = "xyz"[int(np.argmax(np.abs(ax)))]
-    rot = rot @ _rot(axis_name, q * float(ax[np.argmax(np.abs(ax))]))
-    return _tf(rot, spec.origin)
+    k = int(np.argmax(np.abs(ax)))
+    return _rot("z", y) @ _rot("y", p) @ _rot("x", r), "xyz"[k], float(ax[k])
+
+
+def _joint_tf(spec: m.JointSpec, q: float) -> np.ndarray:
+    rot, axis_name, sign = _joint_static(spec)
+    return _tf(rot @ _rot(axis_name, q * sign), spec.origin)
+
+
+@cache
+def _mount_and_tool() -> tuple[np.ndarray, np.ndarray]:
+    return (_tf(np.eye(3), (m.ARM_MOUNT[0], m.ARM_MOUNT[1], m.BASE_LINK_Z + m.ARM_MOUNT[2])),
+            _tf(np.eye(3), (0.0, 0.0, m.TCP_Z)))
 
 
 def chain(q) -> list[np.ndarray]:
     """Transforms (base frame) of arm_link_0..arm_link_5 and the tool centre point."""
-    t = _tf(np.eye(3), (m.ARM_MOUNT[0], m.ARM_MOUNT[1], m.BASE_LINK_Z + m.ARM_MOUNT[2]))
+    mount, tool = _mount_and_tool()
+    t = mount
     out = [t]
     for spec, qi in zip(m.ARM_JOINTS, q, strict=True):
         t = t @ _joint_tf(spec, qi)
         out.append(t)
-    out.append(t @ _tf(np.eye(3), (0.0, 0.0, m.TCP_Z)))
+    out.append(t @ tool)
     return out
 
 

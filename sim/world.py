@@ -43,6 +43,7 @@ from sim.robot import Pose, Robot, yaw_of
 DT = 1.0 / 240.0
 MODES = ("dynamic", "kinematic")
 CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
+SLIP_STEPS = 12  # kinematic jumps while a grasp slip is pending (20 Hz palm-travel samples)
 
 
 @dataclass
@@ -188,7 +189,47 @@ class World:
                 self._move_riders()
             self.steps += 1
             self.time = self.steps * self.dt
-            self._fault_tick()
+            self._fault_tick(crossed=self.steps % CHECK_PERIOD == 0)
+
+    def advance(self, max_steps: int = 1, idle_steps: int = 1) -> int:
+        """Kinematic mode: jump to the next moment something can happen, at most
+        `max_steps` steps; returns the steps taken. Dynamic mode: one `step()`.
+
+        The jump ends where the first running controller may change its status (the
+        arm arrives, the fingers stop or close on an object, the base's precomputed
+        track ends: `steps_left`), where the base reaches a platform-drop distance, where
+        an obstacle goes away; while a grasp slip is pending it is at most SLIP_STEPS
+        (the slip measures the palm's travel). With nothing running it is `idle_steps`
+        (what the skill waits for). Controllers move in one update over the jump (the
+        same poses as step by step), then held and riding objects follow and the
+        faults are checked once. Time stays a whole number of 1/240 s steps.
+        """
+        if self.mode != "kinematic":
+            self.step()
+            return 1
+        lefts = [k for k in (self.base.steps_left(), self.arm.steps_left(),
+                             self.gripper.steps_left()) if k is not None]
+        n = min(lefts) if lefts else max(1, idle_steps)
+        if self._slip is not None and self.gripper.holding is not None:
+            n = min(n, SLIP_STEPS)
+        if self.obstacles:
+            n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
+        if self._drops:
+            k = self.base.steps_to_distance(min(self._drops.values()))
+            if k is not None:
+                n = min(n, k)
+        n = max(1, min(n, max_steps))
+        dt = n * self.dt
+        self.base.update(dt)
+        self.arm.update(dt)
+        self.gripper.update(dt)
+        self.gripper.follow()
+        self._move_riders()
+        before = self.steps
+        self.steps += n
+        self.time = self.steps * self.dt
+        self._fault_tick(crossed=self.steps // CHECK_PERIOD > before // CHECK_PERIOD)
+        return n
 
     def run_until_idle(self, max_s: float = 60.0) -> None:
         """Step until no controller is RUNNING (tests and scripts; skills tick instead)."""
@@ -374,7 +415,7 @@ class World:
                                               physicsClientId=self.client)
 
     # --- faults -------------------------------------------------------------------------
-    def _fault_tick(self) -> None:
+    def _fault_tick(self, crossed: bool) -> None:
         if self._slip is not None:
             name, travel, last, acc = self._slip
             tcp = self.arm.tcp_world()
@@ -390,7 +431,9 @@ class World:
         if self.obstacles and self.obstacles[0][1] <= self.time:
             body, _ = self.obstacles.pop(0)
             p.removeBody(body, physicsClientId=self.client)
-        if self.steps % CHECK_PERIOD == 0 and self.objects:
+        due = crossed or (self.mode == "kinematic" and bool(self._drops)
+                          and self.base.distance_m >= min(self._drops.values()))
+        if due and self.objects:
             self._platform_faults()
 
     def _platform_faults(self) -> None:

@@ -57,7 +57,7 @@ class AlignBase(Skill):
             self.goto("PAUSE")
 
     def _pause(self) -> None:
-        if self.world.time >= self.pause_until:
+        if self.wait_until(self.pause_until):
             self.goto("VERIFY_POSE")
 
     def _verify_pose(self) -> None:

@@ -123,6 +123,7 @@ class _Run:
     trail: list[str] = field(default_factory=list)
     objects_at: tuple[Seen, ...] | None = None
     location: str | None = None
+    wake: float | None = None  # sim time a waiting state needs its next tick (wait_until)
 
 
 class Skill:
@@ -182,6 +183,7 @@ class Skill:
         else:
             entering = run.entering
             state = run.state
+            run.wake = None
             self._handlers[state]()
             if run.state == state and run.status is Status.RUNNING and entering:
                 run.entering = False
@@ -242,6 +244,24 @@ class Skill:
         run.state = state
         run.entering = True
         run.trail.append(state)
+
+    def wait_until(self, sim_time: float) -> bool:
+        """True once the sim time reaches `sim_time`; until then False, and the loop may
+        skip ahead to that time when nothing else runs (kinematic mode)."""
+        if self.world.time >= sim_time:
+            return True
+        self._require_run().wake = sim_time
+        return False
+
+    @property
+    def wake_time(self) -> float | None:
+        """The sim time the current state waits for (set by `wait_until` this tick)."""
+        return self._run.wake if self._run is not None else None
+
+    @property
+    def deadline(self) -> float | None:
+        """The sim time after which the running skill fails TIMEOUT."""
+        return self._run.sim_start + self.budget if self._run is not None else None
 
     def succeed(self) -> None:
         """Finish with SUCCEEDED."""

@@ -111,7 +111,8 @@ class ManipulationSkill(Skill):
         """Wait `SETTLE_S` for a released object to come to rest."""
         if self.entering:
             self.settle_until = self.world.time + SETTLE_S
-        elif self.world.time >= self.settle_until:
+            self.wait_until(self.settle_until)
+        elif self.wait_until(self.settle_until):
             self.advance()
 
     def _hold_done(self) -> None:

@@ -81,7 +81,8 @@ class MoveBaseSafe(Skill):
         if self.entering:
             self.world.base.stop()
             self.retry_at = self.world.time + RETRY_S
-        elif self.world.time >= self.retry_at:
+            self.wait_until(self.retry_at)
+        elif self.wait_until(self.retry_at):
             self.goto("DRIVE")
 
     def _verify_pose(self) -> None:
