@@ -56,7 +56,8 @@ def plan_key(domain_text: str, problem_text: str, config: PlannerConfig) -> str:
     """The cache key of one planner call (hex sha256)."""
     h = hashlib.sha256()
     for part in (f"format {FORMAT}", planner_version(), config.variant, config.alias or "",
-                 "\x1f".join(config.search), domain_text, problem_text):
+                 "\x1f".join(config.search), "\x1f".join(config.command), domain_text,
+                 problem_text):
         h.update(part.encode("utf-8"))
         h.update(b"\x00")
     return h.hexdigest()
@@ -64,7 +65,7 @@ def plan_key(domain_text: str, problem_text: str, config: PlannerConfig) -> str:
 
 def cacheable(config: PlannerConfig) -> bool:
     """Whether a configuration's result is independent of time limit and machine speed."""
-    return not config.anytime and config.alias is None
+    return not config.anytime and config.alias is None and not config.command
 
 
 def _path(key: str) -> Path | None:
