@@ -294,6 +294,7 @@ class Episode:
     def run(self) -> EpisodeSummary:
         """Play the episode to its end and write the summary, scene and timeline."""
         from skills.registry import create
+        from skills.runner import advance_world
 
         wall_start = time.perf_counter()
         cfg = self.config
@@ -347,30 +348,14 @@ class Episode:
                 if running is not None:
                     running[1].stop()
                 break
-            if cfg.mode == "kinematic":
-                self.world.advance(*self._jump(running[1] if running else None))
-            else:
-                self.world.step()
+            tracing = self.trace is not None and self.world.base.status.running
+            # kinematic jumps stay short while the trace samples the path being driven
+            advance_world(self.world, running[1] if running else None, cfg.budget_s,
+                          TRACE_JUMP_STEPS if tracing else None)
             if self.trace is not None:
                 self.trace.sim_time_s = self.world.time
                 self._sample_pose()
         return self._finish(wall_start, timed_out)
-
-    def _jump(self, skill: Any) -> tuple[int, int]:
-        """Kinematic mode: (most steps the world may jump, steps to the skill's wake time):
-        never past the episode budget or the running skill's deadline."""
-        import math
-
-        w = self.world
-        limit = math.ceil((self.config.budget_s - w.time) / w.dt - 1e-9)
-        if self.trace is not None and w.base.status.running:
-            limit = min(limit, TRACE_JUMP_STEPS)  # the trace samples the path as it is driven
-        idle = 1
-        if skill is not None:
-            limit = min(limit, math.floor((skill.deadline - w.time) / w.dt) + 1)
-            if skill.wake_time is not None:
-                idle = math.ceil((skill.wake_time - w.time) / w.dt - 1e-9)
-        return max(1, limit), max(1, idle)
 
     def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
         cfg = self.config

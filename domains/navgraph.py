@@ -32,6 +32,7 @@ import logging
 import math
 import os
 import tempfile
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -221,10 +222,31 @@ def grid_path(arena: Arena, start_xy: Point, goal_xy: Point, inflate_m: float | 
         return []
     if s == g:
         return [start_xy, goal_xy]
-    dist, pred = dijkstra(graph.matrix, directed=False, indices=s, return_predecessors=True)
-    if not np.isfinite(dist[g]):
+    pred = _tree(graph, s)
+    if pred[g] < 0:
         return []
     return _route(graph, pred, s, g, start_xy, goal_xy, smooth)
+
+
+_TREES: OrderedDict[tuple[int, int], np.ndarray] = OrderedDict()
+TREES_KEPT = 64  # shortest-path trees kept (one per start cell; ~4 bytes per free cell each)
+
+
+def _tree(graph: NavGraph, source: int) -> np.ndarray:
+    """Dijkstra predecessors from `source` (negative: unreachable), cached per start cell:
+    a base sets off from the same few cells (its stations) again and again."""
+    key = (id(graph), source)
+    pred = _TREES.get(key)
+    if pred is None:
+        _, pred = dijkstra(graph.matrix, directed=False, indices=source,
+                           return_predecessors=True)
+        pred = pred.astype(np.int32)
+        _TREES[key] = pred
+        while len(_TREES) > TREES_KEPT:
+            _TREES.popitem(last=False)
+    else:
+        _TREES.move_to_end(key)
+    return pred
 
 
 def _cache_file(arena: Arena, inflate: float) -> Path | None:

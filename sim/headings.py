@@ -14,6 +14,8 @@ import heapq
 import itertools
 import math
 
+import numpy as np
+
 from sim.angles import wrap
 
 SAMPLE_STEP = 0.05  # m between path samples
@@ -47,22 +49,32 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     cand = [wrap(start), wrap(goal), *fine[::COARSE_EVERY]]
     n, n_c = len(points), len(cand)
     free_f = footprint.free_table(points, fine)
-    free_c = footprint.free_table(points, cand)
+    # The coarse candidates are every COARSE_EVERY-th fine heading (the same floats): only
+    # the start and goal headings need a table of their own.
+    free_c = np.concatenate([footprint.free_table(points, cand[:2]),
+                             free_f[:, ::COARSE_EVERY]], axis=1)
     free_c[0, 0] = True  # the robot is where it is
     fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
 
-    def sweep(i: int, a: int, b: int) -> bool:
+    def sweep_column(a: int, b: int) -> np.ndarray:
+        """sweep[i]: turning in place at point i from cand[a] to cand[b] sweeps free space."""
         delta = wrap(cand[b] - cand[a])
         steps = round(abs(delta) / (2 * math.pi / FINE))
         sign = 1 if delta > 0 else -1
         idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
-        return bool(free_f[i, idx].all()) if idx else True
+        return free_f[:, idx].all(axis=1) if idx else np.ones(n, dtype=bool)
 
     neighbours = {}
+    sweeps: dict[tuple[int, int], np.ndarray] = {}
     for j in range(n_c):
         near = [k for k in range(n_c) if k != j and
                 (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
         neighbours[j] = near
+        for k in near:
+            sweeps[(j, k)] = sweep_column(j, k)
+
+    def sweep(i: int, a: int, b: int) -> bool:
+        return bool(sweeps[(a, b)][i])
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}
     heap = [(0.0, 0, 0)]

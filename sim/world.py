@@ -226,8 +226,9 @@ class World:
             n = min(n, SLIP_STEPS)
         if self.obstacles:
             n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
-        if self._drops:
-            k = self.base.steps_to_distance(min(self._drops.values()))
+        drop_at = self._next_drop_distance()
+        if drop_at is not None:
+            k = self.base.steps_to_distance(drop_at)
             if k is not None:
                 n = min(n, k)
         n = max(1, min(n, max_steps))
@@ -458,12 +459,27 @@ class World:
         if self.obstacles and self.obstacles[0][1] <= self.time:
             body, _ = self.obstacles.pop(0)
             p.removeBody(body, physicsClientId=self.client)
-        due = crossed or (self.mode == "kinematic" and bool(self._drops)
-                          and self.base.distance_m >= min(self._drops.values()))
+        if self.mode == "kinematic" and not crossed:
+            drop_at = self._next_drop_distance()
+            crossed = drop_at is not None and self.base.distance_m >= drop_at
+        due = crossed
         if due and self.objects:
             self._platform_faults()
             if self._loss_checks:
                 self.judge_fault_losses()
+
+    def _next_drop_distance(self) -> float | None:
+        """The odometer reading at which the first staged object's hazard reaches its
+        budget at the current load (kinematic jumps stop there), or None."""
+        if not self._drops:
+            return None
+        hazard = self.faults.drop_hazard(len(self._drops))
+        if hazard <= 0.0:
+            return None
+        if math.isinf(hazard):
+            return self._drop_odometer
+        return self._drop_odometer + min((budget - acc) / hazard
+                                         for budget, acc in self._drops.values())
 
     def _platform_faults(self) -> None:
         """Each staged object accumulates hazard per metre driven at the rate for the

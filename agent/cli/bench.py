@@ -5,6 +5,7 @@
   youbot-agent bench sim [--json]        simulation steps/s in both modes, camera frame cost
   youbot-agent bench strategies ...      every strategy on identical tasks, seeds and faults
   youbot-agent bench skills [--runs N]   sim and wall seconds per skill, both fidelity modes
+  youbot-agent bench episode [--json]    episode real-time factor, both modes, cold/warm cache
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "strategies": ("agent.bench.strategies", "compare strategies on the same seeds and faults"),
     "skills": ("agent.bench.skills",
                "sim and wall seconds per skill (medians, both fidelity modes)"),
+    "episode": ("agent.bench.episode",
+                "real-time factor of whole episodes, both modes side by side, cold/warm cache"),
 }
 
 
