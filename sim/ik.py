@@ -60,10 +60,14 @@ def _rot(axis: str, a: float) -> np.ndarray:
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
 
+_BOTTOM = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 def _tf(rot: np.ndarray, xyz) -> np.ndarray:
-    t = np.eye(4)
+    t = np.empty((4, 4))
     t[:3, :3] = rot
     t[:3, 3] = xyz
+    t[3] = _BOTTOM
     return t
 
 
@@ -87,16 +91,26 @@ def _mount_and_tool() -> tuple[np.ndarray, np.ndarray]:
             _tf(np.eye(3), (0.0, 0.0, m.TCP_Z)))
 
 
-def chain(q) -> list[np.ndarray]:
-    """Transforms (base frame) of arm_link_0..arm_link_5 and the tool centre point."""
-    mount, tool = _mount_and_tool()
-    t = mount
+def _prefix(q4) -> list[np.ndarray]:
+    """arm_link_0..arm_link_4 of the first four joints (what a roll search keeps fixed)."""
+    t = _mount_and_tool()[0]
     out = [t]
-    for spec, qi in zip(m.ARM_JOINTS, q, strict=True):
+    for spec, qi in zip(m.ARM_JOINTS[:4], q4, strict=True):
         t = t @ _joint_tf(spec, qi)
         out.append(t)
-    out.append(t @ tool)
     return out
+
+
+def _wrist(link4: np.ndarray, q5: float) -> list[np.ndarray]:
+    """arm_link_5 and the tool centre point after arm_link_4."""
+    t = link4 @ _joint_tf(m.ARM_JOINTS[4], q5)
+    return [t, t @ _mount_and_tool()[1]]
+
+
+def chain(q) -> list[np.ndarray]:
+    """Transforms (base frame) of arm_link_0..arm_link_5 and the tool centre point."""
+    prefix = _prefix(q[:4])
+    return [*prefix, *_wrist(prefix[-1], q[4])]
 
 
 def forward(q) -> tuple[np.ndarray, np.ndarray]:
@@ -131,9 +145,12 @@ def _planar(r: float, z: float, pitch: float, elbow: int) -> tuple[float, float,
     return t2, t3, t4
 
 
-def _roll(q4: tuple[float, ...], jaw_dir: np.ndarray) -> float | None:
-    """q5 that turns the jaw axis closest to `jaw_dir`, within limits (the jaw is symmetric)."""
-    base = chain((*q4, m.CANDLE[4]))[5][:3, :3]
+def _roll(q4: tuple[float, ...], jaw_dir: np.ndarray,
+          prefix: list[np.ndarray] | None = None) -> float | None:
+    """q5 that turns the jaw axis closest to `jaw_dir`, within limits (the jaw is symmetric);
+    `prefix` is `_prefix(q4)` when the caller has it."""
+    prefix = _prefix(q4) if prefix is None else prefix
+    base = _wrist(prefix[-1], m.CANDLE[4])[0][:3, :3]
     d = base.T @ jaw_dir
     t5 = math.atan2(-d[0], d[1])
     lo, hi = LIMITS[4]
@@ -190,12 +207,13 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
                 if bad:
                     first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
                     continue
-                q5 = _roll(q4, jaw_dir)
+                prefix = _prefix(q4)
+                q5 = _roll(q4, jaw_dir, prefix)
                 if q5 is None:
                     first_fail = first_fail or "arm_joint_5 limit"
                     continue
                 q = (*q4, q5)
-                frames = chain(q)
+                frames = [*prefix, *_wrist(prefix[-1], q5)]
                 low = min(min(float(f[2, 3]) for f in frames[2:]),
                           float((frames[5] @ tip_pts)[2].min()) - TIP_MARGIN)
                 if low < min_z - 1e-6:
