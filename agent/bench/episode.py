@@ -6,8 +6,8 @@ set's first 5-object task), for a planner strategy and for rules-only:
 
 - cold: an empty `YOUBOT_AGENT_CACHE_DIR` of its own (navigation costs and the
   first plan are computed inside the episode);
-- warm: a cache directory filled by one earlier run of the same episode (what
-  every later seed and strategy of a sweep meets).
+- warm: the cache directory the first cold run filled (what every later seed and
+  strategy of a sweep meets).
 
 Figures per (mode, strategy, cache), medians over `--runs`: simulated seconds,
 episode wall seconds (the loop; `wall_time_s` of the summary), real-time factor
@@ -84,8 +84,7 @@ def measure(task: str, modes: list[str], strategies: list[str], runs: int,
         root = Path(tmp)
         for mode in modes:
             for strategy in strategies:
-                warm = root / f"warm-{mode}-{strategy}"
-                run_once(task, mode, strategy, warm)  # fills the warm cache
+                warm = root / f"cold-{mode}-{strategy}-0"  # the first cold run fills it
                 for cache in CACHES:
                     results = []
                     for k in range(runs):

@@ -1,0 +1,104 @@
+"""Kinematic jumps (World.advance): the same end states as stepping, far fewer updates; the
+base's precomputed track against the stepped control law; dynamic mode still steps once."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim import base_controller as bc
+from sim.world import World
+
+
+def _ticks_until_idle(w: World, jump: bool, cap: int = 200_000) -> int:
+    ticks = 0
+    while any(c.status.running for c in (w.base, w.arm, w.gripper)) and w.steps < cap:
+        if jump:
+            w.advance(cap)
+        else:
+            w.step()
+        ticks += 1
+    return ticks
+
+
+def test_arm_jump_lands_where_steps_land():
+    ends = []
+    for jump in (False, True):
+        with World(mode="kinematic", seed=1) as w:
+            w.arm.command_config("look_at_workspace")
+            ticks = _ticks_until_idle(w, jump)
+            ends.append((np.array(w.robot.arm_q()), w.steps, ticks, w.arm.status.state))
+    (q_step, steps_a, ticks_a, state_a), (q_jump, steps_b, ticks_b, state_b) = ends
+    assert state_a == state_b == "DONE"
+    assert np.allclose(q_step, q_jump, atol=1e-9)
+    assert steps_a == steps_b  # the jump ends on the very step the arm arrives
+    assert ticks_b == 1 and ticks_a == steps_a
+
+
+def test_gripper_jump_finishes_a_close_in_one_update():
+    with World(mode="kinematic", seed=1) as w:
+        w.gripper.close()
+        steps_left = w.gripper.steps_left()
+        assert steps_left is not None and steps_left > 100
+        assert w.advance(10**6) == steps_left
+        assert w.gripper.status.state == "DONE" and max(w.robot.finger_q()) < 2e-4
+
+
+def test_base_track_matches_the_stepped_law(monkeypatch):
+    """The precomputed 60 Hz track against the 240 Hz stepped controller: same goal pose
+    (within the controller's tolerances), sim time and distance within 3 %."""
+    results = {}
+    for tracked in (True, False):
+        if not tracked:
+            monkeypatch.setattr(bc.BaseController, "_trackable", lambda self: False)
+        with World(mode="kinematic", seed=2) as w:
+            w.base.command_place("S3")
+            assert (w.base._track is not None) == tracked
+            ticks = _ticks_until_idle(w, jump=True)
+            results[tracked] = (w.robot.base_pose(), w.time, w.base.distance_m, ticks,
+                                w.base.status.state)
+    (pose_t, time_t, dist_t, ticks_t, state_t), (pose_s, time_s, dist_s, ticks_s, state_s) = (
+        results[True], results[False])
+    assert state_t == state_s == "DONE"
+    assert math.dist(pose_t[:2], pose_s[:2]) < 2 * bc.POS_TOL
+    assert abs(time_t - time_s) / time_s < 0.03
+    assert abs(dist_t - dist_s) / dist_s < 0.03
+    assert ticks_t == 1 and ticks_s > 1000
+
+
+def test_track_stops_at_a_collision(monkeypatch):
+    """A footprint that touches the arena somewhere on the track ends it FAILED COLLISION
+    there (the stepped law would have stopped at the same spot)."""
+    with World(mode="kinematic", seed=2) as w:
+        calls = {"n": 0}
+        real = w.base_in_collision
+
+        def collide_late() -> bool:
+            calls["n"] += 1
+            return calls["n"] > 20 or real()
+
+        monkeypatch.setattr(w, "base_in_collision", collide_late)
+        w.base.command_place("S3")
+        track = w.base._track
+        assert track is not None and track[-1][4].reason == "COLLISION"
+        w.advance(10**6)
+        assert w.base.status.state == "FAILED" and w.base.status.reason == "COLLISION"
+
+
+def test_an_obstacle_makes_the_base_step_the_law():
+    with World(mode="kinematic", seed=2) as w:
+        from sim import scene
+
+        x, y = w.arena.places["S3"].x, w.arena.places["S3"].y
+        w.obstacles.append((scene.spawn_obstacle(w.client, x + 3.0, y + 3.0), 1e9))
+        w.base.command_place("S3")
+        assert w.base._track is None and w.base.steps_left() == 1
+
+
+@pytest.mark.parametrize("n", [1, 50])
+def test_dynamic_mode_advance_is_one_step(n):
+    with World(mode="dynamic", seed=1) as w:
+        w.arm.command_config("look_at_workspace")
+        assert w.advance(n) == 1 and w.steps == 1
