@@ -96,9 +96,39 @@ class Footprint:
         return not bool(g.occupied[rows, cols].any())
 
     def free_table(self, points, headings) -> np.ndarray:
-        """free[i, j]: the footprint at points[i] with headings[j] lies in free cells."""
-        pts = np.asarray(points, dtype=float)
+        """free[i, j]: the footprint at points[i] with headings[j] lies in free cells.
+
+        A point farther from every occupied cell (and the grid's edge) than the base's
+        half diagonal plus 1.5 cells is free at every heading (each perimeter point then
+        lies in a free cell whatever the rounding); only the other points are tested
+        point by point, with the same answer the full test gives.
+        """
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
         hs = np.asarray(headings, dtype=float)
+        out = np.ones((len(pts), len(hs)), dtype=bool)
+        near = ~self._clear(pts)
+        if near.any():
+            out[near] = self._free_table(pts[near], hs)
+        return out
+
+    def _clear(self, pts: np.ndarray) -> np.ndarray:
+        if not hasattr(self, "_clearance"):
+            from scipy.ndimage import distance_transform_edt
+
+            occ = np.pad(self.grid.occupied, 1, constant_values=True)
+            self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
+            self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
+                + 1.5 * self.grid.resolution + 1e-6
+        g = self.grid
+        cols = np.floor((pts[:, 0] - g.origin[0]) / g.resolution).astype(int)
+        rows = np.floor((pts[:, 1] - g.origin[1]) / g.resolution).astype(int)
+        rows_n, cols_n = g.shape
+        inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
+        clear = np.zeros(len(pts), dtype=bool)
+        clear[inside] = self._clearance[rows[inside], cols[inside]] > self._reach
+        return clear
+
+    def _free_table(self, pts: np.ndarray, hs: np.ndarray) -> np.ndarray:
         c, s = np.cos(hs)[None, :, None], np.sin(hs)[None, :, None]
         u, v = self.pts[:, 0][None, None, :], self.pts[:, 1][None, None, :]
         wx = pts[:, 0][:, None, None] + c * u - s * v
