@@ -64,17 +64,15 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
         return free_f[:, idx].all(axis=1) if idx else np.ones(n, dtype=bool)
 
-    neighbours = {}
-    sweeps: dict[tuple[int, int], np.ndarray] = {}
+    # Per candidate j: (k, turn cost, sweep-free column as a list) for every neighbour k;
+    # the costs are the same floats the search always added (computed once here).
+    turns: list[list[tuple[int, float, list[bool]]]] = []
     for j in range(n_c):
         near = [k for k in range(n_c) if k != j and
                 (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
-        neighbours[j] = near
-        for k in near:
-            sweeps[(j, k)] = sweep_column(j, k)
-
-    def sweep(i: int, a: int, b: int) -> bool:
-        return bool(sweeps[(a, b)][i])
+        turns.append([(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
+                       sweep_column(j, k).tolist()) for k in near])
+    free_rows = free_c.tolist()
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}
     heap = [(0.0, 0, 0)]
@@ -85,11 +83,12 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         if i == n - 1 and j == 1:
             break
         steps = []
-        if i + 1 < n and free_c[i + 1, j]:
+        if i + 1 < n and free_rows[i + 1][j]:
             steps.append((i + 1, j, 0.0))
-        for k in neighbours[j]:
-            if free_c[i, k] and sweep(i, j, k):
-                steps.append((i, k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY))
+        row = free_rows[i]
+        for k, cost, swept in turns[j]:
+            if row[k] and swept[i]:
+                steps.append((i, k, cost))
         for ni, nk, cost in steps:
             nd = d + cost
             if nd < dist.get((ni, nk), math.inf) - 1e-12:
