@@ -7,7 +7,11 @@ collision-checked path by resetting its joints, arm joints move at their velocit
 limits in sim time, a held object follows the palm, a released one drops onto
 whatever is below it and rides along when that is the robot's platform.
 `World.step()` ticks every controller once, then physics (or the kinematic
-update), then the faults. Same inputs and seed give the same states
+update), then the faults. Kinematic episodes use `World.advance()` instead: it
+jumps to the next moment anything can happen (a controller ends its motion, a
+platform drop is due, an obstacle goes), moving every controller in one update
+(the base along a track its control law computed ahead at 60 Hz); time stays a
+whole number of 1/240 s steps. Same inputs and seed give the same states
 (`state_hash`); `rebuild()` resets the simulation and builds everything again.
 """
 
