@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from agent.kb.executive import Executive
+from agent.kb.executive import Executive, task_done
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
 from agent.trace import TraceWriter
@@ -338,7 +338,7 @@ class Episode:
                     self.executive.report(outcome.to_result(request.id),
                                           sense=lambda o=outcome: self._sense(o))
                     queue.extend(self._reason())
-                    if self.executive.status().done:
+                    if task_done(self.executive.task_state()):
                         break
                     continue
             elif not queue:

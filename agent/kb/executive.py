@@ -60,7 +60,12 @@ class ExecutiveStatus:
 
     @property
     def done(self) -> bool:
-        return self.state not in ("NOT-STARTED", "RUNNING")
+        return task_done(self.state)
+
+
+def task_done(state: str) -> bool:
+    """Whether a task in `state` has ended."""
+    return state not in ("NOT-STARTED", "RUNNING")
 
 
 def _sym(value: Any) -> str | None:
@@ -196,6 +201,12 @@ class Executive:
         self.gateway.assert_fact("observation", id=self.gateway.next_id(),
                                  kind=observation.kind, location=observation.location,
                                  objects=list(observation.objects))
+
+    def task_state(self) -> str:
+        """The task fact's state alone (NOT-STARTED before `start`): what the loop polls
+        after every skill, cheaper than `status()`."""
+        task = next(iter(self.gateway.facts("task")), None)
+        return str(task["state"]) if task is not None else "NOT-STARTED"
 
     def status(self) -> ExecutiveStatus:
         """The task's state, the goals, the task goals and the outstanding requests."""
