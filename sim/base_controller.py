@@ -47,6 +47,9 @@ TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closel
 TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
+# Tracks hand over to the stepped law (laser on) this close to an obstacle or a floor object:
+# the blocked scan's reach (laser offset + BLOCK_SCAN_RANGE) + BLOCK_RANGE + an object's size.
+NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
@@ -442,18 +445,20 @@ class BaseController:
         return tuple(self._virtual) if self._virtual is not None else self.robot.base_pose()
 
     def _trackable(self) -> bool:
-        """Kinematic mode drives a precomputed track when nothing unmapped can block the way:
-        no obstacle has appeared and no object lies on the floor in the arena (what the
-        laser's blocked check would see). Otherwise it steps the law with the laser."""
+        """Kinematic mode drives a precomputed track (see `_plan_track`)."""
+        return self.world.mode == "kinematic" and self._virtual is None
+
+    def _unmapped(self) -> list[tuple[float, float]]:
+        """Where something the map does not know stands: obstacles, objects on the floor
+        in the arena (what the laser's blocked check and the proximity field react to)."""
         w = self.world
-        if w.mode != "kinematic" or self._virtual is not None or w.obstacles:
-            return False
+        out = [tuple(w.body_position(b)[:2]) for b in w.obstacle_bodies()]
         x0, y0, x1, y1 = w.arena.bounds
         for name, obj in w.objects.items():
             px, py, pz = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
             if pz < 0.10 and x0 <= px <= x1 and y0 <= py <= y1 and w.object_place(name) == "floor":
-                return False
-        return True
+                out.append((px, py))
+        return out
 
     def _plan_track(self) -> None:
         """Run this command's control law ahead at 60 Hz on a virtual pose (the same law,
@@ -463,21 +468,43 @@ class BaseController:
         start = self.robot.base_pose()
         self._virtual = list(start)
         dt = TRACK_STEPS * self.world.dt
-        rows: list[tuple[float, float, float, float, Control]] = []
+        rows: list[tuple] = []
         try:
             while self.status.state == RUNNING:
                 self.update(dt)
                 x, y, th = self._virtual
-                rows.append((x, y, th, self.distance_m - d0, self.status))
+                law = (list(self._vel), self._idx, self._phase, self._elapsed)
+                rows.append((x, y, th, self.distance_m - d0, self.status, law))
         finally:
             self._virtual = None
+        # Near anything unmapped the laser could see, the law is stepped with its laser
+        # from the row before (the track ends RUNNING there and hands its state over).
+        near = self._first_near(rows, self._unmapped())
+        if near is not None:
+            rows = rows[:near]
+            if rows:
+                x, y, th, dist, status, law = rows[-1]
+                rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), law)
         rows = self._clear_rows(start, rows)
         self._vel, self.distance_m = saved_vel, d0
         self._elapsed = 0.0
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
+        self._tick = 0
+        self._blocked_for = 0.0
         self.status = Control(RUNNING, progress=0.0)
-        self._track, self._track_steps, self._track_d0 = rows, 0, d0
+        self._track, self._track_steps, self._track_d0 = (rows or None), 0, d0
+
+    @staticmethod
+    def _first_near(rows: list[tuple], points: list[tuple[float, float]]) -> int | None:
+        """The first row within NEAR_UNMAPPED_M of one of `points`, or None."""
+        if not points or not rows:
+            return None
+        xy = np.array([(r[0], r[1]) for r in rows])
+        pts = np.array(points, dtype=float)
+        d = np.hypot(xy[:, None, 0] - pts[None, :, 0], xy[:, None, 1] - pts[None, :, 1])
+        hit = np.nonzero((d < NEAR_UNMAPPED_M).any(axis=1))[0]
+        return int(hit[0]) if len(hit) else None
 
     def _clear_rows(self, start: tuple[float, float, float], rows: list) -> list:
         """The rows up to the first pose whose footprint touches the arena (tested every
@@ -485,7 +512,7 @@ class BaseController:
         robot = self.robot
         last = start
         try:
-            for i, (x, y, th, _, status) in enumerate(rows):
+            for i, (x, y, th, _, status, _law) in enumerate(rows):
                 final = i == len(rows) - 1
                 if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
@@ -493,9 +520,10 @@ class BaseController:
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
                     keep = rows[:i]
-                    px, py, pth, dist, before = keep[-1] if keep else (*start, 0.0, status)
+                    px, py, pth, dist, before, law = keep[-1] if keep else (
+                        *start, 0.0, status, None)
                     failed = Control(FAILED, "COLLISION", before.progress)
-                    return [*keep, (px, py, pth, dist, failed)]
+                    return [*keep, (px, py, pth, dist, failed, law)]
                 last = (x, y, th)
         finally:
             robot.set_base_pose(*start)
@@ -508,14 +536,20 @@ class BaseController:
         track = self._track
         assert track is not None
         j = min(self._track_steps // TRACK_STEPS, len(track)) - 1
-        if j >= 0:
-            x, y, th, dist, status = track[j]
-            self.robot.set_base_pose(x, y, th)
-            self.distance_m = self._track_d0 + dist
-            self.status = status if j == len(track) - 1 else Control(RUNNING, status.progress)
+        if j < 0:
+            return self.status
+        x, y, th, dist, status, law = track[j]
+        self.robot.set_base_pose(x, y, th)
+        self.distance_m = self._track_d0 + dist
+        last = j == len(track) - 1
+        self.status = status if last else Control(RUNNING, status.progress)
         if self.status.state != RUNNING:
             self._track = None
             self._vel = [0.0, 0.0, 0.0]
+        elif last:  # the track handed over: step the law (with its laser) from here
+            self._track = None
+            vel, self._idx, self._phase, self._elapsed = law
+            self._vel = list(vel)
         return self.status
 
     def steps_left(self) -> int | None:

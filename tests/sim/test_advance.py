@@ -87,14 +87,32 @@ def test_track_stops_at_a_collision(monkeypatch):
         assert w.base.status.state == "FAILED" and w.base.status.reason == "COLLISION"
 
 
-def test_an_obstacle_makes_the_base_step_the_law():
-    with World(mode="kinematic", seed=2) as w:
-        from sim import scene
+def test_near_an_obstacle_the_track_hands_over_to_the_stepped_law():
+    """An obstacle on the way: the track ends RUNNING a laser's reach before it and the
+    law goes on stepped (laser on) from that state; far away it changes nothing."""
+    from sim import scene
 
-        x, y = w.arena.places["S3"].x, w.arena.places["S3"].y
-        w.obstacles.append((scene.spawn_obstacle(w.client, x + 3.0, y + 3.0), 1e9))
+    with World(mode="kinematic", seed=2) as w:
         w.base.command_place("S3")
-        assert w.base._track is None and w.base.steps_left() == 1
+        full = len(w.base._track)
+        mx, my = w.base.path[len(w.base.path) // 2]
+    with World(mode="kinematic", seed=2) as w:
+        far = scene.spawn_obstacle(w.client, w.arena.bounds[0] - 5.0, w.arena.bounds[1] - 5.0)
+        w.obstacles.append((far, 1e9))
+        w.base.command_place("S3")
+        assert len(w.base._track) == full
+    with World(mode="kinematic", seed=2) as w:
+        w.base.command_place("S3")
+        w.base.stop()
+        w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+        w.base.command_place("S3")
+        track = w.base._track
+        assert track is not None and len(track) < full and track[-1][4].state == "RUNNING"
+        last = track[-1]
+        assert math.hypot(last[0] - mx, last[1] - my) >= bc.NEAR_UNMAPPED_M - 0.05
+        w.advance(10**6)
+        assert w.base._track is None and w.base.status.running and w.base.steps_left() == 1
+        assert w.base._phase == last[5][2] and w.base._idx == last[5][1]
 
 
 @pytest.mark.parametrize("n", [1, 50])
