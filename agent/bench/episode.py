@@ -56,13 +56,16 @@ def _children_cpu() -> float:
 
 def run_once(task: str, mode: str, strategy: str, cache: Path) -> dict[str, Any]:
     """One episode in a fresh process with `cache` as its cache directory."""
+    cache.parent.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, "YOUBOT_AGENT_CACHE_DIR": str(cache)}
     env.pop("YOUBOT_AGENT_NO_CACHE", None)
     cmd = [sys.executable, "-c", "import sys; from agent.cli.main import main; "
            "sys.exit(main(sys.argv[1:]))", "run", "--json", "--quiet", "--task", task,
            "--mode", mode, "--strategy", strategy]
     cpu0, t0 = _children_cpu(), time.perf_counter()
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
+    # cwd: the cache's parent, so `python -c` imports the installed packages, not a checkout
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False,
+                          cwd=cache.parent)
     wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} exited {done.returncode}: {done.stderr[-2000:]}")
