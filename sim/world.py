@@ -478,17 +478,10 @@ class World:
                 self.judge_fault_losses()
 
     def _next_drop_distance(self) -> float | None:
-        """The odometer reading at which the first staged object's hazard reaches its
-        budget at the current load (kinematic jumps stop there), or None."""
-        if not self._drops:
-            return None
-        hazard = self.faults.drop_hazard(len(self._drops))
-        if hazard <= 0.0:
-            return None
-        if math.isinf(hazard):
-            return self._drop_odometer
-        return self._drop_odometer + min((budget - acc) / hazard
-                                         for budget, acc in self._drops.values())
+        """The odometer reading at which the first staged object falls off at the current
+        load (`_drops`; kinematic jumps stop there), or None."""
+        first = min(self._drops.values(), default=math.inf)
+        return None if math.isinf(first) else first
 
     def _platform_faults(self) -> None:
         """Each staged object spends its hazard budget (drawn per staging) at the rate per
