@@ -8,8 +8,8 @@ again against `domain.pddl`. A solved-but-invalid plan is returned as ERROR with
 the reason, never as SOLVED. Only misuse raises `PlanningError`.
 
 Runs of configurations that stop by themselves are cached on disk (planning.plan_cache,
-key: domain + problem text + config + planner version); a cached plan is validated
-like a fresh one.
+key: domain + problem text + config + planner version; not when a `workdir` asks for
+the planner's log); a cached plan is validated like a fresh one.
 
 `plan_files` does the same for any domain/problem pair Fast Downward reads
 (the own validator covers ADL, derived predicates and action costs).
@@ -185,9 +185,12 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
         problem_path = work / "problem.pddl"
         problem_path.write_text(written.text, encoding="utf-8")
         problem = parse_problem(written.text, str(problem_path))
-        run = cached_run(_domain_text(domain_path), written.text, cfg, lambda: run_planner(
-            domain_path, problem_path, cfg, time_limit_s=time_limit_s,
-            log_dir=None if own_dir else work))
+        def plan() -> RunResult:
+            return run_planner(domain_path, problem_path, cfg, time_limit_s=time_limit_s,
+                               log_dir=None if own_dir else work)
+        # A caller's workdir asks for the planner's own log: no cache then.
+        run = cached_run(_domain_text(domain_path), written.text, cfg, plan) if own_dir \
+            else plan()
         expand = main = None
         if cfg.variant == "compact" and domain is None:
             main_text = write_problem(world, costs, variant="main").text
