@@ -12,6 +12,10 @@
 #                        blocked_duration_s sim seconds)
 #   object_moved         per base goal: someone moves one object the robot has not handled
 #                        yet from another table
+#   places               place-dependent rates, PLACE: {fault: rate}, overriding the rates
+#                        above at that place, for grasp_slip (where the object is grasped),
+#                        perception_miss (where it is perceived) and blocked_path (the base
+#                        goal the path leads to); the learned-costs profiles below use it
 # `description` is the one line `bench strategies --list-faults` shows.
 # Mixed profiles (none, light, moderate, harsh) set every fault; family profiles
 # (<family>-low / -moderate / -high) set one family's faults alone, at the rates of the
@@ -122,3 +126,14 @@ profiles:
   world-change-high:
     description: "world-change alone, high: someone moves an object the robot has not handled to another table"
     object_moved: 0.08
+  # Place-dependent profiles (issue 13: failure-aware costs learned from experience).
+  # Nothing fails anywhere except at S2, which appears in every bench-5 task.
+  blocked-s2:
+    description: "place-dependent: 40 % of the drives to S2 meet an obstacle (30 s), nothing else fails"
+    blocked_duration_s: 30.0
+    places:
+      S2: {blocked_path: 0.4}
+  grasp-s2:
+    description: "place-dependent: 40 % of the grasps at S2 slip during the lift or the drive, nothing else fails"
+    places:
+      S2: {grasp_slip: 0.4}

@@ -8,7 +8,10 @@ Runs every combination task x strategy x fault profile x seed as one episode
                 strategy, faults, seed, mode, status, goals_total, goals_achieved,
                 goals_ceiling (goals still achievable after objects lost to faults),
                 score (RoboCup@Work 2024 referee points), score_2016, sim_time_s,
-                distance_m, actions, failed_actions, replans, plans, fault_events,
+                distance_m, actions, failed_actions, replans, plans, repairs (failures
+                and mismatches handled without a replan: replans avoided), plan_changed
+                (actions that differ between the old and the new remaining plan, summed
+                over repairs and replans after a failure: plan stability), fault_events,
                 faults_lost / _recovered / _unrecovered, recovery_rate,
                 time_to_recover_s (mean sim s), fault_log (every fault as
                 kind:target:outcome[+s]), message. Rows sorted by task index,
@@ -85,6 +88,8 @@ class EpisodeJob:
     budget_s: float = 900.0
     planner_config: str | None = None
     trace_dir: str | None = None  # write trace.jsonl + summary.json there when set
+    # experience counts every episode starts from: ((action, place, kind, attempts, failures),)
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
 
 def run_job(job: EpisodeJob) -> dict[str, Any]:
@@ -96,12 +101,14 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
     }
     try:
         from agent.episode import EpisodeConfig, run_episode
+        from domains.experience import Experience
 
         extra = {"planner_config": job.planner_config} if job.planner_config else {}
+        start_exp = Experience({(a, p, k): (n, f) for a, p, k, n, f in job.experience})
         config = EpisodeConfig(task=job.task, strategy=job.strategy, faults=job.faults,
                                seed=job.seed, mode=job.mode, budget_s=job.budget_s,
                                out=Path(job.trace_dir) if job.trace_dir else None,
-                               pictures=False, **extra)
+                               pictures=False, experience=start_exp, **extra)
         summary = run_episode(config)
     except Exception as exc:  # a crashed episode is a result, never the end of the sweep
         row.update(error_row(job, exc))
@@ -113,7 +120,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                goals_achieved=summary.goals_achieved, sim_time_s=float(summary.sim_time_s),
                distance_m=float(summary.distance_m), actions=summary.actions,
                failed_actions=summary.failed_actions, replans=summary.replans,
-               plans=summary.plans, fault_events=summary.fault_events,
+               plans=summary.plans, repairs=summary.repairs,
+               plan_changed=summary.plan_changed, fault_events=summary.fault_events,
                goals_ceiling=summary.goals_ceiling, score=summary.score,
                score_2016=summary.score_2016, faults_lost=summary.faults_lost,
                faults_recovered=summary.faults_recovered,
@@ -126,7 +134,8 @@ def run_job(job: EpisodeJob) -> dict[str, Any]:
                setup_s=round(max(total - summary.wall_time_s, 0.0), 3),
                planning_time_s=float(summary.planning_time_s),
                rules_time_s=float(summary.rules_time_s),
-               cpu_time_s=round(_cpu_seconds() - cpu_start, 3))
+               cpu_time_s=round(_cpu_seconds() - cpu_start, 3),
+               experience=summary.experience)
     return row
 
 
@@ -144,7 +153,8 @@ def error_row(job: EpisodeJob, exc: BaseException) -> dict[str, Any]:
     return {"task_index": job.task_index, "task": job.task, "strategy": job.strategy,
             "faults": job.faults, "seed": job.seed, "mode": job.mode, "status": "ERROR",
             "goals_total": 0, "goals_achieved": 0, "sim_time_s": 0.0, "distance_m": 0.0,
-            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "fault_events": 0,
+            "actions": 0, "failed_actions": 0, "replans": 0, "plans": 0, "repairs": 0,
+            "plan_changed": 0, "fault_events": 0,
             "goals_ceiling": 0, "score": 0, "score_2016": 0, "faults_lost": 0,
             "faults_recovered": 0, "faults_unrecovered": 0, "recovery_rate": math.nan,
             "time_to_recover_s": math.nan, "fault_log": "",
@@ -198,6 +208,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="sim-time budget per episode in seconds (default 900)")
     parser.add_argument("--planner-config", default=None, metavar="NAME",
                         help="planner configuration for the planner strategies")
+    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+                        help="experience file (JSON): every episode starts from its counts; "
+                             "the sweep's counts are added and saved at the end (created if "
+                             "missing). Seeds it was trained on (same fault profile) may not "
+                             "be test seeds of this sweep")
     parser.add_argument("--traces", action="store_true",
                         help="write each episode's trace.jsonl under DIR/episodes/")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
@@ -224,6 +239,7 @@ class Sweep:
     mode: str
     budget_s: float
     planner_config: str | None = None
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
 
     def jobs(self, trace_root: Path | None = None) -> list[EpisodeJob]:
         """Every combination, in report order."""
@@ -235,7 +251,8 @@ class Sweep:
                         trace = (str(trace_root / f"t{t}-{strategy}-{faults}-s{seed}")
                                  if trace_root else None)
                         out.append(EpisodeJob(t, task, strategy, faults, seed, self.mode,
-                                              self.budget_s, self.planner_config, trace))
+                                              self.budget_s, self.planner_config, trace,
+                                              self.experience))
         return out
 
 
@@ -298,9 +315,22 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
 
         check_names(planner_config=args.planner_config)
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
+    experience: tuple[tuple[str, str, str, int, int], ...] = ()
+    if getattr(args, "experience", None) is not None:
+        from domains.experience import load_experience
+
+        exp = load_experience(args.experience)
+        for profile in args.faults:
+            overlap = sorted(exp.seeds(profile) & set(seeds))
+            if overlap:
+                raise ConfigError(
+                    f"--experience {args.experience}: it was trained on seeds "
+                    f"{', '.join(map(str, overlap))} of fault profile {profile!r}, which this "
+                    f"sweep would test on; keep training and test seeds apart (--first-seed)")
+        experience = tuple((a, p, k, n, f) for (a, p, k), (n, f) in sorted(exp.counts.items()))
     return Sweep(tuple(resolve_tasks(args.tasks, args.task)), tuple(dict.fromkeys(strategies)),
                  tuple(dict.fromkeys(args.faults)), seeds, args.mode, args.budget,
-                 args.planner_config)
+                 args.planner_config, experience)
 
 
 def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
@@ -358,6 +388,38 @@ def run_sweep(sweep: Sweep, backend_name: str, workers: int, out: Path,
     return [rows[i] for i in sorted(rows)], interrupted
 
 
+def save_sweep_experience(path: Path, sweep: Sweep, rows: list[dict[str, Any]]) -> str:
+    """Add every finished episode's counts (in report order) to the experience file the
+    sweep started from and save it; the header line that says which seeds were which."""
+    from domains.experience import Experience, counts_from_rows, load_experience, save_experience
+
+    before = load_experience(path)
+    trained = sorted(before.seeds())
+    exp = Experience(dict(before.counts), list(before.sources))
+    for row in rows:
+        if row.get("status") == "ERROR":
+            continue
+        exp.add(counts_from_rows(row.get("experience", [])),
+                {"task": row["task"], "faults": row["faults"], "seed": row["seed"],
+                 "strategy": row["strategy"]})
+    save_experience(path, exp)
+    n0 = sum(a for a, _f in before.counts.values())
+    n1 = sum(a for a, _f in exp.counts.values())
+    was = (f"trained on seeds {_span(trained)}" if trained else "empty")
+    return (f"\n- experience {path}: loaded {n0} attempts ({was}); this sweep's seeds "
+            f"{_span(list(sweep.seeds))} are test seeds of the loaded counts and added "
+            f"{n1 - n0} attempts; saved")
+
+
+def _span(seeds: list[int]) -> str:
+    seeds = sorted(set(seeds))
+    if not seeds:
+        return "none"
+    if seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}..{seeds[-1]}" if len(seeds) > 1 else str(seeds[0])
+    return ", ".join(map(str, seeds))
+
+
 def _header(sweep: Sweep, backend: str, workers: int, elapsed: float, total: int) -> str:
     return "\n".join([
         f"- command: `youbot-agent bench strategies {' '.join(sys.argv[3:])}`"
@@ -407,10 +469,15 @@ def run(args: argparse.Namespace) -> int:
     rows, interrupted = run_sweep(sweep, args.backend, workers, args.out, args.scheduler,
                                   not args.quiet, args.traces)
     elapsed = time.perf_counter() - start
+    experience_line = ""
+    if getattr(args, "experience", None) is not None:
+        experience_line = save_sweep_experience(args.experience, sweep, rows)
+        print(experience_line.lstrip("- "), file=sys.stderr)
     note = (f"INCOMPLETE: interrupted after {len(rows)} of {total} episodes"
             if interrupted else "")
     paths = bench_report.write_report(args.out, rows, order,
-                                      _header(sweep, args.backend, workers, elapsed, total),
+                                      _header(sweep, args.backend, workers, elapsed, total)
+                                      + experience_line,
                                       note, plots=not args.no_plots, workers=workers)
     (args.out / "sweep.json").write_text(json.dumps(
         {**asdict(sweep), "backend": args.backend, "workers": workers,
