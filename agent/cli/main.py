@@ -5,6 +5,9 @@ chosen command's module is imported, so `youbot-agent parse-task` does not pay
 for PyBullet or unified-planning. The CLI is the only place that maps
 `AgentError` to an exit code (1); argparse usage errors exit 2; SIGINT and SIGTERM
 (`domains.interrupts`) exit 130 and 143. `-v` goes before or after the command.
+Files are written only to the folders the user names (--out, ...) and to the cache
+folder (`domains.paths.cache_dir`); matplotlib's font cache goes there too
+(`MPLCONFIGDIR`, unless the user set it).
 """
 
 from __future__ import annotations
@@ -57,6 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Parse `argv`, run the chosen command, and return its exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     interrupts.install()
+    _matplotlib_cache()
     # Find the command word without importing every command module.
     chosen = next((a for a in argv if not a.startswith("-")), None)
     with interrupts.shielded():  # a signal now is raised once the command can record it
@@ -85,6 +89,17 @@ def main(argv: Sequence[str] | None = None) -> int:
                 hook(args, exc)
             print(f"youbot-agent {chosen}: {str(exc) or 'interrupted'}", file=sys.stderr)
         return getattr(exc, "exit_code", 130)
+
+
+def _matplotlib_cache() -> None:
+    """Keep matplotlib's font cache in our cache folder instead of ~/.cache/matplotlib."""
+    import os
+
+    from domains.paths import cache_dir
+
+    folder = cache_dir()
+    if folder is not None and "MPLCONFIGDIR" not in os.environ:
+        os.environ["MPLCONFIGDIR"] = str(folder / "matplotlib")
 
 
 def _parser(chosen: str | None) -> tuple[ModuleType | None, argparse.ArgumentParser]:

@@ -39,3 +39,15 @@ def test_a_timed_out_episode_says_why_everywhere(tmp_path: Path,
     assert on_disk["message"].startswith("sim-time budget of 5 s spent; not achieved: ")
     row = run_job(EpisodeJob(1, "default", "rules-only", "none", 0, "kinematic", 5.0))
     assert row["status"] == "TIMEOUT" and "not achieved" in row["message"]
+
+
+@pytest.mark.slow
+def test_the_wall_clock_limit_ends_the_episode(tmp_path: Path,
+                                               capsys: pytest.CaptureFixture) -> None:
+    code = main(["run", "--mode", "kinematic", "--wall-limit", "2", "--quiet", "--json",
+                 "--out", str(tmp_path / "out")])
+    assert code == 3
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["status"] == "TIMEOUT"
+    assert summary["message"].startswith("wall-clock limit of 2 s reached")
+    assert summary["wall_time_s"] < 60
