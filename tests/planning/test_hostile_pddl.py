@@ -1,0 +1,32 @@
+"""Bad PDDL through the public entry point `youbot-agent plan --domain --problem`
+(fixtures in tests/fixtures/hostile/pddl): exit 1 with one line naming file:line,
+before any planner runs; no traceback."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from agent.cli.main import main
+
+PDDL = Path(__file__).resolve().parents[1] / "fixtures" / "hostile" / "pddl"
+IPC = Path(__file__).resolve().parent / "data" / "ipc"
+CASES = [
+    ("empty-functions-domain.pddl", "ferry-problem.pddl", r"empty-functions-domain\.pddl:\d+: "),
+    ("not-utf8-domain.pddl", "ferry-problem.pddl", r"not-utf8-domain\.pddl:1: not UTF-8"),
+    ("unbalanced-domain.pddl", "ferry-problem.pddl", r"unbalanced-domain\.pddl:\d+: .*never "
+                                                     r"closed"),
+    (str(IPC / "ferry-domain.pddl"), "not-utf8-problem.pddl",
+     r"not-utf8-problem\.pddl:1: not UTF-8"),
+]
+
+
+@pytest.mark.parametrize(("domain", "problem", "message"), CASES, ids=[c[0] for c in CASES])
+def test_bad_pddl_is_one_line_with_file_and_line(domain: str, problem: str, message: str,
+                                                 capsys: pytest.CaptureFixture) -> None:
+    assert main(["plan", "--domain", str(PDDL / domain), "--problem", str(PDDL / problem),
+                 "--time-limit", "5"]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and re.search(message, err), err
