@@ -53,6 +53,7 @@ from agent.trace_world import (
 )
 from domains import interrupts
 from domains.errors import AgentError, RulesError
+from domains.experience import Experience
 from domains.skill_contract import Observation, SkillRequest
 from domains.task import Task
 
@@ -81,6 +82,7 @@ class EpisodeConfig:
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
+    experience: Experience | None = None  # counts the fact base starts from (--experience)
 
 
 @dataclass
@@ -99,6 +101,8 @@ class EpisodeSummary:
     planning_time_s: float
     rules_time_s: float
     plans: int
+    repairs: int  # failures / mismatches handled without a replan (plan-repair facts)
+    plan_changed: int  # actions differing between old and new remaining plans, summed
     task: str
     strategy: str
     faults: str
@@ -121,6 +125,8 @@ class EpisodeSummary:
     faults_fired: list[dict[str, Any]] = field(default_factory=list)
     score_items: dict[str, dict[str, Any]] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)
+    # this episode's own attempt / failure counts, one dict per (action, place, kind)
+    experience: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dict (wall-clock keys start with `wall`; nan becomes null)."""
@@ -143,6 +149,7 @@ class EpisodeSummary:
             ("actions executed", str(self.actions)),
             ("failed actions", str(self.failed_actions)),
             ("plans / replans", f"{self.plans} / {self.replans}"),
+            ("repairs / plan changes", f"{self.repairs} / {self.plan_changed} actions"),
             ("planning time", f"{self.planning_time_s:.2f} s"),
             ("rules time", f"{self.rules_time_s:.2f} s"),
         ]
@@ -166,7 +173,8 @@ def starting_summary(config: EpisodeConfig, status: str = "RUNNING",
     the world was being built)."""
     return EpisodeSummary(status=status, goals_total=0, goals_achieved=0, sim_time_s=0.0,
                           wall_time_s=0.0, distance_m=0.0, actions=0, failed_actions=0,
-                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0,
+                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0, repairs=0,
+                          plan_changed=0,
                           task=config.task, strategy=config.strategy, faults=config.faults,
                           seed=config.seed, mode=config.mode, message=message)
 
@@ -210,7 +218,8 @@ class Episode:
         interrupts.raise_pending()
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
-                                   time_limit_s=config.planner_time_limit_s)
+                                   time_limit_s=config.planner_time_limit_s,
+                                   experience=config.experience)
         self.out = Path(config.out) if config.out is not None else None
         self.trace: TraceWriter | None = None
         if self.out is not None:
@@ -258,7 +267,8 @@ class Episode:
             self._plans_seen += 1
             self._emit("plan", goal=call.goal_id, status=call.status, outcome=call.outcome,
                        cost=call.cost, length=call.length, config=call.config,
-                       reason=call.reason, wall_planning_s=round(call.wall_s, 4))
+                       reason=call.reason, changed=call.changed,
+                       wall_planning_s=round(call.wall_s, 4))
         events = self.world.events
         while self._faults_seen < len(events):
             fault = events[self._faults_seen]
@@ -459,9 +469,13 @@ class Episode:
             replans=sum(1 for g in kb.goals if g.replans is not None),
             planning_time_s=round(planning_s, 4),
             rules_time_s=round(max(self.rules_wall_s - planning_s, 0.0), 4),
-            plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
+            plans=sum(1 for c in calls if c.outcome == "EXPANDED"),
+            repairs=kb.repairs,
+            plan_changed=kb.repair_changed + sum(c.changed or 0 for c in calls),
+            task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
-            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events),
+            experience=self._experience_delta())
         self._judge(summary)
         if status != "COMPLETED":
             from agent.outcome import explain
@@ -475,6 +489,13 @@ class Episode:
             summary.files = self._write_outputs(summary)
         self._finished = summary
         return summary
+
+    def _experience_delta(self) -> list[dict[str, Any]]:
+        """What this episode added to the experience counts, sorted."""
+        start = self.config.experience or Experience()
+        delta = self.executive.experience_now().minus(start)
+        return [{"action": a, "place": p, "kind": k, "attempts": n, "failures": f}
+                for (a, p, k), (n, f) in sorted(delta.items())]
 
     def _judge(self, summary: EpisodeSummary) -> None:
         """The referee's scores and the fault record into the summary."""
