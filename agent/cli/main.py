@@ -60,10 +60,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Parse `argv`, run the chosen command, and return its exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     interrupts.install()
-    _matplotlib_cache()
     # Find the command word without importing every command module.
     chosen = next((a for a in argv if not a.startswith("-")), None)
     with interrupts.shielded():  # a signal now is raised once the command can record it
+        _matplotlib_cache()
         module, parser = _parser(chosen)
         args = parser.parse_args(argv)
     if module is None:
