@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from agent.fault_record import FaultRecord
-from agent.kb.executive import Executive
+from agent.kb.executive import Executive, task_done
 from agent.kb.gateway import RuleRuntimeError
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
@@ -61,6 +61,7 @@ STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TI
                               "ERROR", "INTERRUPTED")
 WALL_LIMIT_S = 1800.0  # default wall-clock limit of one episode (`run --wall-limit`)
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
+TRACE_JUMP_STEPS = 24  # kinematic jumps while the base drives and a trace is written (0.1 s)
 _WATCH = re.compile(r"^(==>|<==) (f-\d+)\s+(.*)$")
 _FIRE = re.compile(r"^FIRE\s+(\d+)\s+([^:]+):\s*(.*)$")
 
@@ -207,7 +208,7 @@ class Episode:
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
         interrupts.raise_pending()
-        self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
+        self.world = World(arena=self.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
         # domains.task_world does for the fact base (k counts per type across placements).
@@ -367,6 +368,7 @@ class Episode:
         """Play until the end; '' (rules done), 'TIMEOUT' (sim budget) or the wall-limit
         message."""
         from skills.registry import create
+        from skills.runner import advance_world
 
         cfg = self.config
         self.executive.start(self.task)
@@ -417,7 +419,7 @@ class Episode:
                     self.executive.report(outcome.to_result(request.id),
                                           sense=lambda o=outcome: self._sense(o))
                     queue.extend(self._reason())
-                    if self.executive.status().done:
+                    if task_done(self.executive.task_state()):
                         return ""
                     continue
             elif not queue:
@@ -428,7 +430,10 @@ class Episode:
                 if self.world.time >= cfg.budget_s:
                     return "TIMEOUT"
                 return f"wall-clock limit of {cfg.wall_limit_s:g} s reached"
-            self.world.step()
+            tracing = self.trace is not None and self.world.base.status.running
+            # kinematic jumps stay short while the trace samples the path being driven
+            advance_world(self.world, running[1] if running else None, cfg.budget_s,
+                          TRACE_JUMP_STEPS if tracing else None)
             if self.trace is not None:
                 self.trace.sim_time_s = self.world.time
                 self._sample_pose()

@@ -14,6 +14,8 @@ import heapq
 import itertools
 import math
 
+import numpy as np
+
 from sim.angles import wrap
 
 SAMPLE_STEP = 0.05  # m between path samples
@@ -47,22 +49,30 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     cand = [wrap(start), wrap(goal), *fine[::COARSE_EVERY]]
     n, n_c = len(points), len(cand)
     free_f = footprint.free_table(points, fine)
-    free_c = footprint.free_table(points, cand)
+    # The coarse candidates are every COARSE_EVERY-th fine heading (the same floats): only
+    # the start and goal headings need a table of their own.
+    free_c = np.concatenate([footprint.free_table(points, cand[:2]),
+                             free_f[:, ::COARSE_EVERY]], axis=1)
     free_c[0, 0] = True  # the robot is where it is
     fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
 
-    def sweep(i: int, a: int, b: int) -> bool:
+    def sweep_column(a: int, b: int) -> np.ndarray:
+        """sweep[i]: turning in place at point i from cand[a] to cand[b] sweeps free space."""
         delta = wrap(cand[b] - cand[a])
         steps = round(abs(delta) / (2 * math.pi / FINE))
         sign = 1 if delta > 0 else -1
         idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
-        return bool(free_f[i, idx].all()) if idx else True
+        return free_f[:, idx].all(axis=1) if idx else np.ones(n, dtype=bool)
 
-    neighbours = {}
+    # Per candidate j: (k, turn cost, sweep-free column as a list) for every neighbour k;
+    # the costs are the same floats the search always added (computed once here).
+    turns: list[list[tuple[int, float, list[bool]]]] = []
     for j in range(n_c):
         near = [k for k in range(n_c) if k != j and
                 (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
-        neighbours[j] = near
+        turns.append([(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
+                       sweep_column(j, k).tolist()) for k in near])
+    free_rows = free_c.tolist()
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}
     heap = [(0.0, 0, 0)]
@@ -73,11 +83,12 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         if i == n - 1 and j == 1:
             break
         steps = []
-        if i + 1 < n and free_c[i + 1, j]:
+        if i + 1 < n and free_rows[i + 1][j]:
             steps.append((i + 1, j, 0.0))
-        for k in neighbours[j]:
-            if free_c[i, k] and sweep(i, j, k):
-                steps.append((i, k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY))
+        row = free_rows[i]
+        for k, cost, swept in turns[j]:
+            if row[k] and swept[i]:
+                steps.append((i, k, cost))
         for ni, nk, cost in steps:
             nd = d + cost
             if nd < dist.get((ni, nk), math.inf) - 1e-12:
