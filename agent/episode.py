@@ -591,6 +591,11 @@ def run_episode(config: EpisodeConfig,
                 if folder is not None:
                     folder.write_summary(summary.to_json())
         raise EpisodeInterrupted(signum, summary) from None
+    except AgentError as exc:  # bad input found while building: not left as RUNNING
+        if folder is not None and episode is None:
+            with interrupts.shielded():
+                folder.write_summary(starting_summary(config, "ERROR", str(exc)).to_json())
+        raise
     finally:
         with interrupts.shielded():
             if episode is not None:

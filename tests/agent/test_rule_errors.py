@@ -84,3 +84,24 @@ def test_an_episode_with_a_failing_rule_ends_in_error(tmp_path: Path,
     errors = [e for e in read_trace(out / "trace.jsonl") if e["kind"] == "rule-error"]
     assert len(errors) == 1 and errors[0]["rule"] == "divide-by-zero"
     assert errors[0]["where"].endswith(f"{FIXTURE.name}:2")
+
+
+def test_a_refused_strategy_file_leaves_an_error_summary(tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    from agent.episode import EpisodeConfig, run_episode
+    from domains.errors import RulesError
+
+    data = tmp_path / "data"
+    (data / "strategies").mkdir(parents=True)
+    evil = FIXTURE.parent / "system-in-defglobal.clp"
+    shutil.copy(evil, data / "strategies" / evil.name)
+    (data / "strategies.yaml").write_text(
+        f"evil:\n  expansion: planner\n  files: [strategies/{evil.name}]\n", encoding="utf-8")
+    monkeypatch.setenv("YOUBOT_AGENT_DATA", str(data))
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "out"
+    with pytest.raises(RulesError, match=r"system-in-defglobal\.clp:2: \(system \.\.\.\)"):
+        run_episode(EpisodeConfig(strategy="evil", mode="kinematic", out=out, pictures=False))
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "ERROR" and "not allowed" in summary["message"]
+    assert not (tmp_path / "youbot-agent-PWNED").exists()
