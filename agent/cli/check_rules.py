@@ -49,7 +49,29 @@ def check_files(files: list[Path], bare: bool = False,
     prefix = [] if bare else [rules_dir() / f for f in VOCABULARY_FILES]
     resolved = {p.resolve() for p in prefix}
     own = [str(p) for p in files if p.resolve() not in resolved]
-    return check([LoadSet("", tuple(map(str, prefix)), tuple(own))], time_limit_s)
+    clashes = [] if bare else _core_clashes([Path(p) for p in own])
+    return clashes + check([LoadSet("", tuple(map(str, prefix)), tuple(own))], time_limit_s)
+
+
+def _core_clashes(files: list[Path]) -> list[str]:
+    """Constructs of `files` named like one of any core rule file (read, not loaded): a
+    strategy rule named like a core rule would replace it when the strategy loads."""
+    from agent.kb.clp_source import ConstructIndex, read_clp
+    from agent.kb.strategies import CORE_FILES, EXPANSIONS
+    from domains.errors import RulesError
+    from domains.paths import rules_dir
+
+    core = ConstructIndex()
+    names = dict.fromkeys([*CORE_FILES, *(f for fs in EXPANSIONS.values() for f in fs)])
+    for name in names:
+        core.add(read_clp(rules_dir() / name))
+    problems = []
+    for path in files:
+        try:
+            problems += core.clashes(read_clp(path))
+        except RulesError:
+            continue  # reported by the check itself
+    return problems
 
 
 def check_strategies(time_limit_s: float = 20.0) -> list[str]:

@@ -32,7 +32,10 @@ REFUSED = {  # fixture -> (line, what the message says)
                                 r"duplicate-within\.clp:1"),
     "duplicate-core-rule.clp": (2, r"deffunction ground-args is already defined at .*"
                                    r"rules/core/functions\.clp:\d+"),
+    "core-rule-name.clp": (2, r"defrule nav-expand-waypoints is already defined at .*"
+                              r"rules/core/navigation\.clp:\d+"),
 }
+NEEDS_CORE = {"duplicate-core-rule.clp", "core-rule-name.clp"}
 
 
 @pytest.mark.parametrize("name", sorted(REFUSED))
@@ -48,7 +51,7 @@ def test_hostile_rule_file_is_refused_with_file_and_line(
     assert not list(tmp_path.iterdir()), "the checked file wrote something"
 
 
-@pytest.mark.parametrize("name", sorted(set(REFUSED) - {"duplicate-core-rule.clp"}))
+@pytest.mark.parametrize("name", sorted(set(REFUSED) - NEEDS_CORE))
 def test_the_gateway_refuses_the_same_files(name: str, tmp_path: Path,
                                             monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
