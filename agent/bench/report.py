@@ -183,6 +183,8 @@ class Cell:
     time_to_complete: Estimate  # sim seconds, COMPLETED episodes only
     failed_actions: Estimate
     replans: Estimate
+    repairs: Estimate  # failures / mismatches handled without a replan, per episode
+    plan_changed: Estimate  # actions changed in the remaining plan, per episode
     decision_share: Estimate  # (planning + rules) / episode wall time
     planning_share: Estimate
     rules_share: Estimate
@@ -247,6 +249,9 @@ def summarize(rows: Sequence[Row], fault_order: Sequence[str]) -> list[Cell]:
             time_to_complete=mean_ci([r["sim_time_s"] for r in completed], bounds=COUNT),
             failed_actions=mean_ci([r["failed_actions"] for r in group], bounds=COUNT),
             replans=mean_ci([r["replans"] for r in group], bounds=COUNT),
+            repairs=mean_ci([int(r.get("repairs", 0) or 0) for r in group], bounds=COUNT),
+            plan_changed=mean_ci([int(r.get("plan_changed", 0) or 0) for r in group],
+                                 bounds=COUNT),
             decision_share=mean_ci(decision, bounds=UNIT),
             planning_share=mean_ci(plan, bounds=UNIT), rules_share=mean_ci(rules, bounds=UNIT)))
     return cells
@@ -287,10 +292,10 @@ def summary_table(cells: Sequence[Cell]) -> str:
     lines = [
         "| faults | strategy | episodes | success [95 % CI] | goals achieved [95 % CI] "
         "| goals / ceiling | score 2024 | score 2016 "
-        "| sim time to complete, s [95 % CI] | failed actions | replans "
-        "| recovery [95 % CI] | time to recover, s "
+        "| sim time to complete, s [95 % CI] | failed actions | replans | repairs "
+        "| plan changed | recovery [95 % CI] | time to recover, s "
         "| decision share of wall time (planning + rules) |",
-        "|---|---|---:|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---:|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cells:
         errors = f" ({c.errors} ERROR)" if c.errors else ""
@@ -309,7 +314,8 @@ def summary_table(cells: Sequence[Cell]) -> str:
                      f"| {c.score.format(0) if c.score.known else 'n/a'} "
                      f"| {c.score_2016.format(0) if c.score_2016.known else 'n/a'} "
                      f"| {ttc} | {_num(c.failed_actions)} "
-                     f"| {_num(c.replans)} | {recovery} | {_secs(c.time_to_recover)} "
+                     f"| {_num(c.replans)} | {_num(c.repairs)} | {_num(c.plan_changed)} "
+                     f"| {recovery} | {_secs(c.time_to_recover)} "
                      f"| {decision} |")
     return "\n".join(lines)
 
@@ -389,7 +395,9 @@ def render_summary(rows: Sequence[Row], fault_order: Sequence[str], header: str 
         *([cost, ""] if (cost := cost_text(rows, workers)) else []),
         "Success = share of COMPLETED episodes (Wilson 95 % CI); goals achieved = mean share "
         "of the task's goals met in the simulation's ground truth; sim time to complete = "
-        "mean over the COMPLETED episodes; failed actions and replans are per-episode means; "
+        "mean over the COMPLETED episodes; failed actions, replans, repairs (failures and "
+        "mismatches handled without a replan) and plan changed (actions that differ between "
+        "the old and the new remaining plan, over repairs and replans) are per-episode means; "
         "intervals of means are Student-t 95 %. Decision share = (planning + rule-engine wall "
         "time) / episode wall time (the rest is acting: simulation and skills). ERROR "
         "episodes count as not completed with no goal achieved. Goals / ceiling = goals "
