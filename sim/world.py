@@ -7,9 +7,13 @@ collision-checked path by resetting its joints, arm joints move at their velocit
 limits in sim time, a held object follows the palm, a released one drops onto
 whatever is below it and rides along when that is the robot's platform.
 `World.step()` ticks every controller once, then physics (or the kinematic
-update), then the faults. The arena is a `domains.arena.Arena` the caller loaded
-(the episode loads it once for the fact base, the planner and the world). Same inputs
-and seed give the same states
+update), then the faults. Kinematic episodes use `World.advance()` instead: it
+jumps to the next moment anything can happen (a controller ends its motion, a
+platform drop is due, an obstacle goes), moving every controller in one update
+(the base along a track its control law computed ahead at 60 Hz); time stays a
+whole number of 1/240 s steps. The arena is a `domains.arena.Arena` the caller
+loaded (the episode loads it once for the fact base, the planner and the world).
+Same inputs and seed give the same states
 (`state_hash`); `rebuild()` resets the simulation and builds everything again.
 """
 
@@ -45,6 +49,7 @@ from sim.robot import Pose, Robot, yaw_of
 DT = 1.0 / 240.0
 MODES = ("dynamic", "kinematic")
 CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
+SLIP_STEPS = 12  # kinematic jumps while a grasp slip is pending (20 Hz palm-travel samples)
 
 
 @dataclass
@@ -204,7 +209,48 @@ class World:
                 self._move_riders()
             self.steps += 1
             self.time = self.steps * self.dt
-            self._fault_tick()
+            self._fault_tick(crossed=self.steps % CHECK_PERIOD == 0)
+
+    def advance(self, max_steps: int = 1, idle_steps: int = 1) -> int:
+        """Kinematic mode: jump to the next moment something can happen, at most
+        `max_steps` steps; returns the steps taken. Dynamic mode: one `step()`.
+
+        The jump ends where the first running controller may change its status (the
+        arm arrives, the fingers stop or close on an object, the base's precomputed
+        track ends: `steps_left`), where the base reaches a platform-drop distance, where
+        an obstacle goes away; while a grasp slip is pending it is at most SLIP_STEPS
+        (the slip measures the palm's travel). With nothing running it is `idle_steps`
+        (what the skill waits for). Controllers move in one update over the jump (the
+        same poses as step by step), then held and riding objects follow and the
+        faults are checked once. Time stays a whole number of 1/240 s steps.
+        """
+        if self.mode != "kinematic":
+            self.step()
+            return 1
+        lefts = [k for k in (self.base.steps_left(), self.arm.steps_left(),
+                             self.gripper.steps_left()) if k is not None]
+        n = min(lefts) if lefts else max(1, idle_steps)
+        if self._slip is not None and self.gripper.holding is not None:
+            n = min(n, SLIP_STEPS)
+        if self.obstacles:
+            n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
+        drop_at = self._next_drop_distance()
+        if drop_at is not None:
+            k = self.base.steps_to_distance(drop_at)
+            if k is not None:
+                n = min(n, k)
+        n = max(1, min(n, max_steps))
+        dt = n * self.dt
+        self.base.update(dt)
+        self.arm.update(dt)
+        self.gripper.update(dt)
+        self.gripper.follow()
+        self._move_riders()
+        before = self.steps
+        self.steps += n
+        self.time = self.steps * self.dt
+        self._fault_tick(crossed=self.steps // CHECK_PERIOD > before // CHECK_PERIOD)
+        return n
 
     def run_until_idle(self, max_s: float = 60.0) -> None:
         """Step until no controller is RUNNING (tests and scripts; skills tick instead)."""
@@ -404,7 +450,7 @@ class World:
                                               physicsClientId=self.client)
 
     # --- faults -------------------------------------------------------------------------
-    def _fault_tick(self) -> None:
+    def _fault_tick(self, crossed: bool) -> None:
         if self._slip is not None:
             name, travel, last, acc = self._slip
             tcp = self.arm.tcp_world()
@@ -420,10 +466,20 @@ class World:
         if self.obstacles and self.obstacles[0][1] <= self.time:
             body, _ = self.obstacles.pop(0)
             p.removeBody(body, physicsClientId=self.client)
-        if self.steps % CHECK_PERIOD == 0 and self.objects:
+        if self.mode == "kinematic" and not crossed:
+            drop_at = self._next_drop_distance()
+            crossed = drop_at is not None and self.base.distance_m >= drop_at
+        due = crossed
+        if due and self.objects:
             self._platform_faults()
             if self._loss_checks:
                 self.judge_fault_losses()
+
+    def _next_drop_distance(self) -> float | None:
+        """The odometer reading at which the first staged object falls off at the current
+        load (`_drops`; kinematic jumps stop there), or None."""
+        first = min(self._drops.values(), default=math.inf)
+        return None if math.isinf(first) else first
 
     def _platform_faults(self) -> None:
         """Each staged object spends its hazard budget (drawn per staging) at the rate per
