@@ -86,6 +86,7 @@ class EpisodeConfig:
     pictures: bool = True
     video: Path | None = None  # .gif or .mp4 from the overhead camera (agent.episode_video)
     experience: Experience | None = None  # counts the fact base starts from (--experience)
+    pace: float | None = None  # at most this many sim seconds per wall second (to watch live)
 
 
 @dataclass
@@ -450,6 +451,16 @@ class Episode:
                 self._sample_pose()
             if self.video is not None:
                 self.video.capture()
+            if cfg.pace is not None:
+                self._keep_pace(cfg.pace)
+
+    def _keep_pace(self, pace: float) -> None:
+        """Sleep until the wall clock has caught up with `world.time / pace` (only ever slows
+        the loop down: the same ticks, the same trace, just watchable)."""
+        start = self._wall_start if self._wall_start is not None else self._created
+        ahead = start + self.world.time / pace - time.perf_counter()
+        if ahead > 0:
+            time.sleep(min(ahead, 1.0))  # short naps: signals reach the safe point soon
 
     def _finish(self, wall_start: float, timed_out: bool,
                 ending: tuple[str, str] | None = None) -> EpisodeSummary:

@@ -84,6 +84,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="viewer address (default 127.0.0.1: this machine only)")
     parser.add_argument("--serve-wait", type=types.seconds, default=None, metavar="S",
                         help="with --serve: wait up to S seconds for a page before starting")
+    parser.add_argument("--pace", type=types.seconds, default=None, metavar="X",
+                        help="at most X sim seconds per wall second, e.g. 20 to watch a "
+                             "kinematic episode live (default: as fast as it runs); changes "
+                             "nothing in the trace but the wall-clock fields")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -176,6 +180,8 @@ def _play(args: argparse.Namespace) -> int:
         if args.planner_config else {}
     if args.wall_limit is not None:
         extra["wall_limit_s"] = args.wall_limit
+    if args.pace is not None:
+        extra["pace"] = args.pace
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
                            out=args.out, budget_s=args.budget, video=args.video,

@@ -59,7 +59,9 @@ def live_run(tmp_path_factory):
     port = _free_port()
     proc = subprocess.Popen(
         [sys.executable, "-m", "agent", "run", "--mode", "kinematic", "--out", str(out),
-         "--serve", "--port", str(port), "--serve-wait", "60", "--quiet"],
+         "--serve", "--port", str(port), "--serve-wait", "60", "--quiet",
+         # ~110 sim s at <= 40x: >= 2.7 s of live feed (<= 10 messages/s) on any machine
+         "--pace", "40"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO,
         env={**os.environ, "PYTHONUNBUFFERED": "1"})
     deadline = time.monotonic() + 60
