@@ -5,27 +5,40 @@ draws came before. `FaultSampler.rng(kind, *key)` is a numpy Generator seeded fr
 a hash of (seed, kind, key...), e.g. ("grasp_slip", "r20-1", 0) for the first grasp
 of r20-1, so two strategies on the same seed meet the same fault on the same logical
 event (the 2nd grasp of r20-1, the 1st drive to S3) whatever they did before.
-Occurrence numbers count logical events per key (`occurrence`). The World applies
-what the sampler decides (sim/world.py); tests check the rates directly.
+Occurrence numbers count logical events per key (`occurrence`); tests check the rates
+directly. `FaultInjector` applies what the sampler decides to a `sim.world.World`: a
+grasp that slips after some travel, an object falling off the platform while driving,
+an obstacle on the path, an object someone moves to another table (perception faults
+are drawn by `sim.perception` when it reports). The world calls it after every step or
+kinematic jump, from its grasp hooks and from the base controller's new-path hook, and
+asks it where a kinematic jump must stop (`slip_pending`, `next_drop_distance`); fired
+faults go to `World.fault_event`.
 """
 
 from __future__ import annotations
 
 import hashlib
+import itertools
 import math
 from dataclasses import dataclass, fields
 from functools import cache
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pybullet as p
 
-from domains.errors import ConfigError
+from domains.errors import ConfigError, SimError
 from domains.yaml_files import load_yaml, user_file
+from sim import model as m
+from sim import scene
+from sim.placement import table_poses
 
 KINDS = ("perception_miss", "misclassification", "pose_noise", "grasp_slip",
          "platform_drop", "blocked_path", "object_moved")
 SLIP_TRAVEL = (0.03, 0.40)  # m of TCP travel after the grasp at which a slip happens
+CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
 
 
 @dataclass(frozen=True)
@@ -281,3 +294,180 @@ class FaultSampler:
             return None
         return min(candidates,
                    key=lambda c: (self.rng("object_moved_pick", goal, n, c).random(), c))
+
+
+class FaultInjector:
+    """Applies the sampler's decisions to one world (`sim.world.World`, passed in)."""
+
+    def __init__(self, world: Any, sampler: FaultSampler) -> None:
+        self.world = world
+        self.sampler = sampler
+        self.profile = sampler.profile
+        self._slip: tuple[str, float, np.ndarray, float] | None = None
+        # staged object -> odometer reading (m) at which it falls off at the current load,
+        # and the hazard budget it had left at the last platform check
+        self._drops: dict[str, float] = {}
+        self._drop_left: dict[str, float] = {}
+        self._drop_odometer = 0.0
+        self._drop_hazard = 0.0  # per metre, at the load of the last check
+
+    @property
+    def slip_pending(self) -> bool:
+        """Whether a grasp slip is drawn and has not happened yet."""
+        return self._slip is not None
+
+    def drop_budget(self, name: str) -> float | None:
+        """The hazard budget a staged object had left at the last platform check (None
+        when it is not staged)."""
+        return self._drop_left.get(name)
+
+    def on_grasp(self, name: str) -> None:
+        """A grasp was made: draw whether (and after how much travel) it slips."""
+        self._drops.pop(name, None)
+        self._drop_left.pop(name, None)
+        travel = self.sampler.grasp_slip(name, self.world.object_place(name))
+        self._slip = None
+        if travel is not None:
+            self._slip = (name, travel, self.world.arm.tcp_world(), 0.0)
+
+    def on_release(self) -> None:
+        """The held object was let go: no slip is pending any more."""
+        self._slip = None
+
+    def tick(self, before: int) -> None:
+        """After a step or a kinematic jump from step `before` to `world.steps`: slip
+        progress, obstacle removal, then platform drops and loss checks when the update
+        crossed a check (10 Hz) or, in kinematic mode, reached a drop distance."""
+        w = self.world
+        if self._slip is not None:
+            name, travel, last, acc = self._slip
+            tcp = w.arm.tcp_world()
+            acc += float(np.linalg.norm(tcp - last))
+            if acc >= travel and w.gripper.holding == name:
+                w.gripper.break_grasp()
+                w.fault_event("grasp_slip", name, obj=name)
+                if w.mode == "kinematic":
+                    w.settle(name)
+                self._slip = None
+            else:
+                self._slip = (name, travel, tcp, acc)
+        if w.obstacles and w.obstacles[0][1] <= w.time:
+            body, _ = w.obstacles.pop(0)
+            p.removeBody(body, physicsClientId=w.client)
+        crossed = w.steps // CHECK_PERIOD > before // CHECK_PERIOD
+        if w.mode == "kinematic" and not crossed:
+            drop_at = self.next_drop_distance()
+            crossed = drop_at is not None and w.base.distance_m >= drop_at
+        if crossed and w.objects:
+            self._platform_faults()
+            w.judge_fault_losses()
+
+    def next_drop_distance(self) -> float | None:
+        """The odometer reading at which the first staged object falls off at the current
+        load (`_drops`; kinematic jumps stop there), or None."""
+        first = min(self._drops.values(), default=math.inf)
+        return None if math.isinf(first) else first
+
+    def _platform_faults(self) -> None:
+        """Each staged object spends its hazard budget (drawn per staging) at the rate per
+        metre of the load it rides with (sim.faults.FaultSampler.drop_hazard) and falls
+        off once it is spent: `_drops` holds the odometer reading where that happens at
+        the current load, recomputed at every check (the load changes only at stops)."""
+        w = self.world
+        contents = {n for n in w.platform.contents().values() if n is not None}
+        odometer = w.base.distance_m
+        driven = odometer - self._drop_odometer
+        self._drop_odometer = odometer
+        for name in list(self._drops):
+            if name not in contents:
+                del self._drops[name]
+                del self._drop_left[name]
+        for name in sorted(contents):
+            if name in self._drops and odometer >= self._drops[name]:
+                self._drop_off_platform(name)
+            elif name in self._drop_left:
+                if driven > 0.0 and self._drop_hazard > 0.0:
+                    self._drop_left[name] -= driven * self._drop_hazard
+            else:
+                self._drop_left[name] = self.sampler.platform_drop_budget(name)
+        self._drop_hazard = self.sampler.drop_hazard(len(self._drop_left))
+        for name, left in self._drop_left.items():
+            self._drops[name] = (odometer + max(left, 0.0) / self._drop_hazard
+                                 if self._drop_hazard > 0.0 else math.inf)
+
+    def _drop_off_platform(self, name: str) -> None:
+        w = self.world
+        del self._drops[name]
+        del self._drop_left[name]
+        w.stop_riding(name)
+        obj = w.objects[name]
+        otype = w.catalogue[obj.type]
+        slot = w.platform.slot_of(name) or "platform-middle"
+        sx, sy = m.SLOT_XY[slot]
+        x, y, _ = w.robot.base_to_world(sx - 0.30, sy)
+        yaw = w.robot.base_pose()[2]
+        orn = scene.rest_orientation(otype, yaw)
+        p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
+                                          physicsClientId=w.client)
+        w.fault_event("platform_drop", f"{name} from {slot}", obj=name)
+
+    def on_path(self, path: list[tuple[float, float]]) -> None:
+        """The base starts a new path: maybe an obstacle on it, maybe an object moved."""
+        w = self.world
+        goal = place_near(w.arena, path[-1]) or f"({path[-1][0]:.2f}, {path[-1][1]:.2f})"
+        hit, where = self.sampler.blocked_path(goal)
+        length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+        if hit and length > 1.2:
+            x, y = point_along(path, where * length)
+            body = scene.spawn_obstacle(w.client, x, y)
+            w.obstacles.append((body, w.time + self.profile.blocked_duration_s))
+            w.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f}) on the way to "
+                          f"{goal}", goal=goal)
+        self._object_moved(path, goal)
+
+    def _object_moved(self, path: list[tuple[float, float]], goal_key: str) -> None:
+        w = self.world
+        here = place_near(w.arena, path[0])
+        goal = place_near(w.arena, path[-1])
+        # someone rearranges tables the robot has not cleared yet: objects the robot has
+        # handled (delivered ones among them) are left alone
+        candidates = [n for n in sorted(w.objects)
+                      if n not in w.handled and w.object_place(n) in w.arena.tables()
+                      and w.object_place(n) not in (here, goal)]
+        name = self.sampler.object_moved(goal_key, candidates)
+        if name is None:
+            return
+        src = w.object_place(name)
+        rng = self.sampler.rng("object_moved_to", name, self.sampler.occurrence("moved", name))
+        options = sorted(t for t in w.arena.tables() if t not in (src, here, goal))
+        dest = options[int(rng.integers(len(options)))]
+        otype = w.catalogue[w.objects[name].type]
+        taken = [w.footprint(o) for o in w.objects.values()
+                 if o.name != name and w.object_place(o.name) == dest]
+        try:
+            (x, y, z, yaw), = table_poses(w.arena.places[dest], [otype], rng, taken)
+        except SimError:
+            return
+        orn = scene.rest_orientation(otype, yaw)
+        p.resetBasePositionAndOrientation(w.objects[name].body, (x, y, z), orn,
+                                          physicsClientId=w.client)
+        w.fault_event("object_moved", f"{name} from {src} to {dest}", obj=name)
+
+
+def place_near(arena: Any, xy: tuple[float, float]) -> str | None:
+    """The arena place within 0.3 m of xy (None if none)."""
+    for name, place in arena.places.items():
+        if math.dist(xy, (place.x, place.y)) < 0.3:
+            return name
+    return None
+
+
+def point_along(path: list[tuple[float, float]], distance: float) -> tuple[float, float]:
+    """The point `distance` metres along a polyline (its end if the path is shorter)."""
+    for a, b in itertools.pairwise(path):
+        seg = math.dist(a, b)
+        if distance <= seg and seg > 0:
+            t = distance / seg
+            return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+        distance -= seg
+    return path[-1]

@@ -7,9 +7,10 @@ collision-checked path by resetting its joints, arm joints move at their velocit
 limits in sim time, a held object follows the palm, a released one drops onto
 whatever is below it and rides along when that is the robot's platform.
 `World.step()` ticks every controller once, then physics (or the kinematic
-update), then the faults. Kinematic episodes use `World.advance()` instead: it
-jumps to the next moment anything can happen (a controller ends its motion, a
-platform drop is due, an obstacle goes), moving every controller in one update
+update), then the faults (`sim.faults.FaultInjector` applies them). Kinematic
+episodes use `World.advance()` instead: it jumps to the next moment anything can
+happen (a controller ends its motion, a platform drop is due by the injector's
+`next_drop_distance`, an obstacle goes), moving every controller in one update
 (the base along a track its control law computed ahead at 60 Hz); time stays a
 whole number of 1/240 s steps. The arena is a `domains.arena.Arena` the caller
 loaded (the episode loads it once for the fact base, the planner and the world).
@@ -20,7 +21,6 @@ Same inputs and seed give the same states
 from __future__ import annotations
 
 import hashlib
-import itertools
 import math
 import struct
 from collections.abc import Mapping, Sequence
@@ -39,7 +39,7 @@ from sim import scene
 from sim.arm import FOLDED, ArmController
 from sim.base_controller import BaseController
 from sim.control import IDLE, Control
-from sim.faults import FaultProfile, FaultSampler, load_profile
+from sim.faults import FaultInjector, FaultProfile, FaultSampler, load_profile
 from sim.gripper import Gripper
 from sim.monitors import GraspMonitor, Laser, Odometry, PlatformMonitor
 from sim.perception import Perception
@@ -48,7 +48,6 @@ from sim.robot import Pose, Robot, yaw_of
 
 DT = 1.0 / 240.0
 MODES = ("dynamic", "kinematic")
-CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
 SLIP_STEPS = 12  # kinematic jumps while a grasp slip is pending (20 Hz palm-travel samples)
 
 
@@ -118,6 +117,7 @@ class World:
         self.steps = 0
         self.events: list[FaultEvent] = []
         self.faults = FaultSampler(self.profile, self.seed)
+        self.injector = FaultInjector(self, self.faults)
         self.placement_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 7]))
         self.bodies = scene.build_arena(c, self.arena)
         self.obstacles: list[tuple[int, float]] = []  # (body, removal time)
@@ -126,16 +126,9 @@ class World:
         self.handled: set[str] = set()  # objects the gripper has held (faults leave them be)
         self._by_body: dict[int, str] = {}
         self._riders: dict[str, tuple] = {}
-        self._slip: tuple[str, float, np.ndarray, float] | None = None
-        # staged object -> odometer reading (m) at which it falls off at the current load,
-        # and the hazard budget it had left at the last platform check
-        self._drops: dict[str, float] = {}
-        self._drop_left: dict[str, float] = {}
-        self._drop_odometer = 0.0
-        self._drop_hazard = 0.0  # per metre, at the load of the last check
         self._loss_checks: list[tuple[float, FaultEvent]] = []
         self.base = BaseController(self)
-        self.base.on_path = self._on_path
+        self.base.on_path = self.injector.on_path
         self.arm = ArmController(self)
         self.gripper = Gripper(self)
         self.camera = cam.ArmCamera(self)
@@ -209,7 +202,7 @@ class World:
                 self._move_riders()
             self.steps += 1
             self.time = self.steps * self.dt
-            self._fault_tick(crossed=self.steps % CHECK_PERIOD == 0)
+            self.injector.tick(self.steps - 1)
 
     def advance(self, max_steps: int = 1, idle_steps: int = 1) -> int:
         """Kinematic mode: jump to the next moment something can happen, at most
@@ -230,11 +223,11 @@ class World:
         lefts = [k for k in (self.base.steps_left(), self.arm.steps_left(),
                              self.gripper.steps_left()) if k is not None]
         n = min(lefts) if lefts else max(1, idle_steps)
-        if self._slip is not None and self.gripper.holding is not None:
+        if self.injector.slip_pending and self.gripper.holding is not None:
             n = min(n, SLIP_STEPS)
         if self.obstacles:
             n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
-        drop_at = self._next_drop_distance()
+        drop_at = self.injector.next_drop_distance()
         if drop_at is not None:
             k = self.base.steps_to_distance(drop_at)
             if k is not None:
@@ -249,7 +242,7 @@ class World:
         before = self.steps
         self.steps += n
         self.time = self.steps * self.dt
-        self._fault_tick(crossed=self.steps // CHECK_PERIOD > before // CHECK_PERIOD)
+        self.injector.tick(before)
         return n
 
     def run_until_idle(self, max_s: float = 60.0) -> None:
@@ -307,13 +300,13 @@ class World:
                                           (pose.x, pose.y, pose.z + otype.size[2] / 2 + 0.001),
                                           orn, physicsClientId=self.client)
         if self.mode == "kinematic":
-            self._settle(name)
+            self.settle(name)
 
     def clear_object(self, name: str) -> None:
         """Take an object out of the arena (a referee removes it); it stays in `objects`."""
         if name == self.gripper.holding:
             self.gripper.break_grasp()
-        self._riders.pop(name, None)
+        self.stop_riding(name)
         body = self.objects[name].body
         k = sorted(self.objects).index(name)
         p.resetBasePositionAndOrientation(body, (50.0 + k, 50.0, 0.05), (0, 0, 0, 1),
@@ -383,19 +376,14 @@ class World:
     # --- hooks from the gripper -------------------------------------------------------
     def on_grasp(self, name: str) -> None:
         """A grasp was made: forget riding, draw the slip fault."""
-        self._riders.pop(name, None)
-        self._drops.pop(name, None)
-        self._drop_left.pop(name, None)
-        travel = self.faults.grasp_slip(name, self.object_place(name))
-        self._slip = None
-        if travel is not None:
-            self._slip = (name, travel, self.arm.tcp_world(), 0.0)
+        self.stop_riding(name)
+        self.injector.on_grasp(name)
 
     def on_release(self, name: str) -> None:
         """An object was let go: kinematic mode drops it onto what is below."""
-        self._slip = None
+        self.injector.on_release()
         if self.mode == "kinematic":
-            self._settle(name)
+            self.settle(name)
 
     def fault_event(self, kind: str, detail: str, obj: str = "", goal: str = "") -> None:
         """Record a fault that fired; a slip or a drop is checked for a loss later."""
@@ -417,7 +405,12 @@ class World:
             event.unachievable = self.object_place(event.obj) in ("floor", None)
 
     # --- kinematic helpers ------------------------------------------------------------
-    def _settle(self, name: str) -> None:
+    def stop_riding(self, name: str) -> None:
+        """The object no longer rides along on the platform (kinematic mode)."""
+        self._riders.pop(name, None)
+
+    def settle(self, name: str) -> None:
+        """Kinematic mode: drop an object straight down onto what is below it, at rest."""
         obj = self.objects[name]
         otype = self.catalogue[obj.type]
         pose = self.object_pose(name)
@@ -457,131 +450,3 @@ class World:
             wp, wo = p.multiplyTransforms(bpos, born, *rel)
             p.resetBasePositionAndOrientation(self.objects[name].body, wp, wo,
                                               physicsClientId=self.client)
-
-    # --- faults -------------------------------------------------------------------------
-    def _fault_tick(self, crossed: bool) -> None:
-        if self._slip is not None:
-            name, travel, last, acc = self._slip
-            tcp = self.arm.tcp_world()
-            acc += float(np.linalg.norm(tcp - last))
-            if acc >= travel and self.gripper.holding == name:
-                self.gripper.break_grasp()
-                self.fault_event("grasp_slip", name, obj=name)
-                if self.mode == "kinematic":
-                    self._settle(name)
-                self._slip = None
-            else:
-                self._slip = (name, travel, tcp, acc)
-        if self.obstacles and self.obstacles[0][1] <= self.time:
-            body, _ = self.obstacles.pop(0)
-            p.removeBody(body, physicsClientId=self.client)
-        if self.mode == "kinematic" and not crossed:
-            drop_at = self._next_drop_distance()
-            crossed = drop_at is not None and self.base.distance_m >= drop_at
-        due = crossed
-        if due and self.objects:
-            self._platform_faults()
-            if self._loss_checks:
-                self.judge_fault_losses()
-
-    def _next_drop_distance(self) -> float | None:
-        """The odometer reading at which the first staged object falls off at the current
-        load (`_drops`; kinematic jumps stop there), or None."""
-        first = min(self._drops.values(), default=math.inf)
-        return None if math.isinf(first) else first
-
-    def _platform_faults(self) -> None:
-        """Each staged object spends its hazard budget (drawn per staging) at the rate per
-        metre of the load it rides with (sim.faults.FaultSampler.drop_hazard) and falls
-        off once it is spent: `_drops` holds the odometer reading where that happens at
-        the current load, recomputed at every check (the load changes only at stops)."""
-        contents = {n for n in self.platform.contents().values() if n is not None}
-        odometer = self.base.distance_m
-        driven = odometer - self._drop_odometer
-        self._drop_odometer = odometer
-        for name in list(self._drops):
-            if name not in contents:
-                del self._drops[name]
-                del self._drop_left[name]
-        for name in sorted(contents):
-            if name in self._drops and odometer >= self._drops[name]:
-                self._drop_off_platform(name)
-            elif name in self._drop_left:
-                if driven > 0.0 and self._drop_hazard > 0.0:
-                    self._drop_left[name] -= driven * self._drop_hazard
-            else:
-                self._drop_left[name] = self.faults.platform_drop_budget(name)
-        self._drop_hazard = self.faults.drop_hazard(len(self._drop_left))
-        for name, left in self._drop_left.items():
-            self._drops[name] = (odometer + max(left, 0.0) / self._drop_hazard
-                                 if self._drop_hazard > 0.0 else math.inf)
-
-    def _drop_off_platform(self, name: str) -> None:
-        del self._drops[name]
-        del self._drop_left[name]
-        self._riders.pop(name, None)
-        obj = self.objects[name]
-        otype = self.catalogue[obj.type]
-        slot = self.platform.slot_of(name) or "platform-middle"
-        sx, sy = m.SLOT_XY[slot]
-        x, y, _ = self.robot.base_to_world(sx - 0.30, sy)
-        yaw = self.robot.base_pose()[2]
-        orn = scene.rest_orientation(otype, yaw)
-        p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
-                                          physicsClientId=self.client)
-        self.fault_event("platform_drop", f"{name} from {slot}", obj=name)
-
-    def _on_path(self, path: list[tuple[float, float]]) -> None:
-        goal = self._place_near(path[-1]) or f"({path[-1][0]:.2f}, {path[-1][1]:.2f})"
-        hit, where = self.faults.blocked_path(goal)
-        length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
-        if hit and length > 1.2:
-            x, y = _point_along(path, where * length)
-            body = scene.spawn_obstacle(self.client, x, y)
-            self.obstacles.append((body, self.time + self.profile.blocked_duration_s))
-            self.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f}) on the way to "
-                             f"{goal}", goal=goal)
-        self._object_moved(path, goal)
-
-    def _object_moved(self, path: list[tuple[float, float]], goal_key: str) -> None:
-        here = self._place_near(path[0])
-        goal = self._place_near(path[-1])
-        # someone rearranges tables the robot has not cleared yet: objects the robot has
-        # handled (delivered ones among them) are left alone
-        candidates = [n for n in sorted(self.objects)
-                      if n not in self.handled and self.object_place(n) in self.arena.tables()
-                      and self.object_place(n) not in (here, goal)]
-        name = self.faults.object_moved(goal_key, candidates)
-        if name is None:
-            return
-        src = self.object_place(name)
-        rng = self.faults.rng("object_moved_to", name, self.faults.occurrence("moved", name))
-        options = sorted(t for t in self.arena.tables() if t not in (src, here, goal))
-        dest = options[int(rng.integers(len(options)))]
-        otype = self.catalogue[self.objects[name].type]
-        taken = [self.footprint(o) for o in self.objects.values()
-                 if o.name != name and self.object_place(o.name) == dest]
-        try:
-            (x, y, z, yaw), = table_poses(self.arena.places[dest], [otype], rng, taken)
-        except SimError:
-            return
-        orn = scene.rest_orientation(otype, yaw)
-        p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
-                                          physicsClientId=self.client)
-        self.fault_event("object_moved", f"{name} from {src} to {dest}", obj=name)
-
-    def _place_near(self, xy: tuple[float, float]) -> str | None:
-        for name, place in self.arena.places.items():
-            if math.dist(xy, (place.x, place.y)) < 0.3:
-                return name
-        return None
-
-
-def _point_along(path: list[tuple[float, float]], distance: float) -> tuple[float, float]:
-    for a, b in itertools.pairwise(path):
-        seg = math.dist(a, b)
-        if distance <= seg and seg > 0:
-            t = distance / seg
-            return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
-        distance -= seg
-    return path[-1]

@@ -198,7 +198,7 @@ def test_a_fuller_platform_drops_sooner_in_sim():
                                           "platform-right"), strict=False):
                 w.put_on_slot(name, slot)
             w.step(24)
-            budget = w._drop_left["r20-1"]
+            budget = w.injector.drop_budget("r20-1")
             for _ in range(6):  # drive back and forth until r20-1 falls off
                 for place in ("S1", "S5"):
                     w.base.command_place(place)
