@@ -30,8 +30,11 @@ TIMEOUT_S = 120.0
 def _start(out: Path, *extra: str) -> subprocess.Popen[str]:
     cmd = [sys.executable, "-m", "agent", "run", "--mode", "kinematic", "--quiet",
            "--out", str(out), *extra]
+    # A fresh cache folder: with a cached first plan there would be no planner to interrupt.
+    env = {**os.environ, "PYTHONUNBUFFERED": "1",
+           "YOUBOT_AGENT_CACHE_DIR": str(out.parent / "cache")}
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                            env=env)
 
 
 def _children(pid: int) -> list[int]:

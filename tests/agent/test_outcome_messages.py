@@ -44,10 +44,11 @@ def test_a_timed_out_episode_says_why_everywhere(tmp_path: Path,
 @pytest.mark.slow
 def test_the_wall_clock_limit_ends_the_episode(tmp_path: Path,
                                                capsys: pytest.CaptureFixture) -> None:
-    code = main(["run", "--mode", "kinematic", "--wall-limit", "2", "--quiet", "--json",
+    # dynamic physics: the default episode takes tens of wall seconds, far beyond 3 s
+    code = main(["run", "--mode", "dynamic", "--wall-limit", "3", "--quiet", "--json",
                  "--out", str(tmp_path / "out")])
     assert code == 3
     summary = json.loads(capsys.readouterr().out)
     assert summary["status"] == "TIMEOUT"
-    assert summary["message"].startswith("wall-clock limit of 2 s reached")
+    assert summary["message"].startswith("wall-clock limit of 3 s reached")
     assert summary["wall_time_s"] < 60
