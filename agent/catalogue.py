@@ -6,9 +6,10 @@ canonical type name (`R20`, `S40_40_G`, `CONTAINER_B`, ...) to `ObjectType`.
 case-insensitively, aliases (`V20` -> `R20`), and generic tokens matching the
 catalogue's `generic.pattern` (`o1`, `o2`, ...: the symbolic objects of the reference
 examples) which resolve to themselves in lower case and take the generic template's
-shape. `Catalogue.resolve` returns None for any other token so that callers report it
-their way (the task parser names the column); the module-level `resolve_type` raises
-ConfigError.
+shape, `o<k>` in the k-th colour of `generic.palette` (so that perception can tell
+them apart; the palette repeats after its last colour). `Catalogue.resolve` returns
+None for any other token so that callers report it their way (the task parser names
+the column); the module-level `resolve_type` raises ConfigError.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from agent.paths import domain_dir
 from agent.yaml_files import load_yaml
 
 SHAPES = ("box", "cylinder")
+UNKNOWN = "unknown"  # what perception reports for an object it cannot tell; no type's name
 
 
 @dataclass(frozen=True)
@@ -53,11 +55,13 @@ class Catalogue(Mapping[str, ObjectType]):
 
     def __init__(self, types: dict[str, ObjectType], aliases: dict[str, str],
                  generic_pattern: str | None, generic_template: ObjectType | None,
-                 jaw_m: float, stock_jaw_m: float, source: Path | None = None) -> None:
+                 jaw_m: float, stock_jaw_m: float, source: Path | None = None,
+                 palette: tuple[tuple[float, float, float, float], ...] = ()) -> None:
         self._types = types
         self.aliases = aliases
         self._generic = re.compile(generic_pattern, re.IGNORECASE) if generic_pattern else None
         self._template = generic_template
+        self._palette = palette
         self.jaw_m = jaw_m
         self.stock_jaw_m = stock_jaw_m
         self.source = source
@@ -69,7 +73,9 @@ class Catalogue(Mapping[str, ObjectType]):
         if name in self._types:
             return self._types[name]
         assert self._template is not None
-        return replace(self._template, name=name)
+        k = int(re.sub(r"\D", "", name) or 1)
+        rgba = self._palette[(k - 1) % len(self._palette)] if self._palette else None
+        return replace(self._template, name=name, rgba=rgba or self._template.rgba)
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._types)
@@ -106,6 +112,14 @@ class Catalogue(Mapping[str, ObjectType]):
         """Names of the graspable (non-container) catalogue types."""
         return [n for n, t in self._types.items() if not t.container]
 
+    def appearances(self) -> list[ObjectType]:
+        """Every type perception can tell apart by its looks: the catalogue's types and one
+        generic type per palette colour (`o1` .. `o<n>`; `o<n+1>` looks like `o1` again)."""
+        out = list(self._types.values())
+        if self._template is not None:
+            out += [self[f"o{k}"] for k in range(1, max(len(self._palette), 1) + 1)]
+        return out
+
 
 def resolve_type(token: str) -> str:
     """Canonical name of an object-type token (`V20` -> `R20`, `o1` -> `o1`).
@@ -133,6 +147,9 @@ def load_catalogue(path: str | Path | None = None) -> Catalogue:
         raise ConfigError(f"{file}: types: missing or not a mapping")
     types = {str(n).upper(): _object_type(file, f"types.{n}", str(n).upper(), spec)
              for n, spec in data["types"].items()}
+    if UNKNOWN.upper() in types:
+        raise ConfigError(f"{file}: types.{UNKNOWN}: reserved for objects perception cannot "
+                          f"tell")
     aliases = {}
     for alias, target in (data.get("aliases") or {}).items():
         if str(target).upper() not in types:
@@ -145,9 +162,17 @@ def load_catalogue(path: str | Path | None = None) -> Catalogue:
             _object_type(file, "generic.template", "generic", generic.get("template")),
             generic=True)
     gripper = data.get("gripper") or {}
+    palette = []
+    for k, colour in enumerate(generic.get("palette") or []):
+        if (not isinstance(colour, list) or len(colour) != 4
+                or not all(isinstance(v, int | float) and 0 <= v <= 1 for v in colour)):
+            raise ConfigError(f"{file}: generic.palette[{k}]: expected 4 numbers in 0..1, "
+                              f"got {colour!r}")
+        palette.append(tuple(float(v) for v in colour))
     return Catalogue(types, aliases, generic.get("pattern"), template,
                      jaw_m=float(gripper.get("jaw_m", 0.023)),
-                     stock_jaw_m=float(gripper.get("stock_jaw_m", 0.023)), source=file)
+                     stock_jaw_m=float(gripper.get("stock_jaw_m", 0.023)), source=file,
+                     palette=tuple(palette))  # type: ignore[arg-type]
 
 
 def _object_type(file: Path, where: str, name: str, spec: Any) -> ObjectType:

@@ -5,6 +5,7 @@
   youbot-agent bench sim [--json]        simulation steps/s in both modes, camera frame cost
   youbot-agent bench strategies ...      every strategy on identical tasks, seeds and faults
   youbot-agent bench skills [--runs N]   sim and wall seconds per skill, both fidelity modes
+  youbot-agent bench perception [--json] pose and type errors of the camera-only perception
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ BENCHES: dict[str, tuple[str, str]] = {
     "sim": ("sim.bench", "simulation steps per second and camera frame cost"),
     "strategies": ("agent.bench_strategies", "compare strategies on the same seeds and faults"),
     "skills": ("skills.bench", "sim and wall seconds per skill (medians, both fidelity modes)"),
+    "perception": ("agent.bench.perception",
+                   "pose and type errors of the camera-only perception, ms per frame"),
 }
 
 

@@ -7,7 +7,10 @@ object believed staged there confirms that object; a table that shows `n`
 objects of a type confirms the first `n` instances believed there, and a seen
 object of a type not believed there stands for an instance of that type
 believed on some other table (an object someone moved), or else for a LOST
-instance of that type (found again).
+instance of that type (found again). A sighting of type "unknown" (perception
+saw an object but could not tell its type) stands for no instance: it neither
+confirms an object believed there nor finds a lost one, so a believed object
+that only such a sighting could be is treated like one perception missed.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Mapping
 
+from agent.catalogue import UNKNOWN
 from agent.exec_interface import Observation
 from planning.world import WorldState
 
@@ -34,7 +38,7 @@ def location_observation(world: WorldState, location: str, seen_types: list[str]
                          lost: Mapping[str, str] | None = None) -> Observation:
     """Instances at `location` matching the recognised types (see the module docstring);
     `lost` maps LOST instances (not in `world`) to their types."""
-    wanted = Counter(seen_types)
+    wanted = Counter(t for t in seen_types if t != UNKNOWN)
     here = sorted(o for o, loc in world.on.items() if loc == location)
     names: list[str] = []
     for obj in here:

@@ -248,6 +248,14 @@ class World:
         if self.mode == "kinematic":
             self._settle(name)
 
+    def move_object(self, name: str, x: float, y: float, z: float, yaw: float) -> None:
+        """Set-up: put an object at rest with its centre at (x, y, z), long axis along yaw."""
+        otype = self.catalogue[self.objects[name].type]
+        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
+                                   scene.rest_rotation(otype))[1]
+        p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
+                                          physicsClientId=self.client)
+
     def clear_object(self, name: str) -> None:
         """Take an object out of the arena (a referee removes it); it stays in `objects`."""
         if name == self.gripper.holding:

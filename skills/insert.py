@@ -102,7 +102,10 @@ class Insert(ManipulationSkill):
         ctype = w.catalogue[self.hole_type]
         peg_type = self.spot.type
         reports = w.perception.perceive()
-        boxes = [r for r in reports if r.type == self.hole_type]
+        # From the retract pose a container or plate is seen close up, often cut off by the
+        # image border or hidden by the peg: then the pose perceived before stands for it
+        # (it does not move when a peg is let go).
+        boxes = [r for r in reports if r.type == self.hole_type] or [self.container]
         pegs = [r for r in reports if r.type == peg_type and  # the one just released
                 math.hypot(r.pose.x - self.spot.pose.x, r.pose.y - self.spot.pose.y) < NEAR_M]
         inside = [(b, g) for b in boxes for g in pegs

@@ -1,7 +1,8 @@
 """Perception memory: what the robot recognised where; perceive writes, pick and insert read.
 
 Entries are by location (PDDL name, lower case) and hold recognised objects as
-type + pose (objects of one type are interchangeable, so nothing is keyed by an
+type + estimated pose (perception's, from the camera's pixels: no skill reads a
+true pose; objects of one type are interchangeable, so nothing is keyed by an
 instance name). A move forgets everything (the PDDL effect: no location stays
 perceived after a move). Pick takes its object out of the memory; place and
 insert add what they put down, so a later place avoids it. The memory also
@@ -22,11 +23,15 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Seen:
-    """One recognised object: reported type and world pose (centre, yaw of the long axis)."""
+    """One recognised object: reported type ("unknown" when perception could not tell) and
+    estimated world pose (centre, yaw of the long axis), pixel count, confidence 0..1 and
+    position covariance (xx, xy, yy in m^2) as perception reported them."""
 
     type: str
     pose: Pose
     pixels: int = 0
+    confidence: float = 1.0
+    cov_xy: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass

@@ -2,11 +2,19 @@
 
 States: LOOK_AT_WORKSPACE -> RECOGNISE -> LOOK_LEFT -> RECOGNISE -> LOOK_RIGHT ->
 RECOGNISE -> RECORD. Each view is the arm's `look_at_workspace` configuration
-(turned left / right). Views are merged: two reports of one type closer than
-`MERGE_M` are one object (the report with more pixels wins). Only objects whose
-centre lies over the location's table are kept. RECORD writes the memory and
-the outcome's `objects_at` observation (possibly empty: that is a finding, not
-a failure).
+(turned left / right). Perception estimates every pose from the camera's pixels
+(`sim.perception`); the skill never sees a true pose. Views are merged
+(`same_object`): two reports closer than `MERGE_M` are one object, whatever
+types they name (no two objects' centres stand that close: each keeps room for
+the open fingers), and so is an "unknown" report (a part cut off at a view's
+border) within a named report's catalogue footprint. The better report by
+`sim.perception.preference` wins (a named type, then the higher confidence,
+then more pixels), so an object cut off in one view and seen whole in another
+counts once, with the whole view's type and pose. Only objects whose centre
+lies over the location's table are kept; one that stays "unknown" in every view
+is remembered as such (pick never takes it, the fact base maps it to no
+instance). RECORD writes the memory and the outcome's `objects_at` observation
+(possibly empty: that is a finding, not a failure).
 """
 
 from __future__ import annotations
@@ -14,6 +22,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from sim.classify import UNKNOWN
+from sim.perception import preference
 from skills.base import Skill
 from skills.memory import Seen
 
@@ -23,15 +33,27 @@ VIEWS = (("LOOK_AT_WORKSPACE", "look_at_workspace"), ("LOOK_LEFT", "look_at_work
          ("LOOK_RIGHT", "look_at_workspace_right"))
 
 
-def merge(seen: list[Seen], new: list[Seen], radius: float = MERGE_M) -> list[Seen]:
+def same_object(a: Seen, b: Seen, catalogue=None, radius: float = MERGE_M) -> bool:
+    """Whether two reports are one object: centres closer than `radius`, or one "unknown"
+    (a part of an object cut off in one view) within the other's catalogue footprint."""
+    d = math.hypot(a.pose.x - b.pose.x, a.pose.y - b.pose.y)
+    if d < radius:
+        return True
+    if catalogue is None or (a.type == UNKNOWN) == (b.type == UNKNOWN):
+        return False
+    known = a if b.type == UNKNOWN else b
+    return known.type in catalogue and d < catalogue[known.type].size[0] / 2 + radius / 2
+
+
+def merge(seen: list[Seen], new: list[Seen], radius: float = MERGE_M,
+          catalogue=None) -> list[Seen]:
     """`seen` plus the reports of `new` that are not the same object again."""
     out = list(seen)
     for s in new:
-        same = [i for i, o in enumerate(out) if o.type == s.type and
-                math.hypot(o.pose.x - s.pose.x, o.pose.y - s.pose.y) < radius]
+        same = [i for i, o in enumerate(out) if same_object(o, s, catalogue, radius)]
         if not same:
             out.append(s)
-        elif out[same[0]].pixels < s.pixels:
+        elif preference(out[same[0]]) < preference(s):
             out[same[0]] = s
     return out
 
@@ -64,8 +86,12 @@ class PerceiveLocation(Skill):
                           f"moving the camera to {VIEWS[self.view][1]}", next_state="RECOGNISE")
 
     def _recognise(self) -> None:
-        reports = [Seen(r.type, r.pose, r.pixels) for r in self.world.perception.perceive()]
-        self.seen = merge(self.seen, [s for s in reports if self._over_table(s)])
+        table = self.location.table
+        support = table.height if table is not None else None
+        reports = [Seen(r.type, r.pose, r.pixels, r.confidence, r.cov_xy)
+                   for r in self.world.perception.perceive(support_z=support)]
+        self.seen = merge(self.seen, [s for s in reports if self._over_table(s)],
+                          catalogue=self.world.catalogue)
         self.view += 1
         self.goto(VIEWS[self.view][0] if self.view < len(VIEWS) else "RECORD")
 

@@ -83,7 +83,7 @@ class Unstage(ManipulationSkill):
         sx, sy = m.SLOT_XY[self.slot]
         self.grasp_at = (sx, sy, 0.0)
         seen = []
-        for r in self.world.perception.perceive():
+        for r in self.world.perception.perceive(support_z=m.slot_height()):
             bx, by, _ = robot.world_to_base(r.pose.x, r.pose.y)
             if (r.type == self.obj_type and abs(bx - sx) <= m.SLOT_HALF[0]
                     and abs(by - sy) <= m.SLOT_HALF[1]):

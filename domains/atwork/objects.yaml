@@ -22,10 +22,18 @@ aliases:
   V20: R20          # some referee boxes name the round axis V20
 
 # Tokens `o1`, `o2`, ... in task strings (the reference examples use them) are generic,
-# otherwise unnamed object types; they get this shape in the simulation.
+# otherwise unnamed object types; they get this shape in the simulation, `o<k>` the k-th
+# colour of the palette (perception tells them apart by colour; `o7` looks like `o1`).
 generic:
   pattern: "o[0-9]+"
   template: {shape: box, size: [0.060, 0.030, 0.030], mass_kg: 0.05, rgba: [0.2, 0.5, 0.9, 1.0], grasp_width: 0.030}
+  palette:
+    - [0.20, 0.50, 0.90, 1.0]
+    - [0.20, 0.75, 0.25, 1.0]
+    - [0.90, 0.80, 0.15, 1.0]
+    - [0.80, 0.30, 0.80, 1.0]
+    - [0.15, 0.80, 0.80, 1.0]
+    - [0.95, 0.50, 0.10, 1.0]
 
 types:
   F20_20_B: {shape: box, size: [0.100, 0.020, 0.020], mass_kg: 0.045, rgba: [0.08, 0.08, 0.08, 1.0], grasp_width: 0.020}

@@ -100,11 +100,17 @@ def test_perception_platform_and_camera(tmp_path):
         w.robot.set_base_pose(*w.arena.places["S1"].pose)
         w.arm.command_config("look_at_workspace")
         w.run_until_idle(10)
-        seen = w.perception.perceive()
-        assert sorted(r.type for r in seen) == ["M30", "R20"]
-        for r in seen:
+        # From the middle view the R20 is cut off at the image border: too little of it to
+        # tell, so it is "unknown", not a guess; the left view shows it whole.
+        seen = {r.truth: r for r in w.perception.perceive()}
+        assert (seen["m30-1"].type, seen["r20-1"].type) == ("M30", "unknown")
+        w.arm.command_config("look_at_workspace_left")
+        w.run_until_idle(10)
+        seen = {r.truth: r for r in w.perception.perceive()}
+        assert (seen["m30-1"].type, seen["r20-1"].type) == ("M30", "R20")
+        for r in seen.values():
             true = w.object_pose(r.truth)
-            assert math.hypot(r.pose.x - true.x, r.pose.y - true.y) < 1e-9  # no noise: none
+            assert math.hypot(r.pose.x - true.x, r.pose.y - true.y) < 0.005  # the camera alone
             assert r.pixels >= 12
         frame = w.camera.render(160, 120)
         assert frame.rgb.shape == (120, 160, 3) and frame.seg.shape == (120, 160)

@@ -1,0 +1,1 @@
+"""Benchmarks: one module per benchmark, run by `youbot-agent bench NAME`."""

@@ -1,0 +1,85 @@
+"""Object type from measured features (footprint, height, colour, flat top) against the catalogue.
+
+Each catalogue type predicts the features: its resting size (x long, y across,
+z up), its colour as the arm camera renders its lit faces (`COLOUR_GAIN` times
+the catalogue's RGB: the renderer's ambient plus diffuse light), and how much
+of it is a flat top (`FLAT_SHARE` by shape: a box or a nut lying flat shows a
+flat top face, a lying rod a round one, an open container only its rims). The
+distance of a measurement to a type is the sum of squared feature differences,
+each in units of the feature's spread (`SIGMA_*`). A cut-off
+footprint (the mask touches the image border or another object in front)
+measures lower bounds of length, width and height only, so there they count
+only when the measurement exceeds the prediction, and a cut-off view must be
+nearer (`ACCEPT_CUT`) and more decisive (`MARGIN_CUT`). The nearest type is
+reported when it is near enough (`ACCEPT`) and nearer than the second by at
+least `MARGIN`, and the mask has at least `MIN_PIXELS` pixels; otherwise the
+answer is `UNKNOWN`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from agent.catalogue import UNKNOWN
+from sim.footprint import Footprint
+
+__all__ = ["UNKNOWN", "Verdict", "classify", "distance", "top_kind"]
+COLOUR_GAIN = 0.90  # rendered lit-face RGB / catalogue RGB (tiny renderer's default light)
+SIGMA_LENGTH = 0.006  # m
+SIGMA_LENGTH_REL = 0.04  # plus this fraction of the predicted length
+SIGMA_WIDTH = 0.004
+SIGMA_HEIGHT = 0.004
+SIGMA_COLOUR = 0.05  # per channel, 0..1
+SIGMA_FLAT = 0.1
+FLAT_SHARE = {"flat": 0.62, "round": 0.34, "open": 0.10}  # share of points on the top face
+ACCEPT = 25.0  # largest distance (squared sigmas) that still names a type
+MARGIN = 4.0  # the nearest type must beat the second by this much
+ACCEPT_CUT = 12.0  # the same for a cut-off mask
+MARGIN_CUT = 9.0
+MIN_PIXELS = 25  # smaller masks are too few pixels to name a type
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The reported type (or UNKNOWN), its distance, and the margin over the runner-up."""
+
+    type: str
+    distance: float
+    margin: float
+    ranking: tuple[tuple[str, float], ...]  # (type, distance), nearest first
+
+
+def _one_sided(measured: float, predicted: float, cut: bool) -> float:
+    return max(measured - predicted, 0.0) if cut else measured - predicted
+
+
+def top_kind(otype) -> str:
+    """"flat", "round" (a lying cylinder) or "open" (a container seen from above)."""
+    if otype.container and not otype.cavity_plate:
+        return "open"
+    return "round" if otype.shape == "cylinder" and otype.axis == "x" else "flat"
+
+
+def distance(fp: Footprint, otype, cut: bool = False) -> float:
+    """Squared-sigma distance of a footprint to one catalogue type."""
+    sx, sy, sz = otype.size
+    dl = _one_sided(fp.length, sx, cut) / (SIGMA_LENGTH + SIGMA_LENGTH_REL * sx)
+    dw = _one_sided(fp.width, sy, cut) / SIGMA_WIDTH
+    dh = _one_sided(fp.height, sz, cut) / SIGMA_HEIGHT
+    dc = (np.asarray(fp.colour) - COLOUR_GAIN * np.asarray(otype.rgba[:3])) / SIGMA_COLOUR
+    df = (fp.flat - FLAT_SHARE[top_kind(otype)]) / SIGMA_FLAT
+    return float(dl * dl + dw * dw + dh * dh + df * df + float(dc @ dc))
+
+
+def classify(fp: Footprint, types, cut: bool = False) -> Verdict:
+    """The catalogue type (`types`: ObjectType values) the footprint measures, or UNKNOWN."""
+    ranking = sorted(((t.name, distance(fp, t, cut)) for t in types), key=lambda r: (r[1], r[0]))
+    best, d0 = ranking[0]
+    d1 = ranking[1][1] if len(ranking) > 1 else float("inf")
+    margin = d1 - d0
+    accept, need = (ACCEPT_CUT, MARGIN_CUT) if cut else (ACCEPT, MARGIN)
+    ok = d0 <= accept and margin >= need and fp.points >= MIN_PIXELS
+    name = best if ok else UNKNOWN
+    return Verdict(name, d0, margin, tuple(ranking))

@@ -1,0 +1,117 @@
+"""Measure one object from its back-projected depth points: support, footprint, height, colour.
+
+The points of an object's segmentation mask (world frame) are projected onto
+the table plane. The footprint's yaw is the principal axis of those points
+(the long axis, modulo pi), its extents and centre are the span of the points
+along that axis and across it, widened by one pixel's footprint (pixel centres
+lie up to half a pixel inside the object's outline on each side). The support
+height is the median height of the background pixels around the mask (the
+table, the floor or the platform plate the object stands on); the object's
+height is its top (a high percentile of the points) above that. The colour is
+the mean RGB of the upper part of the object (its top faces: side faces are
+shaded differently).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+TOP_PERCENTILE = 95.0  # the object's top: this percentile of its points' heights
+BRIGHT_PERCENTILE = 75.0  # colour: the mean of the pixels at least this bright (lit faces)
+FLAT_TOL_M = 0.001
+SUPPORT_BELOW_M = 0.03  # background points this far below the object's lowest point count
+SUPPORT_ABOVE_M = 0.005  # ... and up to this far above it
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """What the points of one object measure (metres, radians, colour 0..1)."""
+
+    x: float  # footprint centre (world)
+    y: float
+    yaw: float  # long axis, in (-pi/2, pi/2]
+    length: float  # extent along the long axis
+    width: float  # extent across it
+    height: float  # top above the support
+    support_z: float
+    colour: tuple[float, float, float]
+    pixel_m: float  # footprint of one pixel at the object's distance
+    points: int
+    elongation: float  # ratio of the principal spreads (1 for a round footprint)
+    flat: float  # share of the points within FLAT_TOL_M of the top (a flat top face: high)
+
+
+def support_height(obj_z: np.ndarray, background_z: np.ndarray) -> float:
+    """Height of the surface an object stands on: the median of the background points around
+    it that lie near its lowest point; the lowest point itself if there are none."""
+    low = float(obj_z.min())
+    near = background_z[(background_z >= low - SUPPORT_BELOW_M)
+                        & (background_z <= low + SUPPORT_ABOVE_M)]
+    return float(np.median(near)) if near.size else low
+
+
+def _min_area_yaw(xy: np.ndarray, guess: float) -> float:
+    """Yaw of the long side of the smallest rectangle around the points (searched over 90
+    degrees in 1-degree steps, then refined to 0.1 degree); `guess` breaks near-ties."""
+    def area(angles: np.ndarray) -> np.ndarray:
+        c, s = np.cos(angles), np.sin(angles)
+        u = xy @ np.stack([c, s])
+        v = xy @ np.stack([-s, c])
+        return np.ptp(u, axis=0) * np.ptp(v, axis=0)
+
+    coarse = guess + np.radians(np.arange(-45.0, 45.0, 1.0))
+    best = float(coarse[int(np.argmin(area(coarse)))])
+    fine = best + np.radians(np.arange(-1.0, 1.01, 0.1))
+    return float(fine[int(np.argmin(area(fine)))])
+
+
+def _half_turn(yaw: float) -> float:
+    """The same axis, as an angle in (-pi/2, pi/2]."""
+    yaw = math.atan2(math.sin(yaw), math.cos(yaw))
+    if yaw > math.pi / 2:
+        yaw -= math.pi
+    elif yaw <= -math.pi / 2:
+        yaw += math.pi
+    return yaw
+
+
+def measure(points: np.ndarray, rgb: np.ndarray, support_z: float,
+            pixel_m: float) -> Footprint:
+    """The footprint of one object's points (n, 3) with their colours (n, 3, 0..255)."""
+    xy = points[:, :2]
+    mean = xy.mean(axis=0)
+    rel = xy - mean
+    cov = np.cov(rel.T) if len(xy) > 2 else np.eye(2) * 1e-9
+    vals, vecs = np.linalg.eigh(cov)
+    pca = math.atan2(vecs[1, 1], vecs[0, 1])
+    yaw = _min_area_yaw(rel, pca)
+    c, s = math.cos(yaw), math.sin(yaw)
+    u = rel @ np.array([c, s])
+    v = rel @ np.array([-s, c])
+    u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
+    if v1 - v0 > u1 - u0:  # the long side is across: turn a quarter
+        yaw += math.pi / 2
+        u, v = v, -u
+        u0, u1, v0, v1 = -v1, -v0, u0, u1
+        u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
+    yaw = _half_turn(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
+    u = rel @ np.array([c, s])
+    v = rel @ np.array([-s, c])
+    u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
+    cu, cv = (u0 + u1) / 2, (v0 + v1) / 2
+    top = float(np.percentile(points[:, 2], TOP_PERCENTILE))
+    height = max(top - support_z, 0.0)
+    flat = float(np.mean(points[:, 2] >= top - FLAT_TOL_M))
+    bright = rgb.mean(axis=1)
+    lit = bright >= np.percentile(bright, BRIGHT_PERCENTILE)
+    colour = rgb[lit].mean(axis=0) / 255.0
+    spread = math.sqrt(max(vals[1], 0.0) / max(vals[0], 1e-12))
+    return Footprint(
+        x=float(mean[0] + c * cu - s * cv), y=float(mean[1] + s * cu + c * cv), yaw=yaw,
+        length=u1 - u0, width=v1 - v0, height=height,
+        support_z=support_z, colour=(float(colour[0]), float(colour[1]), float(colour[2])),
+        pixel_m=pixel_m, points=len(points), elongation=spread, flat=flat)

@@ -1,0 +1,92 @@
+"""Perception from pixels: the camera pose from forward kinematics, no true pose read, types
+from measured features ("unknown" when unlike every type), generic objects told apart."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from sim.arm import configurations
+from sim.classify import UNKNOWN
+from sim.world import World
+
+
+@pytest.mark.parametrize("mode", ["kinematic", "dynamic"])
+def test_camera_pose_from_forward_kinematics_is_the_rendered_camera(mode):
+    with World(mode=mode, seed=1) as w:
+        for place, config in (("S1", "look_at_workspace"), ("S3", "look_at_workspace_left"),
+                              ("S5", "pre_platform_right"), ("START", "hold")):
+            w.robot.set_base_pose(*w.arena.places[place].pose)
+            w.robot.set_arm_q(configurations()[config])
+            fk = w.perception.camera_pose()
+            pos, orn = w.robot.link_pose("camera_link")
+            rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+            assert np.allclose(fk[:3, 3], pos, atol=1e-6), (place, config)
+            assert np.allclose(fk[:3, :3], rot, atol=1e-6), (place, config)
+
+
+def test_perceive_reads_no_true_pose(monkeypatch):
+    with World(mode="kinematic", seed=3) as w:
+        w.populate({"S2": ["F20_20_B", "M30", "R20"]})
+        w.robot.set_base_pose(*w.arena.places["S2"].pose)
+        w.robot.set_arm_q(configurations()["look_at_workspace"])
+        truth = {n: w.object_pose(n) for n in w.objects}
+
+        def no_truth(*args, **kwargs):
+            raise AssertionError("perception read a true object pose")
+
+        monkeypatch.setattr(p, "getBasePositionAndOrientation", no_truth)
+        monkeypatch.setattr(w, "object_pose", no_truth)
+        seen = w.perception.perceive()
+        monkeypatch.undo()
+        assert sorted(r.type for r in seen) == ["F20_20_B", "M30", "R20"]
+        for r in seen:
+            t = truth[r.truth]
+            assert math.hypot(r.pose.x - t.x, r.pose.y - t.y) < 0.005, r
+            assert abs(r.pose.z - t.z) < 0.003, r
+            if r.type == "M30":
+                assert r.symmetric  # a nut seen from above has no yaw
+            else:
+                d = abs(math.remainder(r.pose.yaw - t.yaw, math.pi))
+                assert d < math.radians(3) and r.yaw_sigma < math.radians(10), r
+            assert 0.0 < r.cov_xy[0] < 1e-4 and r.confidence > 0.5
+
+
+def test_generic_objects_are_told_apart_by_their_palette_colour():
+    with World(mode="kinematic", seed=2) as w:
+        w.populate({"S1": ["o1", "o2", "o3"]})
+        w.robot.set_base_pose(*w.arena.places["S1"].pose)
+        found: dict[str, str] = {}
+        for view in ("look_at_workspace", "look_at_workspace_left", "look_at_workspace_right"):
+            w.robot.set_arm_q(configurations()[view])
+            for r in w.perception.perceive():
+                if r.type != UNKNOWN:
+                    found[r.truth] = r.type
+        assert found == {"o1-1": "o1", "o2-1": "o2", "o3-1": "o3"}
+
+
+def test_an_object_unlike_every_type_is_unknown():
+    with World(mode="kinematic", seed=3) as w:
+        (name,) = w.populate({"S2": ["S40_40_G"]})
+        w.robot.set_base_pose(*w.arena.places["S2"].pose)
+        w.robot.set_arm_q(configurations()["look_at_workspace"])
+        assert [r.type for r in w.perception.perceive()] == ["S40_40_G"]
+        p.changeVisualShape(w.objects[name].body, -1, rgbaColor=(0.5, 1.0, 0.5, 1.0),
+                            physicsClientId=w.client)  # a colour no catalogue type has
+        (r,) = w.perception.perceive()
+        assert r.type == UNKNOWN and r.confidence == 0.0
+
+
+def test_fault_profile_misclassification_comes_on_top():
+    from sim.faults import FaultProfile
+
+    with World(mode="kinematic", seed=3, faults=FaultProfile("mis", misclassification=1.0)) as w:
+        w.populate({"S2": ["S40_40_G"]})
+        w.robot.set_base_pose(*w.arena.places["S2"].pose)
+        w.robot.set_arm_q(configurations()["look_at_workspace"])
+        (r,) = w.perception.perceive()
+        assert r.type not in ("S40_40_G", UNKNOWN)
+        assert [e.kind for e in w.events] == ["misclassification"]
