@@ -18,6 +18,7 @@ from typing import ClassVar
 from sim import ik
 from sim import model as m
 from sim.angles import wrap
+from sim.classify import UNKNOWN
 from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from sim.robot import SLOTS
 from skills.base import slot_name
@@ -85,7 +86,9 @@ class Unstage(ManipulationSkill):
         seen = []
         for r in self.world.perception.perceive(support_z=m.slot_height()):
             bx, by, _ = robot.world_to_base(r.pose.x, r.pose.y)
-            if (r.type == self.obj_type and abs(bx - sx) <= m.SLOT_HALF[0]
+            # The platform monitor named the type (CHECK_SLOT); the camera says where it lies,
+            # even when the slot's rim hides too much of it to name the type again.
+            if (r.type in (self.obj_type, UNKNOWN) and abs(bx - sx) <= m.SLOT_HALF[0]
                     and abs(by - sy) <= m.SLOT_HALF[1]):
                 seen.append((math.hypot(bx - sx, by - sy), bx, by, r.pose.yaw))
         if seen:
