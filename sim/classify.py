@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from agent.catalogue import UNKNOWN
+from domains.catalogue import UNKNOWN
 from sim.footprint import Footprint
 
 __all__ = ["UNKNOWN", "Verdict", "classify", "distance", "top_kind"]

@@ -157,15 +157,18 @@ class Perception:
         out = []
         for meas in self.observe(width, height, support_z):
             r = meas.report
-            if faults.perception_miss():
-                self.world.fault_event("perception_miss", r.truth)
+            name = r.truth
+            # keyed by (object, where it stands, n-th sighting there): common random numbers;
+            # the key is the only use of the truth here, never what is reported
+            missed, reported, (dx, dy, dyaw) = faults.perception(
+                name, self.world.object_place(name), r.type, types)
+            if missed:
+                self.world.fault_event("perception_miss", name, obj=name)
                 continue
-            reported = faults.misclassify(r.type, types)
             if r.type == UNKNOWN:
-                reported = UNKNOWN  # nothing to mistake (the draw keeps the stream aligned)
+                reported = UNKNOWN  # nothing to mistake
             elif reported != r.type:
-                self.world.fault_event("misclassification", f"{r.truth} as {reported}")
-            dx, dy, dyaw = faults.pose_noise()
+                self.world.fault_event("misclassification", f"{name} as {reported}", obj=name)
             p = r.pose
             noisy = Pose(p.x + dx, p.y + dy, p.z, wrap(p.yaw + dyaw))
             out.append(Recognised(reported, noisy, r.pixels, r.truth, r.cov_xy, r.yaw_sigma,

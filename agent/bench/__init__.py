@@ -1,1 +1,1 @@
-"""Benchmarks: one module per benchmark, run by `youbot-agent bench NAME`."""
+"""Every benchmark (kb, sim, skills, planner, strategies), its reports, statistics and backends."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 from agent.bench.perception import samples, summarise
-from agent.cli import main
+from agent.cli.main import main
 
 
 def test_every_type_every_height_meets_the_targets():

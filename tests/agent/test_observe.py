@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from agent.catalogue import UNKNOWN
-from agent.observe import location_observation
-from planning.world import WorldState
+from agent.kb.observe import location_observation
+from domains.catalogue import UNKNOWN
+from domains.world import WorldState
 
 WORLD = WorldState(robot_at="s1", objects={"r20-1": "R20", "r20-2": "R20", "m20-1": "M20"},
                    on={"r20-1": "s1", "r20-2": "s2", "m20-1": "s1"})
