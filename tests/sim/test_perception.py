@@ -40,8 +40,12 @@ def test_perceive_reads_no_true_pose(monkeypatch):
 
         monkeypatch.setattr(p, "getBasePositionAndOrientation", no_truth)
         monkeypatch.setattr(w, "object_pose", no_truth)
-        seen = w.perception.perceive()
+        camera = [m.report for m in w.perception.observe()]
         monkeypatch.undo()
+        # perceive() = the camera's reports plus the fault profile's (keyed by where each
+        # object stands: the only use of the truth); with profile none, the same reports
+        seen = w.perception.perceive()
+        assert seen == camera
         assert sorted(r.type for r in seen) == ["F20_20_B", "M30", "R20"]
         for r in seen:
             t = truth[r.truth]
