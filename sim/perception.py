@@ -74,7 +74,8 @@ def preference(r: Report) -> tuple[bool, float, int]:
 class Recognised:
     """One recognised object: reported type (or "unknown") and pose, pixel count, sim name
     (truth: traces and tests only); covariance (xx, xy, yy, m^2) of the position, yaw
-    spread (rad; pi: rotationally symmetric, any yaw), confidence 0..1."""
+    spread (rad; pi: rotationally symmetric, any yaw), confidence 0..1, and the measured
+    footprint length, width and height (m: what the camera saw of it)."""
 
     type: str
     pose: Pose
@@ -83,6 +84,7 @@ class Recognised:
     cov_xy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     yaw_sigma: float = 0.0
     confidence: float = 1.0
+    size: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def symmetric(self) -> bool:
@@ -171,8 +173,7 @@ class Perception:
                 self.world.fault_event("misclassification", f"{name} as {reported}", obj=name)
             p = r.pose
             noisy = Pose(p.x + dx, p.y + dy, p.z, wrap(p.yaw + dyaw))
-            out.append(Recognised(reported, noisy, r.pixels, r.truth, r.cov_xy, r.yaw_sigma,
-                                  r.confidence))
+            out.append(replace(r, type=reported, pose=noisy))
         self.last = out
         return out
 
@@ -257,5 +258,5 @@ class Perception:
         cov = (c * c * var_along + s * s * var_across, c * s * (var_along - var_across),
                s * s * var_along + c * c * var_across)
         return Recognised(verdict.type, Pose(x, y, z, yaw), count, name, cov, yaw_sigma,
-                          confidence)
+                          confidence, (fp.length, fp.width, fp.height))
 

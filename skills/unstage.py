@@ -27,6 +27,7 @@ from skills.manipulation import ManipulationSkill
 RAISE_STEP_M = 0.001
 ALONG_STEP_M = 0.01  # grasp points along the long axis, this far apart
 ALONG_MARGIN_M = 0.005  # a finger stays this far inside the object's end
+SEEN_LENGTH = 0.8  # an unnamed report locates the object if it shows this share of its length
 TOP_MARGIN_M = 0.001  # the TCP stays this far below the top: the fingertips reach beyond it
 
 
@@ -79,16 +80,21 @@ class Unstage(ManipulationSkill):
 
     def _locate_on_slot(self) -> None:
         """Look at the slot from the pre-pose: where on it does the object lie (it may have
-        rolled or slid against a rim while driving)? Unseen: the slot centre."""
+        rolled or slid against a rim while driving)? Unseen, or too little of it seen (the
+        fingers hang in front of the camera right above the slot): the slot centre."""
         robot = self.world.robot
         sx, sy = m.SLOT_XY[self.slot]
         self.grasp_at = (sx, sy, 0.0)
+        otype = self.world.catalogue[self.obj_type]
         seen = []
         for r in self.world.perception.perceive(support_z=m.slot_height()):
             bx, by, _ = robot.world_to_base(r.pose.x, r.pose.y)
             # The platform monitor named the type (CHECK_SLOT); the camera says where it lies,
-            # even when the slot's rim hides too much of it to name the type again.
-            if (r.type in (self.obj_type, UNKNOWN) and abs(bx - sx) <= m.SLOT_HALF[0]
+            # even when a rim hides too much of it to name the type again, as long as it saw
+            # most of its length (the fingers hide an object right below them).
+            if ((r.type == self.obj_type or (r.type == UNKNOWN and r.size[0] >= SEEN_LENGTH
+                                              * otype.size[0]))
+                    and abs(bx - sx) <= m.SLOT_HALF[0]
                     and abs(by - sy) <= m.SLOT_HALF[1]):
                 seen.append((math.hypot(bx - sx, by - sy), bx, by, r.pose.yaw))
         if seen:
