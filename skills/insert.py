@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+from domains.catalogue import UNKNOWN
 from domains.errors import SkillError
 from sim.grasp import release_tcp_z
 from sim.robot import Pose
@@ -25,6 +26,7 @@ from skills.memory import Seen
 ALONG_M = (0.0, 0.03, -0.03, 0.06, -0.06)  # release points along the container's long axis
 INSERT_APPROACH_M = 0.15  # pre-insert distance: a held peg clears a 70 mm wall with room
 NEAR_M = 0.08  # a peg seen this close to the release point is the one released
+SIZE_TOL_M = 0.01  # an unnamed report no larger than the peg by this much may be the peg
 
 
 def inside_footprint(pose: Pose, box: Pose, size_x: float, size_y: float) -> bool:
@@ -106,8 +108,14 @@ class Insert(ManipulationSkill):
         # image border or hidden by the peg: then the pose perceived before stands for it
         # (it does not move when a peg is let go).
         boxes = [r for r in reports if r.type == self.hole_type] or [self.container]
-        pegs = [r for r in reports if r.type == peg_type and  # the one just released
-                math.hypot(r.pose.x - self.spot.pose.x, r.pose.y - self.spot.pose.y) < NEAR_M]
+        # The one just released; close up the fingers or the border may cut it off, and
+        # then a cut profile can look like a wider one ("unknown"): an object of the peg's
+        # size where it was let go is the peg all the same.
+        peg = w.catalogue[peg_type].size
+        pegs = [r for r in reports
+                if (r.type == peg_type or (r.type == UNKNOWN and r.size[0] <= peg[0] + SIZE_TOL_M
+                                           and r.size[1] <= peg[1] + SIZE_TOL_M))
+                and math.hypot(r.pose.x - self.spot.pose.x, r.pose.y - self.spot.pose.y) < NEAR_M]
         inside = [(b, g) for b in boxes for g in pegs
                   if inside_footprint(g.pose, b.pose, ctype.size[0], ctype.size[1])]
         if inside and self.held() is None:
