@@ -18,6 +18,7 @@ import pybullet as p
 from domains.errors import SimError
 from sim import ik
 from sim import model as m
+from sim.camera import camera_in_base
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
 
 JOINT_TOL = 0.01  # rad
@@ -28,6 +29,7 @@ LOOK = (2.9496, 0.6025, -1.2670, 3.5000, 2.9234)
 PRE_SLOT_LIFT = 0.12  # m above the plate for pre_platform_*
 SLOT_TCP_LIFT = 0.03  # m above the plate for platform_*
 LOOK_TURN = 0.45  # rad, J1 turn of the left / right workspace views
+LOOK_SLOT_LIFT = 0.16  # m of the TCP above the plate in look_at_platform_*
 
 
 def _slot_q(slot: str, lift: float) -> tuple[float, ...]:
@@ -35,6 +37,25 @@ def _slot_q(slot: str, lift: float) -> tuple[float, ...]:
     res = ik.solve(sx, sy, m.slot_height() + lift, 0.0)
     if not res.ok:
         raise SimError(f"platform slot {slot} unreachable at +{lift} m: {res.reason}")
+    return res.q
+
+
+def _look_slot_q(slot: str, lift: float = LOOK_SLOT_LIFT) -> tuple[float, ...]:
+    """The arm pose whose camera axis meets the plate at the slot's centre, the TCP `lift`
+    above the plate: from `pre_platform_<slot>` the fingers hang in front of the camera
+    right above the slot and hide what lies on it. The TCP target moves until the camera's
+    axis (forward kinematics) hits the slot."""
+    sx, sy = m.SLOT_XY[slot]
+    plate = m.slot_height()
+    x, y = sx, sy
+    for _ in range(5):
+        res = ik.solve(x, y, plate + lift, 0.0, None, plate)
+        if not res.ok:
+            raise SimError(f"no camera view of {slot}: {res.reason}")
+        cam = camera_in_base(res.q)
+        eye, view = cam[:3, 3], cam[:3, 2]
+        hit = eye + view * (plate - eye[2]) / view[2]
+        x, y = x + sx - hit[0], y + sy - hit[1]
     return res.q
 
 
@@ -62,6 +83,7 @@ def configurations() -> dict[str, tuple[float, ...]]:
         short = slot.removeprefix("platform-")
         out[f"pre_platform_{short}"] = _slot_q(slot, PRE_SLOT_LIFT)
         out[f"platform_{short}"] = _slot_q(slot, SLOT_TCP_LIFT)
+        out[f"look_at_platform_{short}"] = _look_slot_q(slot)
     return out
 
 

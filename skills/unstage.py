@@ -2,9 +2,10 @@
 
 States: CHECK_GRIPPER_FREE -> CHECK_SLOT (platform monitor: an object of the
 type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
-arm is folded) -> PRE_PLATFORM (`pre_platform_<slot>`) -> LOCATE_ON_SLOT (the
-arm camera finds the object on the slot: it may have rolled against a rim) ->
-GRASP_IK (the most top-down grasp on it where it lies) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
+arm is folded) -> LOOK_AT_SLOT (`look_at_platform_<slot>`: the camera's axis on
+the slot) -> LOCATE_ON_SLOT (the arm camera finds the object on the slot: it may
+have rolled against a rim) -> PRE_PLATFORM (`pre_platform_<slot>`) -> GRASP_IK
+(the most top-down grasp on it where it lies) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
 LIFT (`pre_platform_<slot>`) -> LIFT_TO_HOLD (`hold`). A grasp lost while
 lifting fails with GRASP_LOST. Without a slot argument (the compact domain's
 macros) the skill takes the first slot holding an object of the type.
@@ -43,8 +44,9 @@ class Unstage(ManipulationSkill):
         "CHECK_SLOT": "_check_slot",
         "OPEN_GRIPPER": "_open_gripper",
         "UNFOLD": "_unfold",
-        "PRE_PLATFORM": "_move_arm",
+        "LOOK_AT_SLOT": "_move_arm",
         "LOCATE_ON_SLOT": "_locate_on_slot",
+        "PRE_PLATFORM": "_move_arm",
         "GRASP_IK": "_grasp_ik",
         "APPROACH": "_move_arm",
         "CLOSE": "_close",
@@ -74,14 +76,16 @@ class Unstage(ManipulationSkill):
                       f"not a {self.obj_type}")
             return
         short = self.slot.removeprefix("platform-")
-        self.configs.update(PRE_PLATFORM=f"pre_platform_{short}", LIFT=f"pre_platform_{short}",
+        self.configs.update(LOOK_AT_SLOT=f"look_at_platform_{short}",
+                            PRE_PLATFORM=f"pre_platform_{short}", LIFT=f"pre_platform_{short}",
                             LIFT_TO_HOLD="hold")
         self.advance()
 
     def _locate_on_slot(self) -> None:
-        """Look at the slot from the pre-pose: where on it does the object lie (it may have
-        rolled or slid against a rim while driving)? Unseen, or too little of it seen (the
-        fingers hang in front of the camera right above the slot): the slot centre."""
+        """Look at the slot (`look_at_platform_<slot>`: the camera's axis on the slot centre;
+        from the pre-pose the fingers would hide it): where on it does the object lie (it may
+        have rolled or slid against a rim while driving)? Unseen, or too little of it seen:
+        the slot centre."""
         robot = self.world.robot
         sx, sy = m.SLOT_XY[self.slot]
         self.grasp_at = (sx, sy, 0.0)
