@@ -7,32 +7,61 @@ decides: every choice is a rule firing, recorded in the trace with every fact
 change, skill request and result, plan and observation.
 
 The episode ends when the task fact leaves RUNNING, when the rules stop asking
-for actions, or when the sim-time budget is spent. Its status comes from the
-simulation's ground truth (which goal objects really stand where they should):
-COMPLETED, PARTIAL, FAILED, UNSOLVABLE (the planner proved the task impossible)
-or TIMEOUT.
+for actions, or when the sim-time budget or the wall-clock limit is spent. Its
+status comes from the simulation's ground truth as the referee (agent.referee) judges
+it (which goal objects really stand where they should): COMPLETED, PARTIAL, FAILED,
+UNSOLVABLE (the planner proved the task impossible) or TIMEOUT; ERROR when a rule's
+actions failed (the rule and its file:line in the message and a `rule-error` trace
+event); INTERRUPTED on SIGINT or SIGTERM (`run_episode` writes the summary of what was
+achieved so far and raises `EpisodeInterrupted`). Every status but COMPLETED comes with
+a message saying which goals were not achieved and why. The referee also scores the run
+(RoboCup@Work 2024 and 2016 rules; a `score` trace event after every skill shows the
+points so far), and agent.fault_record follows every fault that fired: lost goals,
+`goals_ceiling`, recovery and time to recover.
+
+With an output folder, `run_episode` first locks it and writes `summary.json` with
+status RUNNING (atomically, `agent.run_folder`), and replaces it at the end, so a
+run killed even by SIGKILL leaves a summary and a readable trace prefix.
 """
 
 from __future__ import annotations
 
+import math
 import re
+import signal
 import time
-from collections import Counter
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from agent.kb.executive import Executive
+from agent.fault_record import FaultRecord
+from agent.kb.executive import Executive, task_done
+from agent.kb.gateway import RuleRuntimeError
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
 from agent.kb.snapshot import planning_world
+from agent.referee import Referee, btt_level
+from agent.run_folder import RunFolder
 from agent.trace import TraceWriter
-from domains.errors import AgentError
+from agent.trace_world import (
+    PoseSampler,
+    arena_fields,
+    pose_fields,
+    save_camera_frame,
+    task_goal_rows,
+    truth_fields,
+)
+from domains import interrupts
+from domains.errors import AgentError, RulesError
+from domains.experience import Experience
 from domains.skill_contract import Observation, SkillRequest
 from domains.task import Task
 
-STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT")
+STATUSES: tuple[str, ...] = ("COMPLETED", "PARTIAL", "FAILED", "UNSOLVABLE", "TIMEOUT",
+                              "ERROR", "INTERRUPTED")
+WALL_LIMIT_S = 1800.0  # default wall-clock limit of one episode (`run --wall-limit`)
 MODES: tuple[str, ...] = ("dynamic", "kinematic")
+TRACE_JUMP_STEPS = 24  # kinematic jumps while the base drives and a trace is written (0.1 s)
 _WATCH = re.compile(r"^(==>|<==) (f-\d+)\s+(.*)$")
 _FIRE = re.compile(r"^FIRE\s+(\d+)\s+([^:]+):\s*(.*)$")
 
@@ -50,9 +79,11 @@ class EpisodeConfig:
     gui: bool = False
     out: Path | None = None
     budget_s: float = 900.0  # sim seconds
+    wall_limit_s: float = WALL_LIMIT_S  # wall-clock seconds, world building included
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
+    experience: Experience | None = None  # counts the fact base starts from (--experience)
 
 
 @dataclass
@@ -71,6 +102,8 @@ class EpisodeSummary:
     planning_time_s: float
     rules_time_s: float
     plans: int
+    repairs: int  # failures / mismatches handled without a replan (plan-repair facts)
+    plan_changed: int  # actions differing between old and new remaining plans, summed
     task: str
     strategy: str
     faults: str
@@ -80,29 +113,71 @@ class EpisodeSummary:
     kb_state: str = ""
     trace_events: int = 0
     fault_events: int = 0
+    goals_ceiling: int = 0
+    score: int = 0  # RoboCup@Work 2024 rules
+    score_2016: int = 0
+    test_level: str = ""  # BTT1 / BTT2 (decides the 2024 time limit), or the test name
+    faults_lost: int = 0  # faults that made a goal unachievable
+    faults_recovered: int = 0
+    faults_unrecovered: int = 0
+    recovery_rate: float = math.nan  # recovered / (recovered + unrecovered)
+    time_to_recover_s: float = math.nan  # mean over the recovered faults
+    fault_log: str = ""  # kind:target:outcome[+s];... (agent.fault_record)
+    faults_fired: list[dict[str, Any]] = field(default_factory=list)
+    score_items: dict[str, dict[str, Any]] = field(default_factory=dict)
     files: dict[str, str] = field(default_factory=dict)
+    # this episode's own attempt / failure counts, one dict per (action, place, kind)
+    experience: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
-        """A JSON-ready dict (wall-clock keys start with `wall`)."""
-        return asdict(self)
+        """A JSON-ready dict (wall-clock keys start with `wall`; nan becomes null)."""
+        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                for k, v in asdict(self).items()}
 
     def format(self) -> str:
         """The human-readable summary block."""
         rows = [
             ("status", f"{self.status}  ({self.message})" if self.message else self.status),
-            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"),
+            ("goals achieved", f"{self.goals_achieved} / {self.goals_total}"
+                               f" (ceiling {self.goals_ceiling})"),
+            ("score", f"{self.score} (RoboCup@Work 2024, {self.test_level}); "
+                      f"{self.score_2016} (2016 rules)"),
+            ("faults", f"{self.fault_events} fired: {self.faults_lost} lost a goal, "
+                       f"{self.faults_recovered} recovered, {self.faults_unrecovered} not"),
             ("sim time", f"{self.sim_time_s:.1f} s"),
             ("wall time", f"{self.wall_time_s:.1f} s"),
             ("distance driven", f"{self.distance_m:.2f} m"),
             ("actions executed", str(self.actions)),
             ("failed actions", str(self.failed_actions)),
             ("plans / replans", f"{self.plans} / {self.replans}"),
+            ("repairs / plan changes", f"{self.repairs} / {self.plan_changed} actions"),
             ("planning time", f"{self.planning_time_s:.2f} s"),
             ("rules time", f"{self.rules_time_s:.2f} s"),
         ]
         rows += [(name, path) for name, path in self.files.items()]
         width = max(len(r[0]) for r in rows)
         return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)
+
+
+class EpisodeInterrupted(interrupts.Interrupted):
+    """SIGINT or SIGTERM ended an episode; `summary` is what it had achieved (also in
+    summary.json when the episode had an output folder)."""
+
+    def __init__(self, signum: int, summary: EpisodeSummary) -> None:
+        super().__init__(signum)
+        self.summary = summary
+
+
+def starting_summary(config: EpisodeConfig, status: str = "RUNNING",
+                     message: str = "") -> EpisodeSummary:
+    """The summary of an episode that has not played yet (RUNNING, or INTERRUPTED while
+    the world was being built)."""
+    return EpisodeSummary(status=status, goals_total=0, goals_achieved=0, sim_time_s=0.0,
+                          wall_time_s=0.0, distance_m=0.0, actions=0, failed_actions=0,
+                          replans=0, planning_time_s=0.0, rules_time_s=0.0, plans=0, repairs=0,
+                          plan_changed=0,
+                          task=config.task, strategy=config.strategy, faults=config.faults,
+                          seed=config.seed, mode=config.mode, message=message)
 
 
 def load_task(spec: str, arena: Any) -> Task:
@@ -117,17 +192,23 @@ class Episode:
     """Builds the world, the executive and the trace for one config; `run()` plays it."""
 
     def __init__(self, config: EpisodeConfig,
-                 progress: Callable[[str], None] | None = None) -> None:
+                 progress: Callable[[str], None] | None = None,
+                 folder: RunFolder | None = None) -> None:
         from domains.arena import load_arena
         from sim.world import World
 
         if config.mode not in MODES:
             raise AgentError(f"unknown mode {config.mode!r}; known: {', '.join(MODES)}")
+        self._created = time.perf_counter()
         self.config = config
+        self._own_folder = folder is None and config.out is not None
+        self.folder = (RunFolder(Path(config.out)).open() if self._own_folder
+                       else folder)
         self.progress = progress or (lambda _line: None)
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
-        self.world = World(arena=config.arena, mode=config.mode, seed=config.seed,
+        interrupts.raise_pending()
+        self.world = World(arena=self.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)
         # One placement at a time, in task order, so the sim names instances exactly as
         # domains.task_world does for the fact base (k counts per type across placements).
@@ -135,30 +216,38 @@ class Episode:
             self.world.populate({placement.place: list(placement.object_types)})
         if self.task.into_cavities and self.task.goal:
             self.world.populate({self.task.goal[0].place: [self.world.catalogue.cavity_plate()]})
+        interrupts.raise_pending()
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
-                                   time_limit_s=config.planner_time_limit_s)
+                                   time_limit_s=config.planner_time_limit_s,
+                                   experience=config.experience)
         self.out = Path(config.out) if config.out is not None else None
         self.trace: TraceWriter | None = None
         if self.out is not None:
             self.trace = TraceWriter(self.out / "trace.jsonl")
             self.executive.gateway.watch(self._on_watch)
-        self._skill_events: list[dict[str, Any]] = []
+        self._poses = PoseSampler()
+        self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
+        self.referee = Referee(self.task, self.arena, self.world)
+        self.fault_record = FaultRecord(self.world, self.referee)
         self.actions = 0
-        self.waypoints_reached = 0
         self.failed_actions = 0
         self.rules_wall_s = 0.0
+        self._wall_start: float | None = None
+        self._last_failure = ""
+        self._finished: EpisodeSummary | None = None
 
     # ---- trace ----
     def _emit(self, kind: str, **fields: Any) -> None:
-        if kind in ("skill-result", "plan"):
-            self._skill_events.append({"kind": kind, "sim_time_s": self.world.time, **fields})
-        if self.trace is not None:
+        if self.trace is not None and not self.trace.closed:
             self.trace.emit(kind, **fields)
 
     def _on_watch(self, line: str) -> None:
+        # KB events (goal modes, plan-action states) go out before the next fact change,
+        # so the trace keeps them next to the rule firing that caused them.
+        self._drain_kb_events()
         match = _WATCH.match(line)
         if match:
             kind = "assert" if match.group(1) == "==>" else "retract"
@@ -179,12 +268,35 @@ class Episode:
             self._plans_seen += 1
             self._emit("plan", goal=call.goal_id, status=call.status, outcome=call.outcome,
                        cost=call.cost, length=call.length, config=call.config,
-                       reason=call.reason, wall_planning_s=round(call.wall_s, 4))
+                       reason=call.reason, changed=call.changed,
+                       wall_planning_s=round(call.wall_s, 4))
         events = self.world.events
         while self._faults_seen < len(events):
             fault = events[self._faults_seen]
             self._faults_seen += 1
-            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time)
+            self._emit("fault", kind_=fault.kind, detail=fault.detail, at_s=fault.time,
+                       obj=fault.obj, goal=fault.goal)
+
+    def _emit_world(self, request: SkillRequest | None = None) -> None:
+        """Ground truth after a skill (and the arm-camera frame after a perception)."""
+        if self.trace is None:
+            return
+        self.trace.emit("truth", **truth_fields(self.world))
+        if request is not None and request.action == "perceive_location" and self.out:
+            frame = save_camera_frame(self.world, self.out, self.trace.events_written)
+            if frame is not None:
+                self.trace.emit("camera-frame", file=frame, location=request.args[0])
+
+    def _sample_pose(self) -> None:
+        x, y, theta = self.world.robot.base_pose()
+        if self.trace is not None and self._poses.due(x, y, theta):
+            self.trace.emit("pose", **pose_fields(self.world))
+
+    def _emit_task_goals(self) -> None:
+        rows = task_goal_rows(self.executive.gateway)
+        if rows != self._task_goals:
+            self._task_goals = rows
+            self._emit("task-goals", goals=rows)
 
     # ---- reason ----
     def _reason(self) -> list[SkillRequest]:
@@ -195,6 +307,8 @@ class Episode:
         requests = self.executive.step()
         self.rules_wall_s += time.perf_counter() - start
         self._drain_kb_events()
+        if self.trace is not None:
+            self._emit_task_goals()
         for request in requests:
             self._emit("skill-request", id=request.id, action=request.action,
                        args=list(request.args), goal=request.goal_id)
@@ -224,56 +338,56 @@ class Episode:
         return observations
 
     # ---- ground truth ----
-    def _check_waypoint(self, request: SkillRequest) -> None:
-        """Count a BNT waypoint when the real base pose is at the next one, facing its way."""
-        import math
-
-        from sim.angles import wrap
-        from skills.align_base import HEADINGS
-
-        if self.waypoints_reached >= len(self.task.waypoints):
-            return
-        wp = self.task.waypoints[self.waypoints_reached]
-        if request.args[:2] != (wp.place.lower(), f"heading-{wp.orientation.lower()}"):
-            return
-        place = self.arena.places[wp.place]
-        x, y, theta = self.world.robot.base_pose()
-        turn = wrap(HEADINGS[wp.orientation.lower()] - theta)
-        if math.hypot(place.x - x, place.y - y) <= 0.05 and abs(turn) <= 0.05:
-            self.waypoints_reached += 1
-
     def goals_achieved(self) -> tuple[int, int]:
-        """(achieved, total) task goals, judged on where the simulated objects really are
-        (BNT: waypoints the base really reached, in order, facing the right way)."""
-        if self.task.test == "BNT":
-            return self.waypoints_reached, len(self.task.waypoints)
-        wanted = Counter((g["place"], g["object_type"]) for g in self.task.goals())
-        present: Counter[tuple[str, str]] = Counter()
-        for name, obj in self.world.objects.items():
-            place = self.world.object_place(name)
-            if place is not None:
-                present[(place, obj.type)] += 1
-        achieved = sum(min(n, present[key]) for key, n in wanted.items())
-        return achieved, sum(wanted.values())
+        """(achieved, total) task goals, judged by the referee on the simulation's truth."""
+        return self.referee.goals_achieved()
 
     # ---- the loop ----
     def run(self) -> EpisodeSummary:
         """Play the episode to its end and write the summary, scene and timeline."""
-        from skills.registry import create
+        wall_start = self._wall_start = time.perf_counter()
+        try:
+            ending = self._loop()
+        except RulesError as exc:  # a rule failed: an outcome, with the rule named
+            fields = ({"rule": exc.rule, "where": exc.where, "detail": exc.detail}
+                      if isinstance(exc, RuleRuntimeError) else {"detail": str(exc)})
+            self._emit("rule-error", **fields)
+            return self._finish(wall_start, False, ("ERROR", str(exc)))
+        return self._finish(wall_start, ending == "TIMEOUT",
+                            None if ending in ("", "TIMEOUT") else ("TIMEOUT", ending))
 
-        wall_start = time.perf_counter()
+    def interrupted(self, signum: int) -> EpisodeSummary:
+        """The summary after SIGINT/SIGTERM: what was achieved so far (written to the
+        output folder); the caller raises `EpisodeInterrupted`."""
+        name = signal.Signals(signum).name
+        where = "" if self._wall_start is not None else " before the episode started"
+        start = self._wall_start if self._wall_start is not None else self._created
+        return self._finish(start, False, ("INTERRUPTED", f"interrupted by {name}{where}"))
+
+    def _loop(self) -> str:
+        """Play until the end; '' (rules done), 'TIMEOUT' (sim budget) or the wall-limit
+        message."""
+        from skills.registry import create
+        from skills.runner import advance_world
+
         cfg = self.config
         self.executive.start(self.task)
         self._emit("episode-start", task=self.task.spec, strategy=cfg.strategy,
-                   faults=cfg.faults, seed=cfg.seed, mode=cfg.mode)
+                   faults=cfg.faults, seed=cfg.seed, mode=cfg.mode, arena=cfg.arena)
+        if self.trace is not None:
+            self._emit("arena", **arena_fields(self.arena))
+            self._sample_pose()
+            self._emit_world()
         queue = self._reason()
         running: tuple[SkillRequest, Any] | None = None
-        timed_out = False
+        wall_end = self._created + cfg.wall_limit_s
         while True:
+            interrupts.raise_pending()  # the safe point: a signal since the last tick
             if running is None and queue:
                 request = queue.pop(0)
                 skill = create(request.action, self.world)
                 skill.initialise(request.args)
+                self.referee.skill_started(request)
                 running = (request, skill)
                 self.progress(f"[{self.world.time:7.1f} s] goal {request.goal_id} "
                               f"{request}")
@@ -290,34 +404,56 @@ class Episode:
                                start_s=round(outcome.sim_start, 6),
                                end_s=round(outcome.sim_end, 6), states=list(outcome.states),
                                wall_s=round(outcome.wall_s, 4))
-                    if outcome.succeeded and request.action == "align_base":
-                        self._check_waypoint(request)
+                    self._emit_world(request)
+                    tally = self.referee.observe(request, outcome.succeeded)
+                    self.fault_record.update()
+                    self._emit("score", **self.referee.score_so_far(),
+                               goals_achieved=tally.goals_achieved,
+                               goals_ceiling=self.fault_record.goals_ceiling(),
+                               lost=tally.lost)
                     if not outcome.succeeded:
+                        self._last_failure = (f"{request.action} {' '.join(request.args)} "
+                                              f"failed: {outcome.reason} {outcome.message}")
                         self.progress(f"[{self.world.time:7.1f} s]   failed: "
                                       f"{outcome.reason} {outcome.message}")
                     self.executive.report(outcome.to_result(request.id),
                                           sense=lambda o=outcome: self._sense(o))
                     queue.extend(self._reason())
-                    if self.executive.status().done:
-                        break
+                    if task_done(self.executive.task_state()):
+                        return ""
                     continue
             elif not queue:
-                break  # the rules ask for nothing more
-            if self.world.time >= cfg.budget_s:
-                timed_out = True
+                return ""  # the rules ask for nothing more
+            if self.world.time >= cfg.budget_s or time.perf_counter() >= wall_end:
                 if running is not None:
                     running[1].stop()
-                break
-            self.world.step()
-        return self._finish(wall_start, timed_out)
+                if self.world.time >= cfg.budget_s:
+                    return "TIMEOUT"
+                return f"wall-clock limit of {cfg.wall_limit_s:g} s reached"
+            tracing = self.trace is not None and self.world.base.status.running
+            # kinematic jumps stay short while the trace samples the path being driven
+            advance_world(self.world, running[1] if running else None, cfg.budget_s,
+                          TRACE_JUMP_STEPS if tracing else None)
+            if self.trace is not None:
+                self.trace.sim_time_s = self.world.time
+                self._sample_pose()
 
-    def _finish(self, wall_start: float, timed_out: bool) -> EpisodeSummary:
+    def _finish(self, wall_start: float, timed_out: bool,
+                ending: tuple[str, str] | None = None) -> EpisodeSummary:
+        """The summary (written to the output folder); `ending` = (status, message) for an
+        episode that did not end by itself (ERROR, INTERRUPTED, wall-clock TIMEOUT)."""
+        if self._finished is not None and ending is None:
+            return self._finished
         cfg = self.config
+        self._drain_kb_events()
+        self.fault_record.finish()
         achieved, total = self.goals_achieved()
         kb = self.executive.status()
         calls = self.executive.expansion.calls
         unsolvable = any(c.status == "unsolvable" for c in calls)
-        if total and achieved == total:
+        if ending is not None:
+            status = ending[0]
+        elif total and achieved == total:
             status = "COMPLETED"
         elif timed_out:
             status = "TIMEOUT"
@@ -335,50 +471,129 @@ class Episode:
             wall_time_s=round(time.perf_counter() - wall_start, 3),
             distance_m=round(self.world.odometry.distance_m, 3), actions=self.actions,
             failed_actions=self.failed_actions,
-            replans=sum(1 for g in kb.goals if g.parent is not None),
+            replans=sum(1 for g in kb.goals if g.replans is not None),
             planning_time_s=round(planning_s, 4),
             rules_time_s=round(max(self.rules_wall_s - planning_s, 0.0), 4),
-            plans=sum(1 for c in calls if c.outcome == "EXPANDED"), task=self.task.spec,
+            plans=sum(1 for c in calls if c.outcome == "EXPANDED"),
+            repairs=kb.repairs,
+            plan_changed=kb.repair_changed + sum(c.changed or 0 for c in calls),
+            task=self.task.spec,
             strategy=cfg.strategy, faults=cfg.faults, seed=cfg.seed, mode=cfg.mode,
-            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events))
+            message=kb.message, kb_state=kb.state, fault_events=len(self.world.events),
+            experience=self._experience_delta())
+        self._judge(summary)
+        if status != "COMPLETED":
+            from agent.outcome import explain
+
+            summary.message = explain(
+                status, ending[1] if ending else "", kb.message,
+                self.missing_goals(), self._last_failure,
+                next((c.reason for c in reversed(calls) if c.outcome != "EXPANDED"), ""),
+                cfg.budget_s if timed_out else None, kb.goals)
         if self.out is not None:
             summary.files = self._write_outputs(summary)
+        self._finished = summary
         return summary
 
+    def _experience_delta(self) -> list[dict[str, Any]]:
+        """What this episode added to the experience counts, sorted."""
+        start = self.config.experience or Experience()
+        delta = self.executive.experience_now().minus(start)
+        return [{"action": a, "place": p, "kind": k, "attempts": n, "failures": f}
+                for (a, p, k), (n, f) in sorted(delta.items())]
+
+    def _judge(self, summary: EpisodeSummary) -> None:
+        """The referee's scores and the fault record into the summary."""
+        record = self.fault_record
+        score_2024, score_2016 = self.referee.scores()
+        counts = record.counts()
+        summary.goals_ceiling = record.goals_ceiling()
+        summary.score, summary.score_2016 = score_2024.points, score_2016.points
+        summary.score_items = {"2024": score_2024.to_json(), "2016": score_2016.to_json()}
+        summary.test_level = btt_level(self.task)
+        summary.faults_lost = counts["lost"]
+        summary.faults_recovered = counts["recovered"]
+        summary.faults_unrecovered = counts["unrecovered"]
+        summary.recovery_rate = record.recovery_rate()
+        summary.time_to_recover_s = record.mean_time_to_recover()
+        summary.fault_log = record.log()
+        summary.faults_fired = [f.to_json() for f in record.outcomes]
+
     def _write_outputs(self, summary: EpisodeSummary) -> dict[str, str]:
-        import json
-
+        from agent.episode_map import plot_episode_map
         from agent.timeline import plot_timeline
+        from agent.trace import read_trace
 
-        assert self.out is not None and self.trace is not None
+        assert self.out is not None and self.trace is not None and self.folder is not None
         self._emit("episode-end", status=summary.status, goals_achieved=summary.goals_achieved,
-                   goals_total=summary.goals_total)
+                   goals_total=summary.goals_total, goals_ceiling=summary.goals_ceiling,
+                   score=summary.score, score_2016=summary.score_2016, message=summary.message)
         summary.trace_events = self.trace.events_written
         self.trace.close()
         files = {"trace": str(self.out / "trace.jsonl")}
-        if self.config.pictures:
-            files["scene"] = str(self.world.snapshot(self.out / "scene.png", view="overview"))
-            files["timeline"] = str(plot_timeline(
-                self._skill_events, self.out / "timeline.png",
-                f"{self.task.test} {self.config.strategy} faults={self.config.faults} "
-                f"seed={self.config.seed}: {summary.status}"))
+        if self.config.pictures and summary.status != "INTERRUPTED":
+            title = (f"{self.task.test} {self.config.strategy} faults={self.config.faults} "
+                     f"seed={self.config.seed}: {summary.status}")
+            events = list(read_trace(self.out / "trace.jsonl"))
+            files["map"] = str(plot_episode_map(events, self.out / "map.png", title))
+            files["timeline"] = str(plot_timeline(events, self.out / "timeline.png", title))
         summary.files = {**files, "summary": str(self.out / "summary.json")}
-        data = summary.to_json()
-        (self.out / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
+        self.folder.write_summary(summary.to_json())
         return summary.files
 
+    def missing_goals(self) -> list[str]:
+        """The task goals the sim's ground truth does not show achieved ('2 x R20 at S5')."""
+        if self.task.test == "BNT":
+            reached = self.referee.waypoints_reached
+            left = self.task.waypoints[reached:]
+            return [f"waypoint {reached + 1 + k} ({wp.place} facing "
+                    f"{wp.orientation})" for k, wp in enumerate(left[:3])] + (
+                        [f"{len(left) - 3} more waypoints"] if len(left) > 3 else [])
+        wanted, present = self.referee.wanted, self.referee.present()
+        return [f"{n - present[key]} x {key[1]} at {key[0]}" for key, n in wanted.items()
+                if present[key] < n]
+
     def close(self) -> None:
-        """Release the physics client and the trace file."""
+        """Release the physics client, the trace file and the output folder's lock."""
         if self.trace is not None:
             self.trace.close()
         self.world.close()
+        if self._own_folder and self.folder is not None:
+            self.folder.close()
 
 
 def run_episode(config: EpisodeConfig,
                 progress: Callable[[str], None] | None = None) -> EpisodeSummary:
-    """Build, play and close one episode."""
-    episode = Episode(config, progress)
+    """Build, play and close one episode; `EpisodeInterrupted` on SIGINT/SIGTERM (after
+    writing the summary of what was achieved).
+
+    With `config.out`, the folder is checked and locked and a RUNNING summary written
+    before anything else."""
+    folder = RunFolder(Path(config.out)).open() if config.out is not None else None
+    episode: Episode | None = None
     try:
-        return episode.run()
+        if folder is not None:
+            folder.write_summary(starting_summary(config).to_json())
+        episode = Episode(config, progress, folder)
+        summary = episode.run()
+        interrupts.raise_pending()
+        return summary
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        with interrupts.shielded():
+            interrupts.consume()
+            if episode is not None:
+                summary = episode.interrupted(signum)
+            else:
+                summary = starting_summary(config, "INTERRUPTED", "interrupted by "
+                                           f"{signal.Signals(signum).name} while the "
+                                           f"episode was being set up")
+                if folder is not None:
+                    folder.write_summary(summary.to_json())
+        raise EpisodeInterrupted(signum, summary) from None
     finally:
-        episode.close()
+        with interrupts.shielded():
+            if episode is not None:
+                episode.close()
+            if folder is not None:
+                folder.close()

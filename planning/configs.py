@@ -16,10 +16,24 @@
   limit; every plan found is kept with the time it was found.
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
-- `bounded`: the anytime phases w = 5, 3, 2, 1 run once each, no repeat: the search
-  ends by itself (0.1-0.2 s up to 8 objects), so the plan does not depend on how
-  fast the machine is. Episodes use it for first plans, because a time-bounded
-  anytime search would make traces differ between identical runs.
+- `portfolio` (what `default` means for a user's own PDDL files, `plan --domain
+  --problem`): `wastar3-compact` (lazy w-A* w = 3, 2, 1 without the greedy phase)
+  and `default` at once, one process per core; on the compact reformulation when
+  the domain is the 2016 atwork model (planning.reformulate), else on the files.
+  Measured in docs/measurements.md ("Plan quality on user PDDL").
+- A configuration may also be an external planner (`command`, from
+  `plan --planner-cmd` or a YAML file named as `FILE.yaml:NAME`).
+- `bounded`: lama-first's greedy phase, a plus-one greedy phase, then lazy w-A* with
+  w = 5, 3, 2, each run once and NOT bounded by the best cost so far: every phase
+  finds a plan of its own and stops, so the search ends by itself and the plan does
+  not depend on how fast the machine is. Episodes use it for first plans, because a
+  time-bounded anytime search would make traces differ between identical runs.
+  Why unbounded: a phase bounded by the best cost must exhaust the space below it
+  when there is no cheaper plan, and that blew up (the former w = 5, 3, 2, 1 chain
+  took 5-22 s on bench-5 task 1 and 4, and a bounded w = 5 phase hit a 60 s limit at
+  15 objects). Measured on the loaded machine (14 Dec 2026, `bounded` now against
+  before): bench-5 costs 46 / 54 / 48 / 46 / 58 against 44 / 49 / 42 / 46 / 51, in
+  0.3-0.6 s each; random 15 / 25 objects in 0.8-1.6 s (seeds 0-2).
 
 Why (measured on this machine, random BTT tasks on the 2015 arena, median of 3
 seeds, 10 s limit, `youbot-agent bench planner --configs ... --runs 3`): the first
@@ -34,7 +48,9 @@ is < 150 ms); `default` uses its whole time limit on tasks of 5+ objects.
 
 from __future__ import annotations
 
+import shlex
 from dataclasses import dataclass
+from pathlib import Path
 
 from domains.errors import PlanningError
 
@@ -52,9 +68,15 @@ class PlannerConfig:
     alias: str | None = None  # driver-only alias (portfolios)
     anytime: bool = False  # keeps improving until the time limit
     variant: str = "main"  # domain variant the problem is written for: main | compact
+    command: tuple[str, ...] = ()  # an external planner: argv with {domain} {problem} {plan}
+    members: tuple[str, ...] = ()  # a portfolio: configurations run at once, best plan wins
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
+        if self.command:
+            return "command: " + shlex.join(self.command)
+        if self.members:
+            return "portfolio: " + " + ".join(self.members)
         return f"--alias {self.alias}" if self.alias else " ".join(self.search)
 
 
@@ -102,18 +124,27 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
 
 
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
-                   repeat_last: bool = True) -> tuple[str, ...]:
-    """lama-first's greedy phase, then lazy w-A* (plus-one heuristics) for each weight;
-    `repeat_last` keeps searching with the last weight until the time limit."""
-    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights)
+                   repeat_last: bool = True, greedy: bool = True,
+                   pass_bound: bool = True) -> tuple[str, ...]:
+    """lama-first's greedy phase (unless not `greedy`), then lazy w-A* (plus-one heuristics)
+    for each weight; `repeat_last` keeps searching with the last weight until the time
+    limit. `pass_bound=False`: a plus-one greedy phase after the first, and no phase is
+    bounded by the best cost so far (each finds a plan of its own and stops; Fast
+    Downward still reports only plans cheaper than the best)."""
+    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})"
+                      for w in weights)
+    if not pass_bound:
+        phases = "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false)," + phases
+    bound = "" if pass_bound else ",pass_bound=false"
+    first = ("lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
+             "reopen_closed=false)," if greedy else "")
     return (
         "--search",
         f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
         "let(hff1,eval_modify_costs(ff(),cost_type=one),"
         f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
         "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
-        "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
-        f"reopen_closed=false),{phases}],repeat_last={str(repeat_last).lower()})))))",
+        f"iterated([{first}{phases}],repeat_last={str(repeat_last).lower()}{bound})))))",
     )
 
 
@@ -151,6 +182,10 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime=True, variant="compact"),
         PlannerConfig("lama-first-compact", "lama-first on the compact domain", LAMA_FIRST,
                       variant="compact"),
+        PlannerConfig("wastar3-compact", "lazy w-A* w=3,2,1 (no greedy phase), compact",
+                      anytime_search((3, 2, 1), greedy=False), anytime=True, variant="compact"),
+        PlannerConfig("lama-2011-compact", "seq-sat-lama-2011 on the compact domain",
+                      _lama("true"), anytime=True, variant="compact"),
     ]
     return {c.name: c for c in configs}
 
@@ -159,17 +194,76 @@ CONFIGS: dict[str, PlannerConfig] = _registry()
 CONFIGS["default"] = PlannerConfig("default", "anytime-compact: " + CONFIGS["anytime"].description,
                                    anytime_search(), anytime=True, variant="compact")
 CONFIGS["bounded"] = PlannerConfig(
-    "bounded", "lama-first, then lazy w-A* w=5,3,2,1 once each, on the compact domain: "
-    "stops by itself, so its plans do not depend on machine speed (episodes use it)",
-    anytime_search((5, 3, 2, 1), repeat_last=False), variant="compact")
+    "bounded", "lama-first, plus-one greedy, then lazy w-A* w=5,3,2, each unbounded and once, "
+    "on the compact domain: stops by itself, so its plans do not depend on machine speed "
+    "(episodes use it)",
+    anytime_search((5, 3, 2), repeat_last=False, pass_bound=False), variant="compact")
+CONFIGS["portfolio"] = PlannerConfig(
+    "portfolio", "user PDDL default: wastar3-compact and default at once, one process per "
+    "core, on the compact reformulation when the domain is the 2016 atwork model; best plan",
+    anytime=True, members=("wastar3-compact", "default"))
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 
 
-def get_config(name: str) -> PlannerConfig:
-    """The configuration called `name`; an unknown name raises PlanningError listing the known."""
+PLACEHOLDERS = ("{domain}", "{problem}", "{plan}")
+
+
+def command_config(template: str, name: str = "command", description: str = "",
+                   variant: str = "main", anytime: bool = True) -> PlannerConfig:
+    """A configuration that runs an external planner: `template` is split like a shell
+    line (no shell runs it) and must name `{domain}`, `{problem}` and `{plan}`."""
+    try:
+        argv = tuple(shlex.split(template))
+    except ValueError as exc:
+        raise PlanningError(f"planner command {template!r}: {exc}") from None
+    if not argv:
+        raise PlanningError("planner command is empty")
+    missing = [p for p in PLACEHOLDERS if not any(p in a for a in argv)]
+    if missing:
+        raise PlanningError(f"planner command {template!r} lacks {', '.join(missing)}")
+    if variant not in ("main", "compact"):
+        raise PlanningError(f"planner {name}: unknown domain variant {variant!r} (main, compact)")
+    return PlannerConfig(name, description or f"external planner: {template}",
+                         command=argv, anytime=anytime, variant=variant)
+
+
+def load_config_file(path: str | Path) -> dict[str, PlannerConfig]:
+    """Planner configurations from YAML: `planners: {NAME: {command: TEMPLATE,
+    description: ..., variant: main|compact, anytime: true}}`; errors name the file."""
+    from domains.yaml_files import load_yaml
+
+    data = load_yaml(path, "planner configuration")
+    planners = data.get("planners") if isinstance(data, dict) else None
+    if not isinstance(planners, dict) or not planners:
+        raise PlanningError(f"{path}: expected a mapping 'planners: {{NAME: {{command: ...}}}}'")
+    out: dict[str, PlannerConfig] = {}
+    for name, spec in planners.items():
+        if not isinstance(spec, dict) or not isinstance(spec.get("command"), str):
+            raise PlanningError(f"{path}: planner {name!r} needs 'command: TEMPLATE'")
+        unknown = set(spec) - {"command", "description", "variant", "anytime"}
+        if unknown:
+            raise PlanningError(f"{path}: planner {name!r}: unknown keys {sorted(unknown)}")
+        out[str(name)] = command_config(spec["command"], str(name),
+                                        str(spec.get("description", "")),
+                                        str(spec.get("variant", "main")),
+                                        bool(spec.get("anytime", True)))
+    return out
+
+
+def get_config(name: str | PlannerConfig) -> PlannerConfig:
+    """The configuration called `name` (a registered name, or `FILE.yaml:NAME` for one
+    defined in a YAML file); an unknown name raises PlanningError listing the known."""
+    if isinstance(name, PlannerConfig):
+        return name
+    if name not in CONFIGS and (".yaml:" in name or ".yml:" in name):
+        path, _, key = name.rpartition(":")
+        configs = load_config_file(path)
+        if key not in configs:
+            raise PlanningError(f"{path}: no planner {key!r}; defined: {', '.join(configs)}")
+        return configs[key]
     try:
         return CONFIGS[name]
     except KeyError:
         raise PlanningError(f"unknown planner config {name!r}; known: "
-                            + ", ".join(sorted(CONFIGS))) from None
+                            + ", ".join(sorted(CONFIGS)) + " (or FILE.yaml:NAME)") from None

@@ -7,7 +7,13 @@ collision-checked path by resetting its joints, arm joints move at their velocit
 limits in sim time, a held object follows the palm, a released one drops onto
 whatever is below it and rides along when that is the robot's platform.
 `World.step()` ticks every controller once, then physics (or the kinematic
-update), then the faults. Same inputs and seed give the same states
+update), then the faults. Kinematic episodes use `World.advance()` instead: it
+jumps to the next moment anything can happen (a controller ends its motion, a
+platform drop is due, an obstacle goes), moving every controller in one update
+(the base along a track its control law computed ahead at 60 Hz); time stays a
+whole number of 1/240 s steps. The arena is a `domains.arena.Arena` the caller
+loaded (the episode loads it once for the fact base, the planner and the world).
+Same inputs and seed give the same states
 (`state_hash`); `rebuild()` resets the simulation and builds everything again.
 """
 
@@ -24,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 
-from domains.arena import load_arena
+from domains.arena import Arena, load_arena
 from domains.catalogue import load_catalogue
 from domains.errors import SimError
 from sim import camera as cam
@@ -37,12 +43,13 @@ from sim.faults import FaultProfile, FaultSampler, load_profile
 from sim.gripper import Gripper
 from sim.monitors import GraspMonitor, Laser, Odometry, PlatformMonitor
 from sim.perception import Perception
-from sim.placement import table_poses
+from sim.placement import footprint, table_poses
 from sim.robot import Pose, Robot, yaw_of
 
 DT = 1.0 / 240.0
 MODES = ("dynamic", "kinematic")
 CHECK_PERIOD = 24  # steps between platform checks (10 Hz)
+SLIP_STEPS = 12  # kinematic jumps while a grasp slip is pending (20 Hz palm-travel samples)
 
 
 @dataclass
@@ -76,15 +83,18 @@ class FaultEvent:
 class World:
     """Arena + youBot + objects in one PyBullet client (never a module global)."""
 
-    def __init__(self, arena: str = "2015", mode: str = "dynamic", seed: int = 0,
+    def __init__(self, arena: Arena | None = None, mode: str = "dynamic", seed: int = 0,
                  faults: str | FaultProfile = "none", gui: bool = False,
                  start: str = "START", finger_travel: float = m.FINGER_TRAVEL) -> None:
+        """`arena`: a loaded `Arena` (None: the default arena, `load_arena()`)."""
         if mode not in MODES:
             raise SimError(f"unknown fidelity mode {mode!r}; known: {', '.join(MODES)}")
+        if arena is not None and not isinstance(arena, Arena):
+            raise SimError(f"World takes an Arena (domains.arena.load_arena), got {arena!r}")
         self.mode = mode
         self.seed = int(seed)
         self.profile = load_profile(faults) if isinstance(faults, str) else faults
-        self.arena = load_arena(arena)
+        self.arena = arena if arena is not None else load_arena()
         self.catalogue = load_catalogue()
         if start not in self.arena.places:
             raise SimError(f"start place {start!r} is not in arena {self.arena.name}")
@@ -117,8 +127,12 @@ class World:
         self._by_body: dict[int, str] = {}
         self._riders: dict[str, tuple] = {}
         self._slip: tuple[str, float, np.ndarray, float] | None = None
-        self._drops: dict[str, list[float]] = {}  # staged object -> [budget, hazard so far]
+        # staged object -> odometer reading (m) at which it falls off at the current load,
+        # and the hazard budget it had left at the last platform check
+        self._drops: dict[str, float] = {}
+        self._drop_left: dict[str, float] = {}
         self._drop_odometer = 0.0
+        self._drop_hazard = 0.0  # per metre, at the load of the last check
         self._loss_checks: list[tuple[float, FaultEvent]] = []
         self.base = BaseController(self)
         self.base.on_path = self._on_path
@@ -161,7 +175,7 @@ class World:
                 if name is None:
                     raise SimError(f"unknown object type {token!r} for place {place_name}")
                 types.append(self.catalogue[name])
-            taken = [self._footprint(o) for o in self.objects.values()
+            taken = [self.footprint(o) for o in self.objects.values()
                      if self.object_place(o.name) == place_name]
             poses = table_poses(place, types, self.placement_rng, taken)
             for otype, (x, y, z, yaw) in zip(types, poses, strict=True):
@@ -175,15 +189,10 @@ class World:
             self._initial.append((place_name, [t.name for t in types]))
         return made
 
-    def _footprint(self, obj: SimObject) -> np.ndarray:
-        from sim.grasp import jaw_envelope
-        from sim.placement import GAP, _corners
-
+    def footprint(self, obj: SimObject) -> np.ndarray:
+        """The area `obj` keeps clear where it stands now (`sim.placement.footprint`)."""
         pose = self.object_pose(obj.name)
-        otype = self.catalogue[obj.type]
-        sx, sy, _ = otype.size
-        width = sy if otype.container else jaw_envelope(sy)
-        return _corners(pose.x, pose.y, pose.yaw, sx + GAP, width + GAP)
+        return footprint(pose.x, pose.y, pose.yaw, self.catalogue[obj.type])
 
     # --- stepping -----------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -200,7 +209,48 @@ class World:
                 self._move_riders()
             self.steps += 1
             self.time = self.steps * self.dt
-            self._fault_tick()
+            self._fault_tick(crossed=self.steps % CHECK_PERIOD == 0)
+
+    def advance(self, max_steps: int = 1, idle_steps: int = 1) -> int:
+        """Kinematic mode: jump to the next moment something can happen, at most
+        `max_steps` steps; returns the steps taken. Dynamic mode: one `step()`.
+
+        The jump ends where the first running controller may change its status (the
+        arm arrives, the fingers stop or close on an object, the base's precomputed
+        track ends: `steps_left`), where the base reaches a platform-drop distance, where
+        an obstacle goes away; while a grasp slip is pending it is at most SLIP_STEPS
+        (the slip measures the palm's travel). With nothing running it is `idle_steps`
+        (what the skill waits for). Controllers move in one update over the jump (the
+        same poses as step by step), then held and riding objects follow and the
+        faults are checked once. Time stays a whole number of 1/240 s steps.
+        """
+        if self.mode != "kinematic":
+            self.step()
+            return 1
+        lefts = [k for k in (self.base.steps_left(), self.arm.steps_left(),
+                             self.gripper.steps_left()) if k is not None]
+        n = min(lefts) if lefts else max(1, idle_steps)
+        if self._slip is not None and self.gripper.holding is not None:
+            n = min(n, SLIP_STEPS)
+        if self.obstacles:
+            n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
+        drop_at = self._next_drop_distance()
+        if drop_at is not None:
+            k = self.base.steps_to_distance(drop_at)
+            if k is not None:
+                n = min(n, k)
+        n = max(1, min(n, max_steps))
+        dt = n * self.dt
+        self.base.update(dt)
+        self.arm.update(dt)
+        self.gripper.update(dt)
+        self.gripper.follow()
+        self._move_riders()
+        before = self.steps
+        self.steps += n
+        self.time = self.steps * self.dt
+        self._fault_tick(crossed=self.steps // CHECK_PERIOD > before // CHECK_PERIOD)
+        return n
 
     def run_until_idle(self, max_s: float = 60.0) -> None:
         """Step until no controller is RUNNING (tests and scripts; skills tick instead)."""
@@ -252,8 +302,7 @@ class World:
         """Set-up: put an object straight onto a platform slot (it rides along)."""
         otype = self.catalogue[self.objects[name].type]
         pose = self.robot.slot_pose(slot)
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, pose.yaw)
         p.resetBasePositionAndOrientation(self.objects[name].body,
                                           (pose.x, pose.y, pose.z + otype.size[2] / 2 + 0.001),
                                           orn, physicsClientId=self.client)
@@ -262,9 +311,7 @@ class World:
 
     def move_object(self, name: str, x: float, y: float, z: float, yaw: float) -> None:
         """Set-up: put an object at rest with its centre at (x, y, z), long axis along yaw."""
-        otype = self.catalogue[self.objects[name].type]
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(self.catalogue[self.objects[name].type], yaw)
         p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
                                           physicsClientId=self.client)
 
@@ -335,7 +382,8 @@ class World:
         """A grasp was made: forget riding, draw the slip fault."""
         self._riders.pop(name, None)
         self._drops.pop(name, None)
-        travel = self.faults.grasp_slip(name)
+        self._drop_left.pop(name, None)
+        travel = self.faults.grasp_slip(name, self.object_place(name))
         self._slip = None
         if travel is not None:
             self._slip = (name, travel, self.arm.tcp_world(), 0.0)
@@ -383,8 +431,7 @@ class World:
                     and self._over_table(table, pose.x, pose.y):
                 support_z = table.height
         z = max(support_z, 0.0) + otype.size[2] / 2
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(pose.yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, pose.yaw)
         p.resetBasePositionAndOrientation(obj.body, (pose.x, pose.y, z), orn, physicsClientId=c)
         if hit[0] == self.robot.body:
             bpos, born = self.robot.link_pose("base_link")
@@ -409,7 +456,7 @@ class World:
                                               physicsClientId=self.client)
 
     # --- faults -------------------------------------------------------------------------
-    def _fault_tick(self) -> None:
+    def _fault_tick(self, crossed: bool) -> None:
         if self._slip is not None:
             name, travel, last, acc = self._slip
             tcp = self.arm.tcp_world()
@@ -425,33 +472,50 @@ class World:
         if self.obstacles and self.obstacles[0][1] <= self.time:
             body, _ = self.obstacles.pop(0)
             p.removeBody(body, physicsClientId=self.client)
-        if self.steps % CHECK_PERIOD == 0 and self.objects:
+        if self.mode == "kinematic" and not crossed:
+            drop_at = self._next_drop_distance()
+            crossed = drop_at is not None and self.base.distance_m >= drop_at
+        due = crossed
+        if due and self.objects:
             self._platform_faults()
             if self._loss_checks:
                 self.judge_fault_losses()
 
+    def _next_drop_distance(self) -> float | None:
+        """The odometer reading at which the first staged object falls off at the current
+        load (`_drops`; kinematic jumps stop there), or None."""
+        first = min(self._drops.values(), default=math.inf)
+        return None if math.isinf(first) else first
+
     def _platform_faults(self) -> None:
-        """Each staged object accumulates hazard per metre driven at the rate for the
-        current load (sim.faults.FaultSampler.drop_hazard) and falls off once it exceeds
-        the budget drawn for that staging."""
+        """Each staged object spends its hazard budget (drawn per staging) at the rate per
+        metre of the load it rides with (sim.faults.FaultSampler.drop_hazard) and falls
+        off once it is spent: `_drops` holds the odometer reading where that happens at
+        the current load, recomputed at every check (the load changes only at stops)."""
         contents = {n for n in self.platform.contents().values() if n is not None}
-        driven = self.base.distance_m - self._drop_odometer
-        self._drop_odometer = self.base.distance_m
+        odometer = self.base.distance_m
+        driven = odometer - self._drop_odometer
+        self._drop_odometer = odometer
         for name in list(self._drops):
             if name not in contents:
                 del self._drops[name]
-        hazard = self.faults.drop_hazard(len(contents))
+                del self._drop_left[name]
         for name in sorted(contents):
-            if name not in self._drops:
-                self._drops[name] = [self.faults.platform_drop_budget(name), 0.0]
-                continue
-            if driven > 0.0 and hazard > 0.0:
-                self._drops[name][1] += math.inf if math.isinf(hazard) else driven * hazard
-            if self._drops[name][1] >= self._drops[name][0]:
+            if name in self._drops and odometer >= self._drops[name]:
                 self._drop_off_platform(name)
+            elif name in self._drop_left:
+                if driven > 0.0 and self._drop_hazard > 0.0:
+                    self._drop_left[name] -= driven * self._drop_hazard
+            else:
+                self._drop_left[name] = self.faults.platform_drop_budget(name)
+        self._drop_hazard = self.faults.drop_hazard(len(self._drop_left))
+        for name, left in self._drop_left.items():
+            self._drops[name] = (odometer + max(left, 0.0) / self._drop_hazard
+                                 if self._drop_hazard > 0.0 else math.inf)
 
     def _drop_off_platform(self, name: str) -> None:
         del self._drops[name]
+        del self._drop_left[name]
         self._riders.pop(name, None)
         obj = self.objects[name]
         otype = self.catalogue[obj.type]
@@ -459,8 +523,7 @@ class World:
         sx, sy = m.SLOT_XY[slot]
         x, y, _ = self.robot.base_to_world(sx - 0.30, sy)
         yaw = self.robot.base_pose()[2]
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, yaw)
         p.resetBasePositionAndOrientation(obj.body, (x, y, otype.size[2] / 2), orn,
                                           physicsClientId=self.client)
         self.fault_event("platform_drop", f"{name} from {slot}", obj=name)
@@ -493,14 +556,13 @@ class World:
         options = sorted(t for t in self.arena.tables() if t not in (src, here, goal))
         dest = options[int(rng.integers(len(options)))]
         otype = self.catalogue[self.objects[name].type]
-        taken = [self._footprint(o) for o in self.objects.values()
+        taken = [self.footprint(o) for o in self.objects.values()
                  if o.name != name and self.object_place(o.name) == dest]
         try:
             (x, y, z, yaw), = table_poses(self.arena.places[dest], [otype], rng, taken)
         except SimError:
             return
-        orn = p.multiplyTransforms((0, 0, 0), scene.quat_yaw(yaw), (0, 0, 0),
-                                   scene.rest_rotation(otype))[1]
+        orn = scene.rest_orientation(otype, yaw)
         p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
                                           physicsClientId=self.client)
         self.fault_event("object_moved", f"{name} from {src} to {dest}", obj=name)
