@@ -44,6 +44,7 @@ from agent.referee import Referee, btt_level
 from agent.run_folder import RunFolder
 from agent.trace import TraceWriter
 from agent.trace_world import (
+    POSE_PERIOD_S,
     PoseSampler,
     arena_fields,
     pose_fields,
@@ -83,6 +84,7 @@ class EpisodeConfig:
     planner_config: str = "bounded"
     planner_time_limit_s: float = 20.0
     pictures: bool = True
+    video: Path | None = None  # .gif or .mp4 from the overhead camera (agent.episode_video)
     experience: Experience | None = None  # counts the fact base starts from (--experience)
 
 
@@ -222,11 +224,17 @@ class Episode:
                                    time_limit_s=config.planner_time_limit_s,
                                    experience=config.experience)
         self.out = Path(config.out) if config.out is not None else None
+        self.video = None
+        if config.video is not None:
+            from agent.episode_video import VideoRecorder
+
+            self.video = VideoRecorder(self.world, config.video)
         self.trace: TraceWriter | None = None
         if self.out is not None:
             self.trace = TraceWriter(self.out / "trace.jsonl")
             self.executive.gateway.watch(self._on_watch)
         self._poses = PoseSampler()
+        self._pose_due_s = 0.0
         self._task_goals: list[dict[str, Any]] = []
         self._plans_seen = 0
         self._faults_seen = 0
@@ -288,6 +296,9 @@ class Episode:
                 self.trace.emit("camera-frame", file=frame, location=request.args[0])
 
     def _sample_pose(self) -> None:
+        if self.world.time < self._pose_due_s:
+            return
+        self._pose_due_s = self.world.time + POSE_PERIOD_S
         x, y, theta = self.world.robot.base_pose()
         if self.trace is not None and self._poses.due(x, y, theta):
             self.trace.emit("pose", **pose_fields(self.world))
@@ -437,6 +448,8 @@ class Episode:
             if self.trace is not None:
                 self.trace.sim_time_s = self.world.time
                 self._sample_pose()
+            if self.video is not None:
+                self.video.capture()
 
     def _finish(self, wall_start: float, timed_out: bool,
                 ending: tuple[str, str] | None = None) -> EpisodeSummary:
@@ -482,6 +495,9 @@ class Episode:
             message=kb.message, kb_state=kb.state, fault_events=len(self.world.events),
             experience=self._experience_delta())
         self._judge(summary)
+        video = self.video.close() if self.video is not None else None
+        if video is not None:
+            summary.files["video"] = str(video)
         if status != "COMPLETED":
             from agent.outcome import explain
 
@@ -537,7 +553,7 @@ class Episode:
             events = list(read_trace(self.out / "trace.jsonl"))
             files["map"] = str(plot_episode_map(events, self.out / "map.png", title))
             files["timeline"] = str(plot_timeline(events, self.out / "timeline.png", title))
-        summary.files = {**files, "summary": str(self.out / "summary.json")}
+        summary.files = {**files, **summary.files, "summary": str(self.out / "summary.json")}
         self.folder.write_summary(summary.to_json())
         return summary.files
 
@@ -591,6 +607,11 @@ def run_episode(config: EpisodeConfig,
                 if folder is not None:
                     folder.write_summary(summary.to_json())
         raise EpisodeInterrupted(signum, summary) from None
+    except AgentError as exc:  # bad input found while building: not left as RUNNING
+        if folder is not None and episode is None:
+            with interrupts.shielded():
+                folder.write_summary(starting_summary(config, "ERROR", str(exc)).to_json())
+        raise
     finally:
         with interrupts.shielded():
             if episode is not None:

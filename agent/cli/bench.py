@@ -7,6 +7,7 @@
   youbot-agent bench skills [--runs N]   sim and wall seconds per skill, both fidelity modes
   youbot-agent bench perception [--json] pose and type errors of the camera-only perception
   youbot-agent bench episode [--json]    episode real-time factor, both modes, cold/warm cache
+  youbot-agent bench view [--runs N]     episode wall time with and without `run --serve`
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ BENCHES: dict[str, tuple[str, str]] = {
                    "pose and type errors of the camera-only perception, ms per frame"),
     "episode": ("agent.bench.episode",
                 "real-time factor of whole episodes, both modes side by side, cold/warm cache"),
+    "view": ("agent.bench.view", "episode wall time with and without the live viewer"),
 }
 
 
