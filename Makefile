@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 OUT ?= out/default
 
-.PHONY: install run test lint bench clean
+.PHONY: install run test lint browser bench clean
 
 $(BIN)/youbot-agent: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,7 +20,14 @@ run: install
 lint: install
 	$(BIN)/ruff check .
 
-test: install lint
+# The viewer's browser test drives Debian's Chromium headless (tests/agent/test_view_browser.py).
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "make: installing Debian's chromium for the browser test (apt-get, as root)"; \
+	  apt-get update -q && DEBIAN_FRONTEND=noninteractive \
+	    apt-get install -y -q --no-install-recommends chromium; }
+
+test: install lint browser
 	$(BIN)/python -m pytest -q
 
 clean:
