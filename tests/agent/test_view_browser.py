@@ -59,7 +59,9 @@ def live_run(tmp_path_factory):
     port = _free_port()
     proc = subprocess.Popen(
         [sys.executable, "-m", "agent", "run", "--mode", "kinematic", "--out", str(out),
-         "--serve", "--port", str(port), "--serve-wait", "60", "--quiet"],
+         "--serve", "--port", str(port), "--serve-wait", "60", "--quiet",
+         # ~110 sim s at <= 40x: >= 2.7 s of live feed (<= 10 messages/s) on any machine
+         "--pace", "40"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO,
         env={**os.environ, "PYTHONUNBUFFERED": "1"})
     deadline = time.monotonic() + 60
@@ -89,29 +91,48 @@ def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
     page.wait_for_selector("body[data-finished='1']", state="attached", timeout=90_000)
     updates = int(page.get_attribute("body", "data-live-updates") or 0)
     assert updates >= 10, f"only {updates} live updates reached the page"
-    deadline = time.monotonic() + 30  # the pictures and summary.json follow the last event
-    while not (out / "summary.json").exists() and time.monotonic() < deadline:
+    def status() -> str:
+        try:
+            return json.loads((out / "summary.json").read_text())["status"]
+        except (OSError, ValueError, KeyError):
+            return ""
+
+    deadline = time.monotonic() + 30  # the pictures and the final summary follow the last event
+    while status() in ("", "RUNNING") and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert (out / "summary.json").exists(), "the episode did not finish"
+    assert status() == "COMPLETED", status()
+    assert (out / "map.png").exists() and (out / "timeline.png").exists()
     assert "COMPLETED" in page.inner_text("#episode-line")
     assert page.locator("#p-map svg text", has_text="S5").count() >= 1  # station names
     assert page.locator("#p-timeline svg rect").count() >= 10  # skill bars
     assert page.get_attribute("#camera", "src").startswith("/files/frames/")
 
-    # Move the slider of the finished trace to step k; the fact list must be replay's.
     trace = out / "trace.jsonl"
+
+    def page_facts() -> dict[str, str]:
+        return dict(page.eval_on_selector_all(
+            "#facts li", "items => items.map(li => [li.dataset.id, li.childNodes[2].textContent])"))
+
+    def replay_json(step: int) -> dict:
+        return json.loads(subprocess.run(
+            [sys.executable, "-m", "agent", "replay", str(trace), "--step", str(step), "--json"],
+            capture_output=True, text=True, check=True, cwd=REPO).stdout)
+
+    # The live feed sent the fact list once and then deltas: at the end it must be replay's.
+    final = replay_json(len(list(read_trace(trace))) - 1)
+    page.wait_for_selector(f"body[data-step='{final['step']}']", state="attached")
+    page.uncheck("#hide-static")
+    assert page_facts() == final["facts"]
+
+    # Move the slider of the finished trace to step k; the fact list must be replay's.
     ticks = [e["seq"] for e in read_trace(trace) if e["kind"] == "tick"]
     k = ticks[len(ticks) // 2] + 3  # mid-episode, a few fact changes after a tick
-    page.uncheck("#hide-static")
     page.fill("#slider", str(k))
     page.wait_for_selector(f"body[data-step='{k}']", state="attached", timeout=10_000)
-    shown = page.eval_on_selector_all(
-        "#facts li", "items => items.map(li => [li.dataset.id, li.childNodes[2].textContent])")
-    expected = json.loads(subprocess.run(
-        [sys.executable, "-m", "agent", "replay", str(trace), "--step", str(k), "--json"],
-        capture_output=True, text=True, check=True, cwd=REPO).stdout)
-    assert dict(shown) == expected["facts"]
-    assert len(shown) == len(expected["facts"]) > 100
+    shown = page_facts()
+    expected = replay_json(k)
+    assert shown == expected["facts"]
+    assert len(shown) > 100 and shown != final["facts"]
     changes = page.eval_on_selector_all("#changes li", "items => items.length")
     assert changes == len(expected["changes"])
 
