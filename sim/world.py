@@ -302,6 +302,12 @@ class World:
         if self.mode == "kinematic":
             self.settle(name)
 
+    def move_object(self, name: str, x: float, y: float, z: float, yaw: float) -> None:
+        """Set-up: put an object at rest with its centre at (x, y, z), long axis along yaw."""
+        orn = scene.rest_orientation(self.catalogue[self.objects[name].type], yaw)
+        p.resetBasePositionAndOrientation(self.objects[name].body, (x, y, z), orn,
+                                          physicsClientId=self.client)
+
     def clear_object(self, name: str) -> None:
         """Take an object out of the arena (a referee removes it); it stays in `objects`."""
         if name == self.gripper.holding:
