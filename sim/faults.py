@@ -297,12 +297,11 @@ class FaultSampler:
 
 
 class FaultInjector:
-    """Applies the sampler's decisions to one world (`sim.world.World`, passed in)."""
+    """Applies the sampler's decisions to one world (`sim.world.World`, passed in): it
+    draws from the world's `faults` sampler at each use, so a caller may swap that."""
 
-    def __init__(self, world: Any, sampler: FaultSampler) -> None:
+    def __init__(self, world: Any) -> None:
         self.world = world
-        self.sampler = sampler
-        self.profile = sampler.profile
         self._slip: tuple[str, float, np.ndarray, float] | None = None
         # staged object -> odometer reading (m) at which it falls off at the current load,
         # and the hazard budget it had left at the last platform check
@@ -310,6 +309,11 @@ class FaultInjector:
         self._drop_left: dict[str, float] = {}
         self._drop_odometer = 0.0
         self._drop_hazard = 0.0  # per metre, at the load of the last check
+
+    @property
+    def sampler(self) -> FaultSampler:
+        """The world's fault sampler (`World.faults`)."""
+        return self.world.faults
 
     @property
     def slip_pending(self) -> bool:
@@ -420,7 +424,7 @@ class FaultInjector:
         if hit and length > 1.2:
             x, y = point_along(path, where * length)
             body = scene.spawn_obstacle(w.client, x, y)
-            w.obstacles.append((body, w.time + self.profile.blocked_duration_s))
+            w.obstacles.append((body, w.time + w.profile.blocked_duration_s))
             w.fault_event("blocked_path", f"obstacle at ({x:.2f}, {y:.2f}) on the way to "
                           f"{goal}", goal=goal)
         self._object_moved(path, goal)

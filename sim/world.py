@@ -117,7 +117,7 @@ class World:
         self.steps = 0
         self.events: list[FaultEvent] = []
         self.faults = FaultSampler(self.profile, self.seed)
-        self.injector = FaultInjector(self, self.faults)
+        self.injector = FaultInjector(self)
         self.placement_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 7]))
         self.bodies = scene.build_arena(c, self.arena)
         self.obstacles: list[tuple[int, float]] = []  # (body, removal time)
