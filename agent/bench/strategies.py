@@ -405,10 +405,13 @@ def save_sweep_experience(path: Path, sweep: Sweep, rows: list[dict[str, Any]]) 
     save_experience(path, exp)
     n0 = sum(a for a, _f in before.counts.values())
     n1 = sum(a for a, _f in exp.counts.values())
-    was = (f"trained on seeds {_span(trained)}" if trained else "empty")
-    return (f"\n- experience {path}: loaded {n0} attempts ({was}); this sweep's seeds "
-            f"{_span(list(sweep.seeds))} are test seeds of the loaded counts and added "
-            f"{n1 - n0} attempts; saved")
+    if trained:
+        role = (f"loaded {n0} attempts trained on seeds {_span(trained)}; this sweep's seeds "
+                f"{_span(list(sweep.seeds))} are test seeds, apart from them")
+    else:
+        role = (f"loaded empty; this sweep's seeds {_span(list(sweep.seeds))} are its "
+                f"training seeds")
+    return f"\n- experience {path}: {role}; the sweep added {n1 - n0} attempts; saved"
 
 
 def _span(seeds: list[int]) -> str:

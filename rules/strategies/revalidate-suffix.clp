@@ -300,11 +300,30 @@
   (if (> ?a 0) then (rv-remove ?a))
   (rv-decide ?rv CONTINUE (if (> ?a 0) then 1 else 0) ""))
 
+(defrule rv-keep-plan-on-moved
+  "A sighting moved an object the plan picks elsewhere: keep the plan, perceiving there decides."
+  ;; Misclassification makes such sightings common: another object seen as this one's type
+  ;; maps onto it. The plan goes on as if the object were still where it was believed; the
+  ;; perception at that table confirms it (the monitor moves the belief back) or misses it
+  ;; (a MISSING mismatch, revalidated again). Replanning on the sighting instead sends the
+  ;; robot to pick whatever was misclassified.
+  (declare (salience ?*SALIENCE-RV-KEEP-PLAN*))
+  (not (sensing-pending))
+  ?rv <- (revalidation (plan-id ?p) (trigger MISMATCH))
+  (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
+  (belief-mismatch (kind MOVED) (predicate on) (args ?o ?old))
+  (plan-action (plan-id ?p) (state PENDING) (action-name pick) (param-values ?o ?old $?))
+  (wm-fact (predicate on) (args ?o ?new&~?old))
+  (test (eq (suffix-check ?p (str-cat "+on " ?o " " ?old) (str-cat "!on " ?o " " ?new)) ""))
+  =>
+  (rv-decide ?rv CONTINUE 0 (str-cat "kept the plan: " ?o " expected on " ?old
+                                     ", the sighting on " ?new " is not trusted")))
+
 (defrule rv-perceive-before-pick
   "Perceive the pick's table again first (the object may have been missed or moved a little), then pick."
   (declare (salience ?*SALIENCE-RV-PERCEIVE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a))
+  ?rv <- (revalidation (plan-id ?p) (action-id ?a) (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (< (rv-attempts (rv-pick-to-repair ?a ?p)) (param max-repairs 2)))
@@ -321,7 +340,8 @@
   "The failed action can run again with the same arguments and the plan stays valid."
   (declare (salience ?*SALIENCE-RV-RETRY*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE))
+  ?rv <- (revalidation (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE)
+                       (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (< (rv-attempts ?a) (param max-repairs 2)))
   (test (eq (suffix-check ?p (create$)) ""))
