@@ -198,3 +198,16 @@ def test_learned_costs_plan_around_a_place_that_fails() -> None:
     assert learned.executed_cost() >= plain.executed_cost() == 31
     into = {(a, b): c for (a, b), c in learned.expansion._costs().items()}
     assert into[("s1", "s4")] > 2 * load_cost_table()[("S1", "S4")]
+
+
+def test_a_sighting_that_moves_an_object_elsewhere_keeps_the_plan() -> None:
+    # perceiving s1 reports o3-1 (believed on s2) beside o1-1: a MOVED mismatch, as a
+    # misclassification produces; the plan still picks o3-1 on s2 and is kept
+    ex = Executive("revalidate-suffix", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    skills = ScriptedSkills(observations={2: [Observation.seen_at("s1", "o1-1", "o3-1")]})
+    drive(ex, skills)
+    facts = sorted(ex.gateway.facts("plan-repair"), key=lambda f: int(f["id"]))
+    assert (str(facts[0]["path"]), str(facts[0]["trigger"])) == ("CONTINUE", "MISMATCH")
+    assert str(facts[0]["detail"]).startswith("kept the plan: o3-1 expected on s2")
+    assert ex.status().state == "COMPLETED"
