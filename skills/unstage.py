@@ -2,9 +2,10 @@
 
 States: CHECK_GRIPPER_FREE -> CHECK_SLOT (platform monitor: an object of the
 type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
-arm is folded) -> PRE_PLATFORM (`pre_platform_<slot>`) -> LOCATE_ON_SLOT (the
-arm camera finds the object on the slot: it may have rolled against a rim) ->
-GRASP_IK (the most top-down grasp on it where it lies) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
+arm is folded) -> LOOK_AT_SLOT (`look_at_platform_<slot>`: the camera's axis on
+the slot) -> LOCATE_ON_SLOT (the arm camera finds the object on the slot: it may
+have rolled against a rim) -> PRE_PLATFORM (`pre_platform_<slot>`) -> GRASP_IK
+(the most top-down grasp on it where it lies) -> APPROACH -> CLOSE -> VERIFY_GRASP ->
 LIFT (`pre_platform_<slot>`) -> LIFT_TO_HOLD (`hold`). A grasp lost while
 lifting fails with GRASP_LOST. Without a slot argument (the compact domain's
 macros) the skill takes the first slot holding an object of the type.
@@ -18,6 +19,7 @@ from typing import ClassVar
 from sim import ik
 from sim import model as m
 from sim.angles import wrap
+from sim.classify import UNKNOWN
 from sim.grasp import grasp_tcp_z, grasp_yaw, open_width
 from sim.robot import SLOTS
 from skills.base import slot_name
@@ -26,6 +28,7 @@ from skills.manipulation import ManipulationSkill
 RAISE_STEP_M = 0.001
 ALONG_STEP_M = 0.01  # grasp points along the long axis, this far apart
 ALONG_MARGIN_M = 0.005  # a finger stays this far inside the object's end
+SEEN_LENGTH = 0.8  # an unnamed report locates the object if it shows this share of its length
 TOP_MARGIN_M = 0.001  # the TCP stays this far below the top: the fingertips reach beyond it
 
 
@@ -41,8 +44,9 @@ class Unstage(ManipulationSkill):
         "CHECK_SLOT": "_check_slot",
         "OPEN_GRIPPER": "_open_gripper",
         "UNFOLD": "_unfold",
-        "PRE_PLATFORM": "_move_arm",
+        "LOOK_AT_SLOT": "_move_arm",
         "LOCATE_ON_SLOT": "_locate_on_slot",
+        "PRE_PLATFORM": "_move_arm",
         "GRASP_IK": "_grasp_ik",
         "APPROACH": "_move_arm",
         "CLOSE": "_close",
@@ -72,20 +76,29 @@ class Unstage(ManipulationSkill):
                       f"not a {self.obj_type}")
             return
         short = self.slot.removeprefix("platform-")
-        self.configs.update(PRE_PLATFORM=f"pre_platform_{short}", LIFT=f"pre_platform_{short}",
+        self.configs.update(LOOK_AT_SLOT=f"look_at_platform_{short}",
+                            PRE_PLATFORM=f"pre_platform_{short}", LIFT=f"pre_platform_{short}",
                             LIFT_TO_HOLD="hold")
         self.advance()
 
     def _locate_on_slot(self) -> None:
-        """Look at the slot from the pre-pose: where on it does the object lie (it may have
-        rolled or slid against a rim while driving)? Unseen: the slot centre."""
+        """Look at the slot (`look_at_platform_<slot>`: the camera's axis on the slot centre;
+        from the pre-pose the fingers would hide it): where on it does the object lie (it may
+        have rolled or slid against a rim while driving)? Unseen, or too little of it seen:
+        the slot centre."""
         robot = self.world.robot
         sx, sy = m.SLOT_XY[self.slot]
         self.grasp_at = (sx, sy, 0.0)
+        otype = self.world.catalogue[self.obj_type]
         seen = []
-        for r in self.world.perception.perceive():
+        for r in self.world.perception.perceive(support_z=m.slot_height()):
             bx, by, _ = robot.world_to_base(r.pose.x, r.pose.y)
-            if (r.type == self.obj_type and abs(bx - sx) <= m.SLOT_HALF[0]
+            # The platform monitor named the type (CHECK_SLOT); the camera says where it lies,
+            # even when a rim hides too much of it to name the type again, as long as it saw
+            # most of its length (the fingers hide an object right below them).
+            if ((r.type == self.obj_type or (r.type == UNKNOWN and r.size[0] >= SEEN_LENGTH
+                                              * otype.size[0]))
+                    and abs(bx - sx) <= m.SLOT_HALF[0]
                     and abs(by - sy) <= m.SLOT_HALF[1]):
                 seen.append((math.hypot(bx - sx, by - sy), bx, by, r.pose.yaw))
         if seen:

@@ -5,7 +5,9 @@
   youbot-agent bench sim [--json]        simulation steps/s in both modes, camera frame cost
   youbot-agent bench strategies ...      every strategy on identical tasks, seeds and faults
   youbot-agent bench skills [--runs N]   sim and wall seconds per skill, both fidelity modes
+  youbot-agent bench perception [--json] pose and type errors of the camera-only perception
   youbot-agent bench episode [--json]    episode real-time factor, both modes, cold/warm cache
+  youbot-agent bench view [--runs N]     episode wall time with and without `run --serve`
 """
 
 from __future__ import annotations
@@ -24,8 +26,11 @@ BENCHES: dict[str, tuple[str, str]] = {
     "strategies": ("agent.bench.strategies", "compare strategies on the same seeds and faults"),
     "skills": ("agent.bench.skills",
                "sim and wall seconds per skill (medians, both fidelity modes)"),
+    "perception": ("agent.bench.perception",
+                   "pose and type errors of the camera-only perception, ms per frame"),
     "episode": ("agent.bench.episode",
                 "real-time factor of whole episodes, both modes side by side, cold/warm cache"),
+    "view": ("agent.bench.view", "episode wall time with and without the live viewer"),
 }
 
 
@@ -37,6 +42,8 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "sim": ("youbot-agent bench sim", "youbot-agent bench sim --json"),
     "strategies": ("youbot-agent bench strategies --seeds 5 --faults none,moderate",),
     "skills": ("youbot-agent bench skills --runs 3",),
+    "perception": ("youbot-agent bench perception --json",
+                   "youbot-agent bench perception --types R20,M30 --poses 2"),
 }
 
 

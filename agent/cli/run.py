@@ -14,6 +14,7 @@ examples:
   youbot-agent run --task @reference --strategy retry-then-replan --faults moderate --seed 3
   youbot-agent run --mode kinematic --strategy rules-only --json
   youbot-agent run --out out/live --serve --port 8765   # watch it at http://127.0.0.1:8765/
+  youbot-agent run --mode kinematic --video out/episode.gif    # or .mp4 (imageio-ffmpeg)
 With --serve the page of `youbot-agent view` follows the episode live (in a process of its
 own) and stays up after the episode until Ctrl-C; --serve-wait S holds the episode up to S
 seconds until a page is watching.
@@ -72,6 +73,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
                         help="list the strategies and exit")
+    parser.add_argument("--video", type=Path, default=None, metavar="FILE",
+                        help="record the episode from a fixed overhead camera (.gif or .mp4; "
+                             "one frame per sim second, slow)")
     parser.add_argument("--serve", action="store_true",
                         help="serve the live viewer page while the episode runs")
     parser.add_argument("--port", type=types.port, default=8765,
@@ -80,6 +84,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="viewer address (default 127.0.0.1: this machine only)")
     parser.add_argument("--serve-wait", type=types.seconds, default=None, metavar="S",
                         help="with --serve: wait up to S seconds for a page before starting")
+    parser.add_argument("--pace", type=types.seconds, default=None, metavar="X",
+                        help="at most X sim seconds per wall second, e.g. 20 to watch a "
+                             "kinematic episode live (default: as fast as it runs); changes "
+                             "nothing in the trace but the wall-clock fields")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -172,9 +180,12 @@ def _play(args: argparse.Namespace) -> int:
         if args.planner_config else {}
     if args.wall_limit is not None:
         extra["wall_limit_s"] = args.wall_limit
+    if args.pace is not None:
+        extra["pace"] = args.pace
     config = EpisodeConfig(task=args.task, arena=args.arena, strategy=args.strategy,
                            faults=args.faults, seed=args.seed, mode=args.mode, gui=args.gui,
-                           out=args.out, budget_s=args.budget, experience=experience, **extra)
+                           out=args.out, budget_s=args.budget, video=args.video,
+                           experience=experience, **extra)
 
     def progress(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
