@@ -33,6 +33,7 @@ function role(root, name) { return root.querySelector(`[data-role="${name}"]`); 
 function fill(node, ...kids) { if (node) { node.replaceChildren(...kids.flat().filter(Boolean)); } }
 function row(cells, cls) { return el("tr", { class: cls }, cells.map((c) => el("td", {}, c))); }
 function head(cells) { return el("tr", {}, cells.map((c) => el("th", {}, c))); }
+function factNumber(id) { return Number(id.slice(id.lastIndexOf("-") + 1)) || 0; }
 function fmt(x, d = 1) { return x === null || x === undefined ? "" : Number(x).toFixed(d); }
 function fileUrl(trace, rel) {
   const folder = view.site.traces[trace].folder;
@@ -307,9 +308,26 @@ function startLive() {
     document.body.dataset.liveUpdates = String(view.liveUpdates);
     if (!s.finished || view.liveUpdates > 1) badge.hidden = s.finished;
     const follow = document.getElementById("follow").checked && view.playing === null;
-    if (s.too_large) { if (follow) loadStep(s.step); return; }
-    if (follow) show(s);
-    else document.getElementById("slider").max = String(s.last_step);
+    if (s.too_large) { view.liveFacts = null; if (follow) loadStep(s.step); return; }
+    // The first message has the whole fact list, later ones what changed.
+    if (s.facts) view.liveFacts = new Map(s.facts);
+    else if (s.facts_delta && view.liveFacts) {
+      for (const [id, text] of s.facts_delta.set) view.liveFacts.set(id, text);
+      for (const id of s.facts_delta.del) view.liveFacts.delete(id);
+    }
+    if (view.liveFacts) {
+      s.facts = [...view.liveFacts.entries()].sort((a, b) => factNumber(a[0]) - factNumber(b[0]));
+    }
+    if (!follow) { document.getElementById("slider").max = String(s.last_step); return; }
+    // Draw at most every 500 ms while live (the newest state wins), so a watching page
+    // costs the machine, and so the episode, little.
+    view.latest = s;
+    if (view.drawTimer === null || view.drawTimer === undefined) {
+      const wait = Math.max(0, 500 - (Date.now() - (view.drawnAt || 0)));
+      view.drawTimer = setTimeout(() => {
+        view.drawTimer = null; view.drawnAt = Date.now(); show(view.latest);
+      }, s.finished ? 0 : wait);
+    }
   });
   source.addEventListener("finished", () => { source.close(); badge.hidden = true; document.body.dataset.finished = "1"; });
   source.onerror = () => { source.close(); };
