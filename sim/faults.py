@@ -27,13 +27,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pybullet as p
 
 from domains.errors import ConfigError, SimError
 from domains.yaml_files import load_yaml, user_file
 from sim import model as m
-from sim import scene
-from sim.placement import table_poses
+
+# FaultInjector imports pybullet, sim.scene and sim.placement where it uses them: the
+# profiles and the sampler load without pybullet (whose import prints a banner the
+# command line must not show before it has checked its arguments).
 
 KINDS = ("perception_miss", "misclassification", "pose_noise", "grasp_slip",
          "platform_drop", "blocked_path", "object_moved")
@@ -356,6 +357,8 @@ class FaultInjector:
             else:
                 self._slip = (name, travel, tcp, acc)
         if w.obstacles and w.obstacles[0][1] <= w.time:
+            import pybullet as p
+
             body, _ = w.obstacles.pop(0)
             p.removeBody(body, physicsClientId=w.client)
         crossed = w.steps // CHECK_PERIOD > before // CHECK_PERIOD
@@ -400,6 +403,10 @@ class FaultInjector:
                                  if self._drop_hazard > 0.0 else math.inf)
 
     def _drop_off_platform(self, name: str) -> None:
+        import pybullet as p
+
+        from sim import scene
+
         w = self.world
         del self._drops[name]
         del self._drop_left[name]
@@ -417,6 +424,8 @@ class FaultInjector:
 
     def on_path(self, path: list[tuple[float, float]]) -> None:
         """The base starts a new path: maybe an obstacle on it, maybe an object moved."""
+        from sim import scene
+
         w = self.world
         goal = place_near(w.arena, path[-1]) or f"({path[-1][0]:.2f}, {path[-1][1]:.2f})"
         hit, where = self.sampler.blocked_path(goal)
@@ -430,6 +439,11 @@ class FaultInjector:
         self._object_moved(path, goal)
 
     def _object_moved(self, path: list[tuple[float, float]], goal_key: str) -> None:
+        import pybullet as p
+
+        from sim import scene
+        from sim.placement import table_poses
+
         w = self.world
         here = place_near(w.arena, path[0])
         goal = place_near(w.arena, path[-1])
