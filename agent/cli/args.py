@@ -65,11 +65,19 @@ def port(text: str) -> int:
 
 def seconds(text: str) -> float:
     """A finite number of seconds > 0."""
+    return _positive(text, "a number of seconds")
+
+
+def ratio(text: str) -> float:
+    """A finite number > 0 that is not a time (e.g. sim seconds per wall second)."""
+    return _positive(text, "a number")
+
+
+def _positive(text: str, what: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {_quoted(text)}") \
-            from None
+        raise argparse.ArgumentTypeError(f"expected {what}, got {_quoted(text)}") from None
     if not math.isfinite(value) or value <= 0:
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {_quoted(text)}")
     return value

@@ -84,7 +84,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="viewer address (default 127.0.0.1: this machine only)")
     parser.add_argument("--serve-wait", type=types.seconds, default=None, metavar="S",
                         help="with --serve: wait up to S seconds for a page before starting")
-    parser.add_argument("--pace", type=types.seconds, default=None, metavar="X",
+    parser.add_argument("--pace", type=types.ratio, default=None, metavar="X",
                         help="at most X sim seconds per wall second, e.g. 20 to watch a "
                              "kinematic episode live (default: as fast as it runs); changes "
                              "nothing in the trace but the wall-clock fields")
