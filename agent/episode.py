@@ -304,6 +304,20 @@ class Episode:
         if self.trace is not None and self._poses.due(x, y, theta):
             self.trace.emit("pose", **pose_fields(self.world))
 
+    def _trace_jump(self) -> int | None:
+        """The longest kinematic jump while a trace is written and the base drives: 0.1 s
+        along a track; where the base's law is stepped, up to the step at which the pose
+        is next looked at (the samples of one step at a time). None: no limit."""
+        world = self.world
+        if self.trace is None or not world.base.status.running:
+            return None
+        if not world.base.stepped():
+            return TRACE_JUMP_STEPS
+        k = 1
+        while k < TRACE_JUMP_STEPS and (world.steps + k) * world.dt < self._pose_due_s:
+            k += 1
+        return k
+
     def _emit_task_goals(self) -> None:
         rows = task_goal_rows(self.executive.gateway)
         if rows != self._task_goals:
@@ -442,10 +456,9 @@ class Episode:
                 if self.world.time >= cfg.budget_s:
                     return "TIMEOUT"
                 return f"wall-clock limit of {cfg.wall_limit_s:g} s reached"
-            tracing = self.trace is not None and self.world.base.status.running
             # kinematic jumps stay short while the trace samples the path being driven
             advance_world(self.world, running[1] if running else None, cfg.budget_s,
-                          TRACE_JUMP_STEPS if tracing else None)
+                          self._trace_jump())
             if self.trace is not None:
                 self.trace.sim_time_s = self.world.time
                 self._sample_pose()

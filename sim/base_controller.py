@@ -16,10 +16,12 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable
+from typing import ClassVar
 
 import numpy as np
 import pybullet as p
 
+from domains.errors import SimError
 from sim import model as m
 from sim.angles import wrap
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
@@ -51,6 +53,8 @@ TRACK_CHECK_RAD = 0.05  # ... and this often while turning
 # the blocked scan's reach (laser offset + BLOCK_SCAN_RANGE) + BLOCK_RANGE + an object's size.
 NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
+CLEAR_SLACK = 0.10  # m added to the footprint's reach before a pose is sure to be free
+OBSTACLE_REACH = 0.25  # m: at least an obstacle's half diagonal (sim.scene.spawn_obstacle)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
 
@@ -146,6 +150,53 @@ class Footprint:
         return all(self.free(x, y, th + delta * k / n) for k in range(n + 1))
 
 
+class Clearance:
+    """Distances from the arena's walls and tables, for skipping collision tests.
+
+    `clear(x, y)`: the base footprint centred at (x, y) is, at every heading, farther
+    than CLEAR_SLACK from every wall and table box (2-D, so any height): the distance
+    at the nearest cell centre (exact point-to-box distance, computed once per arena),
+    less half a cell diagonal (distance changes at most as fast as the point moves),
+    exceeds the footprint's half diagonal plus the slack."""
+
+    _cache: ClassVar[dict[tuple, Clearance]] = {}
+
+    def __init__(self, boxes: tuple, bounds: tuple, resolution: float) -> None:
+        x0, y0, x1, y1 = bounds
+        self.origin, self.res = (x0, y0), resolution
+        cols = math.ceil((x1 - x0) / resolution)
+        rows = math.ceil((y1 - y0) / resolution)
+        gx, gy = np.meshgrid(x0 + (np.arange(cols) + 0.5) * resolution,
+                             y0 + (np.arange(rows) + 0.5) * resolution)
+        dist = np.full((rows, cols), np.inf)
+        for cx, cy, sx, sy, yaw in boxes:
+            c, s = math.cos(yaw), math.sin(yaw)
+            du = np.maximum(np.abs(c * (gx - cx) + s * (gy - cy)) - sx / 2.0, 0.0)
+            dv = np.maximum(np.abs(-s * (gx - cx) + c * (gy - cy)) - sy / 2.0, 0.0)
+            dist = np.minimum(dist, np.hypot(du, dv))
+        self.reach = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2) + CLEAR_SLACK
+        self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
+        self._shape = (rows, cols)
+
+    @classmethod
+    def of(cls, arena) -> Clearance:
+        """The table of an arena (cached by its boxes)."""
+        boxes = tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls) + tuple(
+            (t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values())
+        key = (boxes, tuple(arena.bounds), arena.resolution)
+        if key not in cls._cache:
+            cls._cache[key] = cls(boxes, tuple(arena.bounds), arena.resolution)
+        return cls._cache[key]
+
+    def clear(self, x: float, y: float) -> bool:
+        """See the class docstring (outside the table: False)."""
+        col = math.floor((x - self.origin[0]) / self.res)
+        row = math.floor((y - self.origin[1]) / self.res)
+        if not (0 <= row < self._shape[0] and 0 <= col < self._shape[1]):
+            return False
+        return self._free[row][col]
+
+
 class BaseController:
     """Drives the base along grid paths; ticked by the World once per step."""
 
@@ -175,6 +226,9 @@ class BaseController:
         self._track: list[tuple[float, float, float, float, Control]] | None = None
         self._track_steps = 0
         self._track_d0 = 0.0
+        self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
+        self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
+        self._clearance: Clearance | None = None
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
@@ -198,6 +252,7 @@ class BaseController:
             path = grid_path(arena, (sx, sy), (x, y), inflate)
         self.goal = (float(x), float(y), float(theta))
         self._vel_cmd = None
+        self._ahead = 0
         if not path:
             self.path = []
             self.status = Control(FAILED, "NO_PATH")
@@ -230,6 +285,7 @@ class BaseController:
         self.path = []
         self._vel_cmd = (float(vx), float(vy), float(wz), float(duration))
         self._track = None
+        self._ahead = 0
         self._elapsed = 0.0
         self.status = Control(RUNNING)
         return self.status
@@ -239,6 +295,7 @@ class BaseController:
         self._vel = [0.0, 0.0, 0.0]
         self._vel_cmd = None
         self._track = None
+        self._ahead = 0
         self.goal = None
         self._apply(_ZERO, self.world.dt)
         self.status = Control(IDLE)
@@ -246,6 +303,13 @@ class BaseController:
     # --- tick ---------------------------------------------------------------------------
     def update(self, dt: float) -> Control:
         """Advance the running command by one step of dt seconds."""
+        if self._ahead:
+            # `run_ahead` already stepped the law over this update's steps
+            if round(dt / self.world.dt) != self._ahead:
+                raise SimError(f"base update over {dt / self.world.dt:g} steps after "
+                               f"running {self._ahead} ahead")
+            self._ahead = 0
+            return self.status
         if self.status.state != RUNNING:
             if self.world.mode == "dynamic" and not self._parked:
                 self._apply(_ZERO, dt)
@@ -350,6 +414,8 @@ class BaseController:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
+        if speed > 1e-6 and self._sensed is not None:  # running ahead: the laser needs
+            self.robot.set_base_pose(*self._sensed)      # the pose stepping would have
         seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += dt * LASER_PERIOD
@@ -428,21 +494,33 @@ class BaseController:
                                         force=f, physicsClientId=client)
             self._last = before
             return False
-        x, y, th = robot.base_pose()
+        x, y, th = self._pose()
         if not any(vel):
             return False
         nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
-        robot.set_base_pose(nx, ny, nth)
-        if self.world.base_in_collision():
-            robot.set_base_pose(x, y, th)
-            self._vel = [0.0, 0.0, 0.0]
-            return True
+        sensed = self._sensed is not None
+        # Running ahead, pybullet tests only poses the arena could touch (`Clearance`).
+        if not sensed or not self._clear_at(nx, ny):
+            robot.set_base_pose(nx, ny, nth)
+            if self.world.base_in_collision():
+                robot.set_base_pose(x, y, th)
+                if sensed:
+                    self._sensed = [x, y, th]
+                self._vel = [0.0, 0.0, 0.0]
+                return True
+        if sensed:
+            self._sensed = [nx, ny, nth]
         self.distance_m += math.hypot(nx - x, ny - y)
         return False
 
     # --- kinematic tracks -------------------------------------------------------------
     def _pose(self) -> tuple[float, float, float]:
-        return tuple(self._virtual) if self._virtual is not None else self.robot.base_pose()
+        if self._virtual is not None:
+            return tuple(self._virtual)
+        if self._sensed is not None:  # what robot.base_pose() reads back after stepping
+            x, y, th = self._sensed
+            return x, y, math.atan2(math.sin(th), math.cos(th))
+        return self.robot.base_pose()
 
     def _trackable(self) -> bool:
         """Kinematic mode drives a precomputed track (see `_plan_track`)."""
@@ -551,6 +629,54 @@ class BaseController:
             vel, self._idx, self._phase, self._elapsed = law
             self._vel = list(vel)
         return self.status
+
+    def stepped(self) -> bool:
+        """Kinematic mode, a command running without a track: the law is stepped at 240 Hz
+        (near something unmapped, after a hand-over, short velocity moves)."""
+        return (self.world.mode == "kinematic" and self.status.state == RUNNING
+                and self._track is None)
+
+    def run_ahead(self, limit: int, drop_at: float | None = None) -> int:
+        """Kinematic mode, the law stepped: step it now, up to `limit` steps, exactly as
+        `update(dt)` once per step would, and stop after the step whose status is no
+        longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
+        steps returned only takes the result (the World moves the rest over them then).
+        The pose stays in Python: pybullet sees it at every laser check, at every step the
+        arena could touch the footprint (`Clearance`), and at the end."""
+        if not self.stepped() or limit < 1:
+            return 0
+        start = self.robot.base_pose()
+        states = p.getJointStates(self.robot.body, self.robot.base_joints,
+                                  physicsClientId=self.world.client)
+        raw = [start[0], start[1], states[2][0]]
+        self._sensed = list(raw)
+        if self._clearance is None:
+            self._clearance = Clearance.of(self.world.arena)
+        self._near = [tuple(self.world.body_position(b)[:2])
+                      for b in self.world.obstacle_bodies()]
+        dt, steps = self.world.dt, 0
+        try:
+            while steps < limit:
+                self.update(dt)
+                steps += 1
+                if self.status.state != RUNNING or (
+                        drop_at is not None and self.distance_m >= drop_at):
+                    break
+        finally:
+            pose, self._sensed = self._sensed, None
+            if pose != raw:
+                self.robot.set_base_pose(*pose)
+        self._ahead = steps
+        return steps
+
+    def _clear_at(self, x: float, y: float) -> bool:
+        """Whether the footprint centred at (x, y), at any heading, surely touches no wall,
+        table or obstacle (so pybullet's test would find nothing)."""
+        assert self._clearance is not None
+        if not self._clearance.clear(x, y):
+            return False
+        reach = self._clearance.reach + OBSTACLE_REACH
+        return all(math.hypot(x - ox, y - oy) > reach for ox, oy in self._near)
 
     def steps_left(self) -> int | None:
         """Kinematic mode: steps until the running command may change its status (a track's

@@ -39,7 +39,7 @@ from sim import scene
 from sim.arm import FOLDED, ArmController
 from sim.base_controller import BaseController
 from sim.control import IDLE, Control
-from sim.faults import FaultInjector, FaultProfile, FaultSampler, load_profile
+from sim.faults import CHECK_PERIOD, FaultInjector, FaultProfile, FaultSampler, load_profile
 from sim.gripper import Gripper
 from sim.monitors import GraspMonitor, Laser, Odometry, PlatformMonitor
 from sim.perception import Perception
@@ -220,11 +220,13 @@ class World:
         if self.mode != "kinematic":
             self.step()
             return 1
-        lefts = [k for k in (self.base.steps_left(), self.arm.steps_left(),
-                             self.gripper.steps_left()) if k is not None]
-        n = min(lefts) if lefts else max(1, idle_steps)
-        if self.injector.slip_pending and self.gripper.holding is not None:
-            n = min(n, SLIP_STEPS)
+        stepped = self.base.stepped()
+        lefts = [k for k in (None if stepped else self.base.steps_left(),
+                             self.arm.steps_left(), self.gripper.steps_left()) if k is not None]
+        n = min(lefts) if lefts else (1 << 30 if stepped else max(1, idle_steps))
+        slipping = self.injector.slip_pending and self.gripper.holding is not None
+        if slipping:
+            n = min(n, 1 if stepped else SLIP_STEPS)
         if self.obstacles:
             n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
         drop_at = self.injector.next_drop_distance()
@@ -233,6 +235,11 @@ class World:
             if k is not None:
                 n = min(n, k)
         n = max(1, min(n, max_steps))
+        if stepped:
+            # The law stepped at 240 Hz runs ahead over the jump, one step at a time, up to
+            # the next 10 Hz platform check, and stops where its status changes or a drop
+            # is due: the same steps, the same world, as one advance() per step.
+            n = self.base.run_ahead(min(n, CHECK_PERIOD - self.steps % CHECK_PERIOD), drop_at)
         dt = n * self.dt
         self.base.update(dt)
         self.arm.update(dt)

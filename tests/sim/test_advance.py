@@ -65,7 +65,8 @@ def test_base_track_matches_the_stepped_law(monkeypatch):
     assert math.dist(pose_t[:2], pose_s[:2]) < 2 * bc.POS_TOL
     assert abs(time_t - time_s) / time_s < 0.03
     assert abs(dist_t - dist_s) / dist_s < 0.03
-    assert ticks_t == 1 and ticks_s > 1000
+    # the stepped law runs ahead up to each 10 Hz platform check (24 steps)
+    assert ticks_t == 1 and ticks_s > 1000 / 24
 
 
 def test_track_stops_at_a_collision(monkeypatch):
@@ -115,8 +116,68 @@ def test_near_an_obstacle_the_track_hands_over_to_the_stepped_law():
         assert w.base._phase == last[5][2] and w.base._idx == last[5][1]
 
 
+def _stepped_run(monkeypatch, one_step: bool, setup) -> tuple:
+    """Drive with the law stepped (no track): run ahead (the default) or, with `one_step`,
+    one advance() per step with every pybullet test (the way before run-ahead)."""
+    with monkeypatch.context() as mp:
+        mp.setattr(bc.BaseController, "_trackable", lambda self: False)
+        if one_step:
+            mp.setattr(bc.BaseController, "stepped", lambda self: False)
+        with World(mode="kinematic", seed=2) as w:
+            setup(w)
+            ticks = _ticks_until_idle(w, jump=True, cap=20_000)
+            return (w.state_hash(), w.steps, w.base.distance_m, w.base.status, ticks)
+
+
+@pytest.mark.parametrize("case", ["free", "blocked", "collision"])
+def test_running_ahead_is_stepping_one_step_at_a_time(monkeypatch, case):
+    """The stepped law run ahead gives bit for bit the states, times, distance and status
+    that one step per advance() gives: on a free route, against an obstacle on the path
+    (the laser stops it: BLOCKED) and a velocity move into a table (each colliding step
+    is undone, the move ends DONE where the table stopped it)."""
+    from sim import scene
+
+    def setup(w: World) -> None:
+        if case == "collision":
+            w.base.command_velocity(0.4, 0.0, 0.0, 30.0)
+            return
+        if case == "blocked":
+            w.base.command_place("S3")
+            mx, my = w.base.path[len(w.base.path) // 2]
+            w.base.stop()
+            w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+        w.base.command_place("S3")
+
+    ahead = _stepped_run(monkeypatch, False, setup)
+    steps = _stepped_run(monkeypatch, True, setup)
+    assert ahead[:4] == steps[:4]
+    assert ahead[3].state == ("FAILED" if case == "blocked" else "DONE")
+    if case == "blocked":
+        assert ahead[3].reason == "BLOCKED"
+    if case == "collision":
+        assert ahead[2] < 0.4 * 30.0 - 5.0  # the table stopped it
+    assert ahead[4] * 10 < steps[4]
+
+
 @pytest.mark.parametrize("n", [1, 50])
 def test_dynamic_mode_advance_is_one_step(n):
     with World(mode="dynamic", seed=1) as w:
         w.arm.command_config("look_at_workspace")
         assert w.advance(n) == 1 and w.steps == 1
+
+
+def test_clearance_only_clears_poses_pybullet_finds_free():
+    """Where `Clearance` says the footprint is surely free, pybullet's collision test finds
+    nothing at any heading; and it does clear most of the open floor."""
+    rng = np.random.default_rng(5)
+    with World(mode="kinematic", seed=2) as w:
+        clearance = bc.Clearance.of(w.arena)
+        x0, y0, x1, y1 = w.arena.bounds
+        cleared = 0
+        for x, y, th in zip(rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000),
+                            rng.uniform(-math.pi, math.pi, 3000), strict=True):
+            if clearance.clear(float(x), float(y)):
+                cleared += 1
+                w.robot.set_base_pose(float(x), float(y), float(th))
+                assert not w.base_in_collision(), (x, y, th)
+        assert cleared > 600  # a third of the arena is open floor
