@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections import OrderedDict
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
@@ -150,6 +152,34 @@ class Footprint:
         return all(self.free(x, y, th + delta * k / n) for k in range(n + 1))
 
 
+ROUTE_MEMO = 96  # kinematic routes kept per process (see `BaseController.command_goto`)
+
+
+@dataclass(eq=False)
+class _Route:
+    """A command's path, heading schedule (`BaseController._schedule`) and law run ahead."""
+
+    path: tuple[tuple[float, float], ...]
+    samples: list = field(default_factory=list)
+    headings: list = field(default_factory=list)
+    turns: list = field(default_factory=list)
+    rest: list = field(default_factory=list)
+    to_stop: list = field(default_factory=list)
+    heading_plan_ok: bool = False
+    length: float = 0.0
+    law: tuple[list[tuple], list[float]] | None = None
+
+
+_ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
+
+
+def _arena_key(arena) -> tuple:
+    """What a route and the clearance depend on in an arena: its boxes, bounds, grid."""
+    return (tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls)
+            + tuple((t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values()),
+            tuple(arena.bounds), arena.resolution, arena.robot)
+
+
 class Clearance:
     """Distances from the arena's walls and tables, for skipping collision tests.
 
@@ -181,11 +211,9 @@ class Clearance:
     @classmethod
     def of(cls, arena) -> Clearance:
         """The table of an arena (cached by its boxes)."""
-        boxes = tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls) + tuple(
-            (t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values())
-        key = (boxes, tuple(arena.bounds), arena.resolution)
+        key = _arena_key(arena)
         if key not in cls._cache:
-            cls._cache[key] = cls(boxes, tuple(arena.bounds), arena.resolution)
+            cls._cache[key] = cls(key[0], key[1], key[2])
         return cls._cache[key]
 
     def clear(self, x: float, y: float) -> bool:
@@ -228,16 +256,67 @@ class BaseController:
         self._track_d0 = 0.0
         self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
         self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
+        self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
         self._clearance: Clearance | None = None
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
         """Plan a path to (x, y) and drive it, ending at heading theta. `resume` marks a
         new attempt at the same goal (after waiting for a blocked path): it is not a new
-        base goal, so the per-goal faults are not drawn again."""
+        base goal, so the per-goal faults are not drawn again.
+
+        Kinematic mode keeps the route (path, heading schedule, the law run ahead) of the
+        last ROUTE_MEMO commands per process, by exact start pose, velocity and goal: a
+        sweep drives the same legs from the same poses again and again."""
+        start = self.robot.base_pose()
+        goal = (float(x), float(y), float(theta))
+        key = None
+        if self.world.mode == "kinematic":
+            key = (_arena_key(self.world.arena), start, tuple(self._vel), goal)
+        route = _ROUTES.get(key) if key is not None else None
+        if route is None:
+            route = self._route(start, goal)
+            if key is not None:
+                _ROUTES[key] = route
+                while len(_ROUTES) > ROUTE_MEMO:
+                    _ROUTES.popitem(last=False)
+        else:
+            _ROUTES.move_to_end(key)
+        self.goal = goal
+        self._vel_cmd = None
+        self._ahead = 0
+        if not route.path:
+            self.path = []
+            self.status = Control(FAILED, "NO_PATH")
+            return self.status
+        self.path = list(route.path)
+        self._samples, self._headings, self._turns = route.samples, route.headings, route.turns
+        self._rest, self._to_stop = route.rest, route.to_stop
+        self.heading_plan_ok = route.heading_plan_ok
+        self._length = route.length
+        self._idx = 1 if len(self._samples) > 1 else 0
+        self._phase = "follow"
+        self._heading = None
+        self._elapsed = 0.0
+        self._blocked_for = 0.0
+        self._budget = 20.0 + 3.0 * self._length / m.BASE_NAV_SPEED
+        self._track = None
+        self.status = Control(RUNNING, progress=0.0)
+        if self.on_path is not None and not resume:
+            self.on_path(self.path)
+        if self._trackable():
+            if route.law is None:
+                route.law = self._run_law()
+            self._plan_track(route.law)
+        return self.status
+
+    def _route(self, start: tuple[float, float, float],
+               goal: tuple[float, float, float]) -> _Route:
+        """The grid path from `start` to `goal` and its heading schedule (no path: empty)."""
         from domains.navgraph import grid_path
 
-        sx, sy, _ = self.robot.base_pose()
+        sx, sy, sth = start
+        x, y, theta = goal
         arena = self.world.arena
         inflate = arena.robot.inflate
         # Approach the goal straight along its heading from PRE_GOAL behind it, so that the
@@ -250,29 +329,12 @@ class BaseController:
                 path = [*path, (x, y)]
         if not path:
             path = grid_path(arena, (sx, sy), (x, y), inflate)
-        self.goal = (float(x), float(y), float(theta))
-        self._vel_cmd = None
-        self._ahead = 0
         if not path:
-            self.path = []
-            self.status = Control(FAILED, "NO_PATH")
-            return self.status
-        self.path = [(float(a), float(b)) for a, b in path]
-        self._schedule(self.robot.base_pose()[2], float(theta))
-        self._length = sum(math.dist(a, b) for a, b in zip(self.path, self.path[1:], strict=False))
-        self._idx = 1 if len(self._samples) > 1 else 0
-        self._phase = "follow"
-        self._heading = None
-        self._elapsed = 0.0
-        self._blocked_for = 0.0
-        self._budget = 20.0 + 3.0 * self._length / m.BASE_NAV_SPEED
-        self._track = None
-        self.status = Control(RUNNING, progress=0.0)
-        if self.on_path is not None and not resume:
-            self.on_path(self.path)
-        if self._trackable():
-            self._plan_track()
-        return self.status
+            return _Route(())
+        path = [(float(a), float(b)) for a, b in path]
+        route = _Route(tuple(path), *self._schedule(path, sth, theta))
+        route.length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+        return route
 
     def command_place(self, name: str, resume: bool = False) -> Control:
         """Drive to a named place's navigation pose (`resume`: see `command_goto`)."""
@@ -360,27 +422,29 @@ class BaseController:
         return self.status
 
     # --- internals ----------------------------------------------------------------------
-    def _schedule(self, start_heading: float, goal_heading: float) -> None:
-        """Dense samples of the path, the heading of each leg, distances to the next stop."""
-        pts = resample(self.path)
+    def _schedule(self, path: list[tuple[float, float]], start_heading: float,
+                  goal_heading: float) -> tuple[list, list, list, list, list, bool]:
+        """Dense samples of the path, the heading of each leg, which samples turn, path
+        length after each, distances to the next stop; whether the heading plan held."""
+        pts = resample(path)
         hs = plan_headings(self._footprint, pts, start_heading, goal_heading)
-        self.heading_plan_ok = hs is not None
+        plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]
             hs.append(goal_heading)
-        self._samples, self._headings = pts, hs
-        self._turns = [k > 0 and abs(wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
+        turns = [k > 0 and abs(wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
         n = len(pts)
         # rest[k]: path length after point k; to_stop[k]: from point k to the next turn point.
-        self._rest = [0.0] * n
-        self._to_stop = [0.0] * n
+        rest = [0.0] * n
+        to_stop = [0.0] * n
         for k in range(n - 2, -1, -1):
             seg = math.dist(pts[k], pts[k + 1])
-            self._rest[k] = self._rest[k + 1] + seg
+            rest[k] = rest[k + 1] + seg
             turns_next = k + 1 == n - 1 or abs(wrap(hs[k + 1] - hs[k])) > 1e-6
-            self._to_stop[k] = seg + (0.0 if turns_next else self._to_stop[k + 1])
+            to_stop[k] = seg + (0.0 if turns_next else to_stop[k + 1])
         # Driving towards point k, the next stop is to_stop[k] beyond it (0 if k turns).
-        self._to_stop = [*self._to_stop[1:], 0.0] if n > 1 else [0.0]
+        to_stop = [*to_stop[1:], 0.0] if n > 1 else [0.0]
+        return pts, hs, turns, rest, to_stop, plan_ok
 
     def _follow(self, x: float, y: float, th: float) -> tuple[list[float], float]:
         pts, hs = self._samples, self._headings
@@ -484,7 +548,8 @@ class BaseController:
                 x, y, th = self._virtual
                 nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
                 self._virtual = [nx, ny, math.atan2(math.sin(nth), math.cos(nth))]
-                self.distance_m += math.hypot(nx - x, ny - y)
+                self._moved = math.hypot(nx - x, ny - y)
+                self.distance_m += self._moved
             return False
         if self.world.mode == "dynamic":
             before = robot.base_pose()
@@ -538,33 +603,48 @@ class BaseController:
                 out.append((px, py))
         return out
 
-    def _plan_track(self) -> None:
+    def _run_law(self) -> tuple[list[tuple], list[float]]:
         """Run this command's control law ahead at 60 Hz on a virtual pose (the same law,
-        no pybullet), test the footprint along the result, and keep the poses: `update`
-        then only looks the pose up, and `steps_left` says when the command ends."""
+        no pybullet) until it ends: per row (x, y, th, status, law state) and the distance
+        it added (the distances are summed from the odometer of each command)."""
         saved_vel, d0 = self._vel, self.distance_m
-        start = self.robot.base_pose()
-        self._virtual = list(start)
+        self._virtual = list(self.robot.base_pose())
         dt = TRACK_STEPS * self.world.dt
         rows: list[tuple] = []
+        moved: list[float] = []
         try:
             while self.status.state == RUNNING:
+                self._moved = 0.0
                 self.update(dt)
                 x, y, th = self._virtual
                 law = (list(self._vel), self._idx, self._phase, self._elapsed)
-                rows.append((x, y, th, self.distance_m - d0, self.status, law))
+                rows.append((x, y, th, self.status, law))
+                moved.append(self._moved)
         finally:
             self._virtual = None
+            self._vel, self.distance_m = saved_vel, d0
+        return rows, moved
+
+    def _plan_track(self, law: tuple[list[tuple], list[float]]) -> None:
+        """The track of this command from its law run ahead (`_run_law`): the footprint
+        tested along it, cut where something unmapped is near; `update` then only looks the
+        pose up, and `steps_left` says when the command ends."""
+        d0 = self.distance_m
+        start = self.robot.base_pose()
+        rows: list[tuple] = []
+        odometer = d0
+        for (x, y, th, status, state), step in zip(*law, strict=True):
+            odometer += step  # as the law adds each step to the odometer
+            rows.append((x, y, th, odometer - d0, status, state))
         # Near anything unmapped the laser could see, the law is stepped with its laser
         # from the row before (the track ends RUNNING there and hands its state over).
         near = self._first_near(rows, self._unmapped())
         if near is not None:
             rows = rows[:near]
             if rows:
-                x, y, th, dist, status, law = rows[-1]
-                rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), law)
+                x, y, th, dist, status, state = rows[-1]
+                rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), state)
         rows = self._clear_rows(start, rows)
-        self._vel, self.distance_m = saved_vel, d0
         self._elapsed = 0.0
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
