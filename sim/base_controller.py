@@ -57,6 +57,9 @@ NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
 CLEAR_SLACK = 0.10  # m added to the footprint's reach before a pose is sure to be free
 OBSTACLE_REACH = 0.25  # m: at least an obstacle's half diagonal (sim.scene.spawn_obstacle)
+_HALF_DIAG = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2)
+# farthest from the base centre a point the blocked check counts can be (`_out_of_sight`)
+SIGHT_M = math.hypot(_HALF_DIAG + BLOCK_RANGE, _HALF_DIAG)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
 
@@ -478,8 +481,11 @@ class BaseController:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
-        if speed > 1e-6 and self._sensed is not None:  # running ahead: the laser needs
-            self.robot.set_base_pose(*self._sensed)      # the pose stepping would have
+        if speed > 1e-6 and self._sensed is not None:  # running ahead
+            if self._out_of_sight():
+                speed = 0.0  # nothing the check could count is near: it finds nothing
+            else:  # the laser needs the pose stepping would have
+                self.robot.set_base_pose(*self._sensed)
         seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += dt * LASER_PERIOD
@@ -734,6 +740,7 @@ class BaseController:
             self._clearance = Clearance.of(self.world.arena)
         self._near = [tuple(self.world.body_position(b)[:2])
                       for b in self.world.obstacle_bodies()]
+        self._seeable = self._in_laser_plane()
         dt, steps = self.world.dt, 0
         try:
             while steps < limit:
@@ -748,6 +755,31 @@ class BaseController:
                 self.robot.set_base_pose(*pose)
         self._ahead = steps
         return steps
+
+    def _in_laser_plane(self) -> list[tuple[float, float, float]]:
+        """(x, y, reach) of what the blocked check could count: obstacles, and objects
+        reaching down to the lasers' plane (not those riding on the platform or held up
+        high); reach: the farthest a counted return or proximity point on it can be from
+        the base centre while its centre is at (x, y)."""
+        w = self.world
+        out = [(x, y, OBSTACLE_REACH) for x, y in self._near]
+        plane = m.BASE_LINK_Z + m.LASER_FRONT[2] + 1e-3
+        for obj in w.objects.values():
+            low, _high = p.getAABB(obj.body, physicsClientId=w.client)
+            if low[2] < plane:
+                x, y, _ = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
+                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2))
+        return out
+
+    def _out_of_sight(self) -> bool:
+        """Running ahead: nothing the blocked check could count (`_in_laser_plane`) is
+        within its reach of the base. A counted laser return lies ahead of the footprint
+        by less than BLOCK_RANGE and beside it by less than its half width, so within
+        SIGHT_M of the centre; a proximity point lies within BLOCK_RANGE of the box."""
+        assert self._sensed is not None
+        x, y = self._sensed[0], self._sensed[1]
+        return all(math.hypot(x - ox, y - oy) > SIGHT_M + reach + CLEAR_SLACK
+                   for ox, oy, reach in self._seeable)
 
     def _clear_at(self, x: float, y: float) -> bool:
         """Whether the footprint centred at (x, y), at any heading, surely touches no wall,

@@ -227,6 +227,8 @@ class World:
         slipping = self.injector.slip_pending and self.gripper.holding is not None
         if slipping:
             n = min(n, 1 if stepped else SLIP_STEPS)
+        if stepped and (self.arm.status.running or self.gripper.status.running):
+            n = 1  # what the laser sees may move step by step: no running ahead
         if self.obstacles:
             n = min(n, max(1, math.ceil((self.obstacles[0][1] - self.time) / self.dt - 1e-9)))
         drop_at = self.injector.next_drop_distance()

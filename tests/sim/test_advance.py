@@ -181,3 +181,28 @@ def test_clearance_only_clears_poses_pybullet_finds_free():
                 w.robot.set_base_pose(float(x), float(y), float(th))
                 assert not w.base_in_collision(), (x, y, th)
         assert cleared > 600  # a third of the arena is open floor
+
+
+def test_a_kept_route_gives_the_track_a_fresh_plan_gives(monkeypatch):
+    """The second command from the same pose to the same goal reuses the route (no new
+    path search) and gets the very track a fresh plan gives, its distances summed from
+    this command's own odometer."""
+    monkeypatch.setattr(bc, "_ROUTES", type(bc._ROUTES)())
+
+    def track(odometer: float) -> list:
+        with World(mode="kinematic", seed=2) as w:
+            w.base.distance_m = odometer
+            w.base.command_place("S3")
+            return list(w.base._track)
+
+    first = track(0.0)
+    monkeypatch.setattr(bc, "_ROUTES", type(bc._ROUTES)())
+    fresh = track(1.2345678)
+    assert len(bc._ROUTES) == 1
+
+    def no_search(*_args):
+        raise AssertionError("the kept route was not used")
+
+    monkeypatch.setattr(bc.BaseController, "_route", no_search)
+    kept = track(1.2345678)
+    assert kept == fresh and [r[:3] for r in kept] == [r[:3] for r in first]
