@@ -164,17 +164,29 @@ def _record(src: ClpSource, top: tuple[int, str], tokens: list[str]) -> None:
         src.constructs.append(Construct(kind, tokens[1], src.path, line))
 
 
+_SCANNED: dict[tuple[str, bytes], ClpSource] = {}
+SCANS_KEPT = 128  # scans kept per process, by path and content (every episode loads the same)
+
+
 def read_clp(path: Path) -> ClpSource:
-    """Scan the file at `path`; RulesError if it cannot be read as UTF-8 text."""
+    """Scan the file at `path`; RulesError if it cannot be read as UTF-8 text. A file read
+    before with the same content gives the same (shared, not to be changed) scan."""
     try:
         raw = path.read_bytes()
+        key = (str(path), raw)
+        if key in _SCANNED:
+            return _SCANNED[key]
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise RulesError(f"{path}:{line}: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
         raise RulesError(f"{path}: cannot read rule file ({exc.strerror})") from None
-    return scan_clp(text, path)
+    source = scan_clp(text, path)
+    if len(_SCANNED) >= SCANS_KEPT:
+        _SCANNED.pop(next(iter(_SCANNED)))
+    _SCANNED[key] = source
+    return source
 
 
 class ConstructIndex:

@@ -103,9 +103,25 @@ def load_strategies(path: str | Path | None = None) -> dict[str, Strategy]:
     return out
 
 
+_REGISTRIES: dict[tuple[str, int, int], dict[str, Strategy]] = {}
+
+
 def get_strategy(name: str, path: str | Path | None = None) -> Strategy:
-    """The strategy called `name`; `ConfigError` listing the known ones otherwise."""
-    known = load_strategies(path)
+    """The strategy called `name`; `ConfigError` listing the known ones otherwise. The
+    registry is parsed once per version of its file (path, modification time, size)."""
+    path = Path(path) if path is not None else strategies_file()
+    try:
+        stat = path.stat()
+        key: tuple[str, int, int] | None = (str(path.resolve()), stat.st_mtime_ns,
+                                            stat.st_size)
+    except OSError:
+        key = None  # load_strategies says what is wrong with it
+    known = _REGISTRIES.get(key) if key is not None else None
+    if known is None:
+        known = load_strategies(path)
+        if key is not None:
+            _REGISTRIES.clear()
+            _REGISTRIES[key] = known
     if name not in known:
         raise ConfigError(f"unknown strategy {name!r}; known strategies: "
                           f"{', '.join(sorted(known))}")
