@@ -1,5 +1,5 @@
 """`python -m agent` runs the same command line as the `youbot-agent` script."""
 
-from agent.cli.main import main
+from agent.cli.entry import main
 
 raise SystemExit(main())

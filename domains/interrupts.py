@@ -19,11 +19,20 @@ entirely inside `deferred()` and its loop calls `raise_pending()` once per tick,
 safe point; signals raise asynchronously only inside `allowed()` (waiting for the
 planner). Every signal is also recorded until `consume()`, so one whose exception
 was lost is raised at the next safe point.
+`install(hold=True)` (the console script's first line, `agent.cli.entry`) starts
+with signals held: recorded only, raised nowhere until the CLI opens the command with
+`unshielded()`; after the command, they are held again, so a signal during start-up
+(imports, argument parsing) is honoured once the command can record it, and one
+after the command (printing, interpreter shutdown) changes nothing.
+A fork (subprocess, multiprocessing) never raises: inside the fork hooks an
+exception is dropped by Python ("Exception ignored in ...") and can leave the
+`logging` lock held, so a signal there is recorded and raised at the next safe point.
 Without `install()` the contexts do nothing special: default Python signal handling.
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import threading
 from collections.abc import Iterator
@@ -50,26 +59,55 @@ class _State(threading.local):
     def __init__(self) -> None:
         self.deferred = False
         self.shielded = False
+        self.forking = False
 
 
 _state = _State()
 _pending: list[int] = []  # signals received and not consumed yet
+_fork_hooks = False
 
 
 def _handler(signum: int, _frame: FrameType | None) -> None:
     _pending.append(signum)
-    if _state.deferred or _state.shielded or threading.current_thread() is not \
-            threading.main_thread():
+    if _state.deferred or _state.shielded or _state.forking or \
+            threading.current_thread() is not threading.main_thread():
         return
     raise Interrupted(signum)
 
 
-def install() -> None:
-    """Make SIGINT and SIGTERM raise `Interrupted` (main thread only; idempotent)."""
+def _fork_before() -> None:
+    _state.forking = True
+
+
+def _fork_after_parent() -> None:
+    _state.forking = False
+
+
+def _fork_after_child() -> None:
+    _state.forking = False
+    _pending.clear()  # the parent's signals are not the child's
+
+
+def install(hold: bool = False) -> None:
+    """Make SIGINT and SIGTERM raise `Interrupted` (main thread only; idempotent).
+
+    `hold`: start shielded (signals only recorded) until `unshielded()`; the console
+    script does this before importing anything else."""
+    global _fork_hooks
     if threading.current_thread() is not threading.main_thread():
         return
+    if hold:
+        _state.shielded = True
     for signum in SIGNALS:
         signal.signal(signum, _handler)
+    if not _fork_hooks:
+        import logging  # noqa: F401  (its fork hooks first: ours then run around them)
+
+        # `before` hooks run in reverse order of registration, `after` hooks in order,
+        # so the flag is set before logging takes its lock and cleared after it lets go.
+        os.register_at_fork(before=_fork_before, after_in_parent=_fork_after_parent,
+                            after_in_child=_fork_after_child)
+        _fork_hooks = True
 
 
 def pending() -> int | None:
@@ -113,6 +151,19 @@ def allowed() -> Iterator[None]:
         yield
     finally:
         _state.deferred = before
+
+
+@contextmanager
+def unshielded() -> Iterator[None]:
+    """Undo an enclosing `shielded()` (or `install(hold=True)`) inside: the CLI runs
+    the chosen command in here; a recorded signal raises at once."""
+    before = _state.shielded
+    _state.shielded = False
+    try:
+        raise_pending()
+        yield
+    finally:
+        _state.shielded = before
 
 
 @contextmanager

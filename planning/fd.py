@@ -49,6 +49,7 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+from domains import interrupts
 from domains.errors import PlanningError
 from planning.configs import PlannerConfig
 from planning.fd_child import translate
@@ -175,24 +176,40 @@ def _watch(cmd: list[str], workdir: Path, log, stdin, wall_s: float, cpu_s: int,
            memory_mb: int, start: float) -> tuple[int | None, bool, dict[Path, float]]:
     """Run `cmd`, polling for plan files; kill the group at the wall-clock deadline."""
     seen: dict[Path, float] = {}
-    proc = subprocess.Popen(cmd, cwd=workdir, stdin=stdin, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True, preexec_fn=_limits(cpu_s, memory_mb))
     deadline = start + wall_s
     killed = False
-    while True:
-        try:
-            proc.wait(timeout=0.005)
-            break
-        except subprocess.TimeoutExpired:
-            _collect(workdir, seen, start)
-            if time.perf_counter() > deadline:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
-                killed = True
+    proc: subprocess.Popen[bytes] | None = None
+    try:
+        # A signal inside fork/exec would leave a child nobody waits for: held until
+        # `proc` is known, then raised (Ctrl-C kills the planner's group below).
+        with interrupts.deferred():
+            proc = subprocess.Popen(cmd, cwd=workdir, stdin=stdin, stdout=log,
+                                    stderr=subprocess.STDOUT, start_new_session=True,
+                                    preexec_fn=_limits(cpu_s, memory_mb))
+        while True:
+            interrupts.raise_pending()  # a signal recorded where it could not raise
+            try:
+                proc.wait(timeout=0.005)
                 break
+            except subprocess.TimeoutExpired:
+                _collect(workdir, seen, start)
+                if time.perf_counter() > deadline:
+                    _kill_group(proc)
+                    killed = True
+                    break
+    except BaseException:
+        if proc is not None:
+            _kill_group(proc)
+        raise
     _collect(workdir, seen, start)
     return proc.returncode, killed, seen
+
+
+def _kill_group(proc: subprocess.Popen[bytes]) -> None:
+    """SIGKILL the planner's process group and reap it."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
 
 
 def _executable(name: str) -> str:

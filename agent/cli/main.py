@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import signal
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -57,7 +58,11 @@ def _root_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Parse `argv`, run the chosen command, and return its exit code."""
+    """Parse `argv`, run the chosen command, and return its exit code.
+
+    Signals are held (recorded) until the command runs; one held since start-up
+    (`agent.cli.entry`) is raised as the command starts, so the command records it
+    (`run --out`: summary.json INTERRUPTED) and the exit code is 128 + signum."""
     argv = list(sys.argv[1:] if argv is None else argv)
     interrupts.install()
     # Find the command word without importing every command module.
@@ -65,18 +70,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     with interrupts.shielded():  # a signal now is raised once the command can record it
         _matplotlib_cache()
         module, parser = _parser(chosen)
-        args = parser.parse_args(argv)
-    if module is None:
-        parser.print_help()
-        return 2
-
-    verbose = args.verbose + getattr(args, "verbose_after", 0)
-    level = {0: logging.WARNING, 1: logging.INFO}.get(verbose, logging.DEBUG)
-    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit:  # --help or a usage error: a held signal still decides
+            if interrupts.pending() is None:
+                raise
+            args = None
+        if module is None or args is None:
+            signum = interrupts.pending()
+            if signum is not None:
+                interrupts.consume()
+                print(f"youbot-agent: interrupted by {signal.Signals(signum).name}",
+                      file=sys.stderr)
+                return 128 + signum
+            parser.print_help()
+            return 2
+        verbose = args.verbose + getattr(args, "verbose_after", 0)
+        level = {0: logging.WARNING, 1: logging.INFO}.get(verbose, logging.DEBUG)
+        logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     try:
-        interrupts.raise_pending()
-        code = int(module.run(args) or 0)
-        interrupts.raise_pending()  # a signal whose exception Python dropped
+        with interrupts.unshielded():  # raises a held signal first
+            code = int(module.run(args) or 0)
+            interrupts.raise_pending()  # a signal whose exception Python dropped
         return code
     except AgentError as exc:
         print(f"youbot-agent {chosen}: error: {exc}", file=sys.stderr)
@@ -85,8 +100,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         with interrupts.shielded():
             interrupts.consume()
             hook = getattr(module, "on_interrupt", None)
-            if hook is not None:
-                hook(args, exc)
+            code = hook(args, exc) if hook is not None else None
+            if code is not None:  # the command had finished: its own exit code stands
+                return int(code)
             print(f"youbot-agent {chosen}: {str(exc) or 'interrupted'}", file=sys.stderr)
         return getattr(exc, "exit_code", 130)
 

@@ -17,7 +17,9 @@ examples:
   youbot-agent run --mode kinematic --video out/episode.gif    # or .mp4 (imageio-ffmpeg)
 With --serve the page of `youbot-agent view` follows the episode live (in a process of its
 own) and stays up after the episode until Ctrl-C; --serve-wait S holds the episode up to S
-seconds until a page is watching.
+seconds until a page is watching. Without --out, --serve writes the run to the cache
+folder's `serve/` (`$YOUBOT_AGENT_CACHE_DIR`, else ~/.cache/youbot-agent; emptied by the
+next such run): nothing is written anywhere else.
 Strategies: see rules/strategies.yaml (`youbot-agent run --list-strategies`).
 Own copies of the data files: set YOUBOT_AGENT_DATA to a folder holding any of
 objects.yaml, strategies.yaml, faults.yaml; those are read instead of the shipped ones.
@@ -92,23 +94,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Play the episode and print its summary."""
-    if args.list_strategies:
-        from agent.kb.strategies import load_strategies
+    from domains import interrupts
 
-        for name, strategy in load_strategies().items():
-            print(f"{name:20} {strategy.expansion:8} {strategy.description}")
-        return 0
-    types.check_names(args.strategy, args.faults, args.planner_config)
-    if args.gui:
-        types.check_display()
+    # A signal inside an import would leave a half-imported module behind, and the
+    # summary of the interrupted run needs those modules: held until here.
+    with interrupts.deferred():
+        if args.list_strategies:
+            from agent.kb.strategies import load_strategies
+
+            for name, strategy in load_strategies().items():
+                print(f"{name:20} {strategy.expansion:8} {strategy.description}")
+            return 0
+        types.check_names(args.strategy, args.faults, args.planner_config)
+        if args.gui:
+            types.check_display()
+        if args.serve:
+            from agent.view.live import LiveViewer
+
+            if args.out is None:
+                args.out = serve_folder()
     viewer = None
     if args.serve:
-        import tempfile
-
-        from agent.view.live import LiveViewer
-
-        if args.out is None:
-            args.out = Path(tempfile.mkdtemp(prefix="youbot-run-"))
         viewer = LiveViewer(args.out, args.port, args.host)
         print(f"live view of {args.out} at {viewer.url}", file=sys.stderr, flush=True)
         if args.serve_wait and not viewer.wait_for_page(args.serve_wait):
@@ -125,30 +131,59 @@ def run(args: argparse.Namespace) -> int:
     return code
 
 
+def serve_folder() -> Path:
+    """Where `run --serve` without --out writes its run: `<cache folder>/serve`, emptied
+    first (one such run at a time: its lock refuses a second)."""
+    import shutil
+
+    from agent.run_folder import LOCK, RunFolder
+    from domains.errors import ConfigError
+    from domains.paths import cache_dir
+
+    cache = cache_dir()
+    if cache is None:
+        raise ConfigError("run --serve without --out writes to the cache folder, which "
+                          "YOUBOT_AGENT_NO_CACHE turns off: give --out FOLDER")
+    folder = cache / "serve"
+    with RunFolder(folder, "run --serve (no --out):"):
+        for entry in folder.iterdir():
+            if entry.name == LOCK:
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry)
+            else:
+                entry.unlink()
+    return folder
+
+
 def _linger(viewer: Any) -> None:
     """Keep the page up after the episode until Ctrl-C, then stop the viewer."""
+    from domains import interrupts
+
     try:
         print(f"episode over; the page stays at {viewer.url} until Ctrl-C", file=sys.stderr,
               flush=True)
+        interrupts.raise_pending()  # Ctrl-C came while the summary was printed
         viewer.wait()
     except KeyboardInterrupt:
-        from domains import interrupts
-
         interrupts.consume()  # the expected way to end the lingering page, not an abort
     finally:
         viewer.close()
 
 
-def on_interrupt(args: argparse.Namespace, exc: KeyboardInterrupt) -> None:
+def on_interrupt(args: argparse.Namespace, exc: KeyboardInterrupt) -> int | None:
     """Called by the CLI on SIGINT/SIGTERM: if the episode did not write its summary yet
     (a signal while importing or checking), leave summary.json INTERRUPTED anyway, unless
-    another run holds the folder."""
+    another run holds the folder. A signal after the episode ended changes nothing: the
+    episode's own exit code (returned) stands."""
     import signal
 
     from domains.errors import AgentError
 
+    if getattr(args, "exit_code", None) is not None:
+        return int(args.exit_code)
     if args.out is None or getattr(exc, "summary", None) is not None:
-        return
+        return None
     try:
         from agent.episode import EpisodeConfig, starting_summary
         from agent.run_folder import RunFolder
@@ -190,16 +225,24 @@ def _play(args: argparse.Namespace) -> int:
     def progress(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
+    summary = None
     try:
         with interrupts.deferred():  # signals raise at the episode's safe points only
             summary = run_episode(config, None if args.quiet else progress)
+            args.exit_code = 0 if summary.status == "COMPLETED" else 3
     except EpisodeInterrupted as exc:
         print(json.dumps(exc.summary.to_json()) if args.json else exc.summary.format())
         raise
-    if experience is not None:
-        experience.add(counts_from_rows(summary.experience),
-                       {"task": summary.task, "faults": summary.faults, "seed": summary.seed,
-                        "strategy": summary.strategy})
-        print(f"experience: {save_experience(args.experience, experience)}", file=sys.stderr)
-    print(json.dumps(summary.to_json()) if args.json else summary.format())
-    return 0 if summary.status == "COMPLETED" else 3
+    except KeyboardInterrupt:
+        if summary is None:
+            raise
+        # else the episode had ended, its summary written, before the signal: it stands
+    with interrupts.shielded():  # the outcome is decided: a signal now changes nothing
+        if experience is not None:
+            experience.add(counts_from_rows(summary.experience),
+                           {"task": summary.task, "faults": summary.faults,
+                            "seed": summary.seed, "strategy": summary.strategy})
+            print(f"experience: {save_experience(args.experience, experience)}",
+                  file=sys.stderr)
+        print(json.dumps(summary.to_json()) if args.json else summary.format())
+    return int(args.exit_code)  # a signal held since is raised by the CLI: on_interrupt

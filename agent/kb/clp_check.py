@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from agent.kb.clp_source import read_clp
+from domains import interrupts
 from domains.errors import RulesError
 
 TIME_LIMIT_S = 20.0
@@ -125,11 +126,13 @@ def _run_child(sets: list[LoadSet], time_limit_s: float) -> tuple[list[str], str
     env = {**{k: v for k, v in os.environ.items() if k != "PYTHONSTARTUP"},
            "PYTHONDONTWRITEBYTECODE": "1"}  # no file may grow in the child (RLIMIT_FSIZE 0)
     with tempfile.TemporaryDirectory(prefix="youbot-check-rules-") as tmp:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "agent.kb.clp_check"], stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp, env=env,
-            preexec_fn=lambda: _limits(time_limit_s))
+        proc: subprocess.Popen[str] | None = None
         try:
+            with interrupts.deferred():  # no signal inside fork/exec: `proc` must be known
+                proc = subprocess.Popen(
+                    [sys.executable, "-m", "agent.kb.clp_check"], stdin=subprocess.PIPE,
+                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp,
+                    env=env, preexec_fn=lambda: _limits(time_limit_s))
             out, err = proc.communicate(job, timeout=time_limit_s)
         except subprocess.TimeoutExpired:
             _kill(proc)
@@ -138,7 +141,8 @@ def _run_child(sets: list[LoadSet], time_limit_s: float) -> tuple[list[str], str
             return [f"{stuck}: loading did not finish within {time_limit_s:g} s "
                     f"(a construct that runs forever?); stopped"], stuck
         except BaseException:
-            _kill(proc)
+            if proc is not None:
+                _kill(proc)
             raise
     if proc.returncode != 0:
         stuck = _last_loading(err)

@@ -97,11 +97,27 @@ def test_signal_during_planning(tmp_path: Path, signum: int) -> None:
     out = tmp_path / "out"
     proc = _start(out)
     _wait_for(proc, lambda: bool(_children(proc.pid)), "the planner child process")
+    planners = _children(proc.pid)
     os.kill(proc.pid, signum)
     rc, _stdout, stderr = _finish(proc)
     summary = _check_interrupted(out, rc, stderr, signum)
     assert summary["actions"] == 0  # nothing was executed yet: planning was cut short
     assert summary["goals_total"] == 3
+    # The planner (in a session of its own, out of reach of a terminal's Ctrl-C) was
+    # killed, not left running as an orphan.
+    deadline = time.monotonic() + 10
+    while (alive := [pid for pid in planners if _running(pid)]) and \
+            time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not alive, f"planner processes left running: {alive}"
+
+
+def _running(pid: int) -> bool:
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] not in ("Z", "X")
 
 
 def test_sigterm_after_the_first_skill_keeps_what_was_done(tmp_path: Path) -> None:
