@@ -54,7 +54,7 @@ from domains.task_world import task_world
 __all__ = ["Placement", "Task", "TaskSpecError", "Waypoint", "parse_task", "task_world"]
 
 _IDENT = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_")
-MAX_WAYPOINTS = 100  # BNT stops per task (the expansion rules are not linear beyond)
+MAX_WAYPOINTS = 2000  # BNT stops per task (the rules are linear in them: navigation.clp)
 MAX_OBJECTS = 30  # objects per task (the 2016 scalability experiments go to 25)
 
 

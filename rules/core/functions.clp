@@ -59,6 +59,16 @@
     (bind ?msg (literal-text ?p:negated ?p:predicate ?p:args)))
   ?msg)
 
+(deffunction plan-add
+  "Add action (?name $?args) to plan ?plan of goal ?goal at position ?order; return its id."
+  (?plan ?goal ?order ?name $?args)
+  (bind ?id (next-id))
+  (assert (plan-action (id ?id) (plan-id ?plan) (goal-id ?goal) (order ?order)
+                       (action-name ?name) (param-values ?args)))
+  ?id)
+
+;;; plan-append scans the plan's actions for the last order: for a few actions at a time.
+;;; A caller that appends many in a row keeps the order itself and calls plan-add.
 (deffunction plan-append
   "Append action (?name $?args) after the last action of plan ?plan; return its id."
   (?plan ?name $?args)
@@ -66,10 +76,7 @@
   (do-for-fact ((?p plan)) (eq ?p:id ?plan) (bind ?goal ?p:goal-id))
   (bind ?order 0)
   (do-for-all-facts ((?a plan-action)) (eq ?a:plan-id ?plan) (bind ?order (max ?order ?a:order)))
-  (bind ?id (next-id))
-  (assert (plan-action (id ?id) (plan-id ?plan) (goal-id ?goal) (order (+ ?order 1))
-                       (action-name ?name) (param-values ?args)))
-  ?id)
+  (plan-add ?plan ?goal (+ ?order 1) ?name ?args))
 
 (deffunction param
   "A strategy parameter, or ?default when the strategy does not set it."

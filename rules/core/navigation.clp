@@ -7,35 +7,84 @@
 ;;; strategy's recovery (retry, replan) applies, the new expansion starting at the first
 ;;; waypoint still OPEN. Ordered visits are not a STRIPS goal Fast Downward can take, so
 ;;; the sequence is built here; each action is still checked against the PDDL model.
+;;;
+;;; Bounded work: a plan holds at most ?*NAV-WINDOW* waypoints not yet visited; each
+;;; visit appends the next OPEN waypoint (nav-plan-ahead), so the open plan actions, and
+;;; with them the precondition facts kept up to date per belief change, stay few however
+;;; long the task. Every join below is an equality on one slot (index, planned-by, id),
+;;; which CLIPS answers from its hashed memories: the work per waypoint is constant and
+;;; a BNT costs time linear in its number of waypoints.
 
+(defglobal
+  ?*NAV-WINDOW* = 8)
+
+(deffunction nav-later-waypoint
+  "Sort order of task-waypoint facts: TRUE when ?a comes after ?b (by index)."
+  (?a ?b)
+  (> (fact-slot-value ?a index) (fact-slot-value ?b index)))
+
+;;; Appends to plan ?p (goal ?g, after order ?order) the drive from ?from to waypoint ?w
+;;; (if it is elsewhere) and the align_base there, marks ?w planned by that align_base,
+;;; and returns the last order used.
+(deffunction nav-plan-waypoint
+  "Append the drive to waypoint ?w and its align_base to plan ?p; the last order used."
+  (?p ?g ?order ?from ?w)
+  (bind ?r (robot-name))
+  (bind ?gr (gripper-name))
+  (bind ?place (fact-slot-value ?w place))
+  (if (neq ?from ?place) then
+    (bind ?order (+ ?order 1))
+    (plan-add ?p ?g ?order move_base_safe ?from ?place ?r ?gr))
+  (bind ?order (+ ?order 1))
+  (bind ?align (plan-add ?p ?g ?order align_base ?place (fact-slot-value ?w heading)
+                         (fact-slot-value ?w pause) ?r ?gr))
+  (modify ?w (planned-by ?align))
+  ?order)
+
+;;; At most ?*NAV-WINDOW* waypoints go into the plan here; nav-plan-ahead appends the others.
 (defrule nav-expand-waypoints
   "A SELECTED goal of a BNT task: plan move_base_safe and align_base through the OPEN waypoints."
   (declare (salience ?*SALIENCE-EXPAND-CORE*))
   (task (kind BNT) (state RUNNING))
   ?g <- (goal (id ?id) (mode SELECTED))
-  (task-waypoint (state OPEN))
+  (exists (task-waypoint (state OPEN)))
   =>
   (bind ?p (next-id))
   (assert (plan (id ?p) (goal-id ?id)))
-  (bind ?r (robot-name))
-  (bind ?gr (gripper-name))
   (bind ?from (robot-location))
-  (bind ?open (find-all-facts ((?w task-waypoint)) (eq ?w:state OPEN)))
-  (bind ?last 0)
-  (foreach ?w ?open (bind ?last (max ?last (fact-slot-value ?w index))))
-  (loop-for-count (?i 1 ?last)
-    (do-for-fact ((?w task-waypoint)) (and (eq ?w:state OPEN) (= ?w:index ?i))
-      (if (neq ?from ?w:place) then (plan-append ?p move_base_safe ?from ?w:place ?r ?gr))
-      (plan-append ?p align_base ?w:place ?w:heading ?w:pause ?r ?gr)
-      (bind ?from ?w:place)))
+  (bind ?open (sort nav-later-waypoint
+                    (find-all-facts ((?w task-waypoint)) (eq ?w:state OPEN))))
+  (bind ?order 0)
+  (bind ?planned 0)
+  (foreach ?w ?open
+    (if (>= ?planned ?*NAV-WINDOW*) then (break))
+    (bind ?place (fact-slot-value ?w place))
+    (bind ?order (nav-plan-waypoint ?p ?id ?order ?from ?w))
+    (bind ?from ?place)
+    (bind ?planned (+ ?planned 1)))
+  (do-for-all-facts ((?h nav-horizon)) TRUE (retract ?h))
+  (if (> (length$ ?open) ?planned) then
+    (bind ?first (fact-slot-value (nth$ 1 ?open) index))
+    (assert (nav-horizon (plan-id ?p) (goal-id ?id) (trigger ?first)
+                         (next (+ ?first ?planned)) (from ?from) (order ?order))))
   (modify ?g (mode EXPANDED)))
 
-(defrule nav-waypoint-visited
-  "An align_base reached FINAL at the first OPEN waypoint's place and heading."
+(defrule nav-plan-ahead
+  "A waypoint of a long BNT plan was visited: append the next OPEN waypoint to the plan."
   (declare (salience ?*SALIENCE-MONITOR*))
-  (plan-action (id ?pa) (action-name align_base) (state FINAL) (param-values ?l ?h $?))
-  ?w <- (task-waypoint (index ?i) (state OPEN) (place ?l) (heading ?h))
-  (not (task-waypoint (state OPEN) (index ?j&:(< ?j ?i))))
-  (not (task-waypoint (visited-by ?pa)))
+  ?h <- (nav-horizon (plan-id ?p) (goal-id ?g) (trigger ?t) (next ?k) (from ?from)
+                     (order ?order))
+  (task-waypoint (index ?t) (state VISITED))
+  ?w <- (task-waypoint (index ?k) (state OPEN))
+  =>
+  (bind ?place (fact-slot-value ?w place))
+  (bind ?last (nav-plan-waypoint ?p ?g ?order ?from ?w))
+  (modify ?h (trigger (+ ?t 1)) (next (+ ?k 1)) (from ?place) (order ?last)))
+
+(defrule nav-waypoint-visited
+  "The align_base planned for an OPEN waypoint reached FINAL: the waypoint is VISITED."
+  (declare (salience ?*SALIENCE-MONITOR*))
+  ?w <- (task-waypoint (state OPEN) (planned-by ?pa&~nil))
+  (plan-action (id ?pa) (state FINAL))
   =>
   (modify ?w (state VISITED) (visited-by ?pa)))

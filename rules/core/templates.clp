@@ -84,16 +84,28 @@
   (slot reason (type STRING) (default "")))
 
 ;;; One waypoint of a basic navigation task (BNT), visited in index order: stand at place,
-;;; facing heading (heading-n/e/s/w), for pause (pause-1/2/3). visited-by is the align_base
-;;; plan action that visited it.
+;;; facing heading (heading-n/e/s/w), for pause (pause-1/2/3). planned-by is the align_base
+;;; plan action of the current plan that is to visit it, visited-by the one that did.
 (deftemplate task-waypoint
   "One waypoint of a basic navigation task (BNT), visited in index order."
   (slot index (type INTEGER))
   (slot place (type SYMBOL))
   (slot heading (type SYMBOL))
   (slot pause (type SYMBOL))
+  (slot planned-by (type INTEGER SYMBOL) (default nil))
   (slot visited-by (type INTEGER SYMBOL) (default nil))
   (slot state (type SYMBOL) (allowed-symbols OPEN VISITED) (default OPEN)))
+
+;;; The part of a long BNT not planned yet (core/navigation.clp): when waypoint trigger is
+;;; VISITED, waypoint next is appended to plan plan-id after order, driving from from.
+(deftemplate nav-horizon
+  "Where a BNT plan continues: the next waypoint to append and when (navigation.clp)."
+  (slot plan-id (type INTEGER))
+  (slot goal-id (type INTEGER))
+  (slot trigger (type INTEGER))
+  (slot next (type INTEGER))
+  (slot from (type SYMBOL))
+  (slot order (type NUMBER)))
 
 (deftemplate search-visit
   "A location a SEARCH goal has looked at in the current round (core/search.clp)."

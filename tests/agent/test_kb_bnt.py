@@ -56,3 +56,45 @@ def test_a_waypoint_that_cannot_be_reached_leaves_the_task_partial() -> None:
     assert visited == ["VISITED", "VISITED", "OPEN", "OPEN"]
     assert ex.status().state == "PARTIAL"
     assert requests.count("move_base_safe s6 s7 youbot gripper") == 10  # max-goals bound
+
+
+def _long_bnt(n: int) -> str:
+    places, headings = ("S1", "S2", "S3", "S4", "S5", "S6", "S7"), "NESW"
+    return "BNT<" + "".join(f"({places[k % 7]},{headings[(k // 7) % 4]},1)"
+                            for k in range(n)) + ">"
+
+
+def _bnt_work(n: int) -> tuple[int, int]:
+    """(rule firings, most plan actions open at once) of an n-waypoint BNT, all skills
+    succeeding."""
+    ex = Executive("replan-on-failure")
+    ex.start(parse_task(_long_bnt(n)))
+    gw = ex.gateway
+    fired, most_open = 0, 0
+    run = gw.run
+
+    def counting_run(limit: int | None = None) -> int:
+        nonlocal fired, most_open
+        done = run(limit)
+        fired += done
+        most_open = max(most_open, sum(1 for pa in gw.facts("plan-action")
+                                       if str(pa["state"]) not in ("FINAL", "FAILED")))
+        return done
+
+    gw.run = counting_run  # type: ignore[method-assign]
+    drive(ex, ScriptedSkills([]), max_rounds=10 * n + 100)
+    assert ex.status().state == "COMPLETED"
+    waypoints = list(ex.gateway.facts("task-waypoint"))
+    assert len(waypoints) == n and all(str(w["state"]) == "VISITED" for w in waypoints)
+    return fired, most_open
+
+
+def test_bnt_work_grows_linearly_with_the_waypoints() -> None:
+    # Work counted, not timed: rule firings per waypoint stay constant (before the
+    # planning window, every belief change re-checked the preconditions of every open
+    # drive: 113 firings per waypoint at 800 waypoints, and growing).
+    small, small_open = _bnt_work(40)
+    large, large_open = _bnt_work(320)
+    assert large <= 8 * small * 1.05, (small, large)
+    # ... because a plan holds at most NAV-WINDOW waypoints (2 actions each) not yet done
+    assert small_open == large_open <= 2 * 8
