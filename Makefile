@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 OUT ?= out/default
 
-.PHONY: install run test lint browser bench clean
+.PHONY: install run test lint browser screenshot bench clean
 
 $(BIN)/youbot-agent: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,11 @@ browser:
 	  echo "make: installing Debian's chromium for the browser test (apt-get, as root)"; \
 	  apt-get update -q && DEBIAN_FRONTEND=noninteractive \
 	    apt-get install -y -q --no-install-recommends chromium; }
+
+# Renews docs/viewer.png (the README's picture) from the browser test's page.
+screenshot: install browser
+	YOUBOT_AGENT_SCREENSHOT=$(CURDIR)/docs/viewer.png $(BIN)/python -m pytest -q \
+	  tests/agent/test_view_browser.py
 
 test: install lint browser
 	$(BIN)/python -m pytest -q

@@ -3,8 +3,10 @@
 One kinematic episode runs with `youbot-agent run --serve`; the page, opened before the
 episode starts (--serve-wait), must receive at least 10 live updates. Then the slider
 of the finished trace is moved to a step k and the page's fact list must equal
-`youbot-agent replay TRACE --step k --json`. The screenshot goes to docs/viewer.png
-(README shows it). .ci/run installs Chromium when it is missing.
+`youbot-agent replay TRACE --step k --json`. The test saves a screenshot of that page in
+its temporary folder; with YOUBOT_AGENT_SCREENSHOT=PATH it writes PATH instead, which is
+how `make screenshot` renews docs/viewer.png (README shows it) without a test run leaving
+the checkout dirty. .ci/run installs Chromium when it is missing.
 """
 
 from __future__ import annotations
@@ -24,7 +26,6 @@ import pytest
 from agent.trace import read_trace
 
 REPO = Path(__file__).resolve().parents[2]
-SCREENSHOT = REPO / "docs" / "viewer.png"
 pytestmark = pytest.mark.slow
 
 
@@ -81,7 +82,7 @@ def live_run(tmp_path_factory):
         proc.communicate()
 
 
-def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
+def test_live_page_gets_updates_then_the_slider_replays(browser, live_run, tmp_path):
     _proc, out, url = live_run
     page = browser.new_page(viewport={"width": 1500, "height": 1400})
     errors: list[str] = []
@@ -149,8 +150,9 @@ def test_live_page_gets_updates_then_the_slider_replays(browser, live_run):
     page.fill("#slider", str(last))
     page.wait_for_selector(f"body[data-step='{last}']", state="attached")
     page.locator("header").scroll_into_view_if_needed()
-    SCREENSHOT.parent.mkdir(exist_ok=True)
-    page.screenshot(path=str(SCREENSHOT), full_page=True)
-    assert SCREENSHOT.stat().st_size > 20_000
+    screenshot = Path(os.environ.get("YOUBOT_AGENT_SCREENSHOT") or tmp_path / "viewer.png")
+    screenshot.parent.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(screenshot), full_page=True)
+    assert screenshot.stat().st_size > 20_000
     assert errors == []
     page.close()
