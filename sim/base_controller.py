@@ -675,11 +675,15 @@ class BaseController:
         TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION."""
         robot = self.robot
         last = start
+        self._near_obstacles()
         try:
             for i, (x, y, th, _, status, _law) in enumerate(rows):
                 final = i == len(rows) - 1
                 if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
+                    continue
+                last = (x, y, th)
+                if self._clear_at(x, y):  # pybullet would find nothing there
                     continue
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
@@ -688,7 +692,6 @@ class BaseController:
                         *start, 0.0, status, None)
                     failed = Control(FAILED, "COLLISION", before.progress)
                     return [*keep, (px, py, pth, dist, failed, law)]
-                last = (x, y, th)
         finally:
             robot.set_base_pose(*start)
         return rows
@@ -736,10 +739,7 @@ class BaseController:
                                   physicsClientId=self.world.client)
         raw = [start[0], start[1], states[2][0]]
         self._sensed = list(raw)
-        if self._clearance is None:
-            self._clearance = Clearance.of(self.world.arena)
-        self._near = [tuple(self.world.body_position(b)[:2])
-                      for b in self.world.obstacle_bodies()]
+        self._near_obstacles()
         self._seeable = self._in_laser_plane()
         dt, steps = self.world.dt, 0
         try:
@@ -755,6 +755,13 @@ class BaseController:
                 self.robot.set_base_pose(*pose)
         self._ahead = steps
         return steps
+
+    def _near_obstacles(self) -> None:
+        """Before `_clear_at`: the arena's clearance, where the obstacles stand now."""
+        if self._clearance is None:
+            self._clearance = Clearance.of(self.world.arena)
+        self._near = [tuple(self.world.body_position(b)[:2])
+                      for b in self.world.obstacle_bodies()]
 
     def _in_laser_plane(self) -> list[tuple[float, float, float]]:
         """(x, y, reach) of what the blocked check could count: obstacles, and objects
