@@ -9,13 +9,15 @@ end a proportional fine alignment. Velocities and accelerations are bounded.
 Dynamic mode drives the virtual x / y / yaw joints with velocity motors of
 bounded force; kinematic mode integrates the pose, resets the joints and checks
 the footprint against walls, tables and obstacles every step.
+A drive that starts too close to the arena backs off before it turns;
+`command_shift` moves the base a short straight offset exactly (pick's shuffles).
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import pybullet as p
@@ -35,6 +37,9 @@ TURN_IN = 0.6  # m of remaining path over which the heading turns to the goal he
 ACCEL = 1.0  # m/s^2
 YAW_ACCEL = 2.0  # rad/s^2
 ALIGN_SPEED = 0.10  # m/s cap during fine alignment
+SHIFT_SPEED = 0.08  # m/s cap of a short straight shift (`command_shift`)
+SHIFT_TOL = 0.001  # m: a shift is done this close to its target
+SHIFT_SLACK_S = 2.0  # s a shift may take beyond twice its nominal time
 BLOCK_RANGE = 0.30  # m: laser return closer than this in the direction of travel
 BLOCK_SCAN_RANGE = 0.9  # m: the blocked check casts short rays (every 2nd of 181)
 MAP_MATCH = 0.06  # m: laser returns this close to a mapped wall or table are the map
@@ -44,6 +49,10 @@ HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
+ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
+ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
+ESCAPE_DIRECTIONS = 16  # directions tried, straight back first, then alternating either side
+ESCAPE_TRIES = 40  # free back-off points tried (a grid path and a heading schedule each)
 TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
@@ -139,6 +148,21 @@ class Footprint:
         inside, occ = grid_cells(self.grid, wx, wy)
         return np.all(inside & ~occ, axis=2)
 
+    def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
+        """Points reached by a straight move from (x, y) at heading th where the footprint
+        is free, nearest first (every ESCAPE_STEP_M up to ESCAPE_MAX_M); at each distance
+        straight back first, then directions turning away from it on either side in turn
+        (ESCAPE_DIRECTIONS in all)."""
+        half = ESCAPE_DIRECTIONS // 2
+        turns = [0, *itertools.chain.from_iterable((k, -k) for k in range(1, half)), half]
+        for i in range(1, round(ESCAPE_MAX_M / ESCAPE_STEP_M) + 1):
+            d = i * ESCAPE_STEP_M
+            for k in turns:
+                a = th + math.pi + 2 * math.pi * k / ESCAPE_DIRECTIONS
+                ex, ey = x + d * math.cos(a), y + d * math.sin(a)
+                if self.free(ex, ey, th):
+                    yield ex, ey
+
     def sweep_free(self, x: float, y: float, th: float, to: float) -> bool:
         """Whether turning in place from th to `to` keeps the footprint free."""
         delta = wrap(to - th)
@@ -165,6 +189,7 @@ class BaseController:
         self._blocked_for = 0.0
         self._tick = 0
         self._vel_cmd: tuple[float, float, float, float] | None = None
+        self._shift: tuple[float, float, float, float, float] | None = None
         self._length = 0.0
         self._parked = False
         self._heading: float | None = None
@@ -181,29 +206,16 @@ class BaseController:
         """Plan a path to (x, y) and drive it, ending at heading theta. `resume` marks a
         new attempt at the same goal (after waiting for a blocked path): it is not a new
         base goal, so the per-goal faults are not drawn again."""
-        from domains.navgraph import grid_path
-
-        sx, sy, _ = self.robot.base_pose()
-        arena = self.world.arena
-        inflate = arena.robot.inflate
-        # Approach the goal straight along its heading from PRE_GOAL behind it, so that the
-        # base turns with room around it rather than right in front of the table.
-        pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))
-        path = []
-        if arena.occupancy(inflate).is_free(*pre) and math.dist((sx, sy), (x, y)) > PRE_GOAL:
-            path = grid_path(arena, (sx, sy), pre, inflate)
-            if path:
-                path = [*path, (x, y)]
-        if not path:
-            path = grid_path(arena, (sx, sy), (x, y), inflate)
+        path, backs_off = self._route(self.robot.base_pose(), x, y, theta)
         self.goal = (float(x), float(y), float(theta))
         self._vel_cmd = None
+        self._shift = None
         if not path:
             self.path = []
             self.status = Control(FAILED, "NO_PATH")
             return self.status
         self.path = [(float(a), float(b)) for a, b in path]
-        self._schedule(self.robot.base_pose()[2], float(theta))
+        self._schedule(self.robot.base_pose()[2], float(theta), backs_off)
         self._length = sum(math.dist(a, b) for a, b in zip(self.path, self.path[1:], strict=False))
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
@@ -219,6 +231,48 @@ class BaseController:
             self._plan_track()
         return self.status
 
+    def _grid_route(self, sx: float, sy: float, x: float, y: float,
+                    theta: float) -> list[tuple[float, float]]:
+        """A grid path from (sx, sy) to (x, y) that enters the goal straight along its
+        heading from PRE_GOAL behind it where it can (so that the base turns with room
+        around it rather than right in front of the table); [] if there is none."""
+        from domains.navgraph import grid_path
+
+        arena = self.world.arena
+        inflate = arena.robot.inflate
+        pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))
+        if arena.occupancy(inflate).is_free(*pre) and math.dist((sx, sy), (x, y)) > PRE_GOAL:
+            path = grid_path(arena, (sx, sy), pre, inflate)
+            if path:
+                return [*path, (x, y)]
+        return grid_path(arena, (sx, sy), (x, y), inflate)
+
+    def _route(self, start: tuple[float, float, float], x: float, y: float,
+               theta: float) -> tuple[list[tuple[float, float]], bool]:
+        """The path of a goto and whether its first leg is a back-off.
+
+        A base standing closer to the arena than the footprint margin (a pick's base
+        shuffles bring it towards the table) would sweep a corner into the table when it
+        turns: it first backs off at its heading, to the nearest point
+        (`Footprint.escapes`) from which the rest of the path has a free heading schedule.
+        If no such point lies within ESCAPE_MAX_M (ESCAPE_TRIES tried), the path starts
+        where the base is, as from anywhere else."""
+        sx, sy, sth = start
+        path = self._grid_route(sx, sy, x, y, theta)
+        if not path or self._footprint.free(sx, sy, sth):
+            return path, False
+        for tries, (ex, ey) in enumerate(self._footprint.escapes(sx, sy, sth)):
+            if tries >= ESCAPE_TRIES:
+                break
+            rest = self._grid_route(ex, ey, x, y, theta)
+            if not rest:
+                continue
+            out = [(float(sx), float(sy)), *rest]
+            lead = len(resample(out[:2]))
+            if plan_headings(self._footprint, resample(out), sth, theta, lead) is not None:
+                return out, True
+        return path, False
+
     def command_place(self, name: str, resume: bool = False) -> Control:
         """Drive to a named place's navigation pose (`resume`: see `command_goto`)."""
         place = self.world.arena.places[name]
@@ -229,15 +283,56 @@ class BaseController:
         self.goal = None
         self.path = []
         self._vel_cmd = (float(vx), float(vy), float(wz), float(duration))
+        self._shift = None
         self._track = None
         self._elapsed = 0.0
         self.status = Control(RUNNING)
+        return self.status
+
+    def command_shift(self, dx: float, dy: float, speed: float = SHIFT_SPEED) -> Control:
+        """Move the base straight by (dx, dy) in its own frame, heading held, at up to
+        `speed`: position feedback on the remaining offset, slowing to stop on the target
+        (within SHIFT_TOL: the base moves what is asked, with no ramp lost or overshot).
+        FAILED `COLLISION` (kinematic mode) on contact, `TIMEOUT` after twice the nominal
+        time plus SHIFT_SLACK_S."""
+        x, y, th = self.robot.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        self.goal = None
+        self.path = []
+        self._vel_cmd = None
+        self._track = None
+        self._elapsed = 0.0
+        self._shift = (x + c * dx - s * dy, y + s * dx + c * dy, th, float(speed),
+                       2.0 * math.hypot(dx, dy) / max(speed, 1e-6) + SHIFT_SLACK_S)
+        self.status = Control(RUNNING)
+        return self.status
+
+    def _shift_step(self, x: float, y: float, th: float, dt: float) -> Control:
+        tx, ty, th0, speed, budget = self._shift
+        ex, ey = tx - x, ty - y
+        dist = float(_hypot(ex, ey))
+        if dist < SHIFT_TOL and max(map(abs, self._vel)) < 0.02:
+            self._shift = None
+            self._vel = [0.0, 0.0, 0.0]
+            self._apply(_ZERO, dt)
+            self.status = Control(DONE, progress=1.0)
+            return self.status
+        if self._elapsed > budget:
+            self._shift = None
+            return self._fail("TIMEOUT", dt)
+        v = min(speed, math.sqrt(2 * 0.5 * ACCEL * dist), dist / dt)
+        want = [ex / dist * v, ey / dist * v, _clip(2.0 * wrap(th0 - th), 0.5)] if dist > 1e-9 \
+            else [0.0, 0.0, 0.0]
+        if self._drive(want, dt):
+            self._shift = None
+            return self._fail("COLLISION", dt)
         return self.status
 
     def stop(self) -> None:
         """Stop now; the command ends IDLE."""
         self._vel = [0.0, 0.0, 0.0]
         self._vel_cmd = None
+        self._shift = None
         self._track = None
         self.goal = None
         self._apply(_ZERO, self.world.dt)
@@ -256,6 +351,8 @@ class BaseController:
             return self._follow_track(dt)
         self._elapsed += dt
         x, y, th = self._pose()
+        if self._shift is not None:
+            return self._shift_step(x, y, th, dt)
         if self._vel_cmd is not None:
             vx, vy, wz, duration = self._vel_cmd
             c, s = math.cos(th), math.sin(th)
@@ -296,10 +393,13 @@ class BaseController:
         return self.status
 
     # --- internals ----------------------------------------------------------------------
-    def _schedule(self, start_heading: float, goal_heading: float) -> None:
-        """Dense samples of the path, the heading of each leg, distances to the next stop."""
+    def _schedule(self, start_heading: float, goal_heading: float,
+                  backs_off: bool = False) -> None:
+        """Dense samples of the path, the heading of each leg, distances to the next stop.
+        `backs_off`: the first leg is a back-off, driven at the start heading."""
         pts = resample(self.path)
-        hs = plan_headings(self._footprint, pts, start_heading, goal_heading)
+        lead = len(resample(self.path[:2])) if backs_off else 1
+        hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead)
         self.heading_plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]

@@ -39,11 +39,12 @@ def resample(path: list[tuple[float, float]],
 
 
 def plan_headings(footprint, points: list[tuple[float, float]], start: float,
-                  goal: float) -> list[float] | None:
+                  goal: float, lead: int = 1) -> list[float] | None:
     """Heading after any turn at each point (held while driving on), or None if none is free.
 
     The first entry may differ from `start` (a turn in place at the start); the last
-    entry is `goal`.
+    entry is `goal`. The first `lead` points count as free at the start heading: the
+    robot is where it is (1), or backs out from there at its heading (a back-off leg).
     """
     fine = [-math.pi + 2 * math.pi * k / FINE for k in range(FINE)]
     cand = [wrap(start), wrap(goal), *fine[::COARSE_EVERY]]
@@ -53,7 +54,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     # the start and goal headings need a table of their own.
     free_c = np.concatenate([footprint.free_table(points, cand[:2]),
                              free_f[:, ::COARSE_EVERY]], axis=1)
-    free_c[0, 0] = True  # the robot is where it is
+    free_c[:lead, 0] = True  # the robot is where it is (and backs out from there)
     fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
 
     def sweep_column(a: int, b: int) -> np.ndarray:

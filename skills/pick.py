@@ -5,9 +5,10 @@ States: CHECK_GRIPPER_FREE -> OPEN_GRIPPER (to the object's width plus clearance
 interchangeable) -> UNFOLD (to look_at_workspace if the arm is folded) -> PREGRASP_IK
 (grasp and pregrasp IK for each candidate, the first reachable one wins; if none
 is, ADJUST_BASE shuffles the base a few cm once, towards the first, and the IK
-runs again) -> PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) ->
-LIFT (back to the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during
-LIFT / LIFT_TO_HOLD fails with GRASP_LOST. The picked object leaves the memory.
+runs again; the shuffles at one table stay within a few cm of its navigation
+pose) -> PREGRASP -> APPROACH -> CLOSE -> VERIFY_GRASP (grasp monitor) -> LIFT (back
+to the pregrasp) -> LIFT_TO_HOLD (the `hold` configuration). A grasp lost during LIFT /
+LIFT_TO_HOLD fails with GRASP_LOST. The picked object leaves the memory.
 """
 
 from __future__ import annotations
@@ -22,10 +23,17 @@ from skills.memory import Seen
 
 COMFORT_X = (0.32, 0.40)  # base-frame x band of grasps with room to spare
 COMFORT_Y = 0.12
-ADJUST_FORWARD_M = 0.03  # at most this far towards the table (6 cm between bumper and table)
-ADJUST_SIDE_M = 0.15  # at most this far back or sideways
+ADJUST_FORWARD_M = 0.03  # at most this far towards the table from the navigation pose
+# (6 cm between bumper and table there)
+ADJUST_SIDE_M = 0.15  # at most this far back or sideways from the navigation pose
 ADJUST_LEFT_M = 0.05  # give up when the object would stay this far from the comfortable band
 ADJUST_SPEED = 0.08  # m/s
+
+
+def _bounded(move: float, offset: float, low: float, high: float) -> float:
+    """`move` along one axis, clipped so that the move stays within [low, high] and the
+    offset after it (`offset` + move) does too, or at least gets no further outside."""
+    return min(max(move, low, min(low - offset, 0.0)), high, max(high - offset, 0.0))
 
 
 class Pick(ManipulationSkill):
@@ -101,13 +109,17 @@ class Pick(ManipulationSkill):
 
     def _base_shift(self, seen: Seen) -> tuple[float, float] | None:
         """Base-frame (dx, dy) that brings `seen` into the comfortable part of the reach, or
-        None if a small move cannot (the base moves at most ADJUST_FORWARD_M towards the
-        table and ADJUST_SIDE_M along it)."""
-        bx, by, _ = self.world.robot.world_to_base(seen.pose.x, seen.pose.y)
+        None if a small move cannot. The move is at most ADJUST_FORWARD_M towards the table
+        and ADJUST_SIDE_M back or along it, and so is the base's offset from the place's
+        navigation pose after it: the shuffles of earlier picks at the place count."""
+        robot = self.world.robot
+        bx, by, _ = robot.world_to_base(seen.pose.x, seen.pose.y)
+        nx, ny, _ = robot.world_to_base(self.location.x, self.location.y)
+        ox, oy = -nx, -ny  # where the base stands, in its own frame, from the navigation pose
         want_x = min(max(bx, COMFORT_X[0]), COMFORT_X[1])
         want_y = min(max(by, -COMFORT_Y), COMFORT_Y)
-        dx = min(max(bx - want_x, -ADJUST_SIDE_M), ADJUST_FORWARD_M)
-        dy = min(max(by - want_y, -ADJUST_SIDE_M), ADJUST_SIDE_M)
+        dx = _bounded(bx - want_x, ox, -ADJUST_SIDE_M, ADJUST_FORWARD_M)
+        dy = _bounded(by - want_y, oy, -ADJUST_SIDE_M, ADJUST_SIDE_M)
         left = math.hypot(bx - want_x - dx, by - want_y - dy)
         if math.hypot(dx, dy) < 0.005 or left > ADJUST_LEFT_M:
             return None
@@ -118,9 +130,7 @@ class Pick(ManipulationSkill):
         base = self.world.base
         if self.entering:
             self.adjusted = True
-            dx, dy = self.shift
-            duration = math.hypot(dx, dy) / ADJUST_SPEED
-            base.command_velocity(dx / duration, dy / duration, 0.0, duration)
+            base.command_shift(*self.shift, ADJUST_SPEED)
             return
         self.advance_when(base.status, "NAV_BLOCKED", "adjusting the base",
                           next_state="PREGRASP_IK")

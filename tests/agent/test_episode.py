@@ -93,6 +93,23 @@ def test_reference_tasks_complete_in_kinematic_mode(spec: str) -> None:
     assert summary.goals_achieved == summary.goals_total
 
 
+BENCH_4 = read_task_file("bench-5")[3].spec
+
+
+@pytest.mark.parametrize("strategy", ["replan-on-failure", "give-up-after-k"])
+def test_two_base_shuffles_at_one_table_do_not_trap_the_base(strategy: str) -> None:
+    # Bench-5 task 4, seed 0: both picks at S3 shuffle the base towards the table. They
+    # added up to 5.7 cm (of the 6 cm between bumper and table), and every drive from S3
+    # then failed with COLLISION at 0 % (its first turn swept a corner into the table):
+    # PARTIAL 2 / 5. Shuffles are now bounded from the navigation pose, move what they
+    # ask, and a drive that starts too close backs off before it turns.
+    summary = run_episode(EpisodeConfig(task=BENCH_4, strategy=strategy, seed=0,
+                                        mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == summary.goals_total == 5
+    assert summary.failed_actions == 0
+
+
 @pytest.mark.slow
 def test_default_episode_dynamic_completes(tmp_path: Path) -> None:
     # how long it takes is `youbot-agent bench episode`'s to say; a wall-clock bound here

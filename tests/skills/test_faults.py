@@ -174,6 +174,26 @@ def test_object_beyond_reach_adjusts_the_base_once_or_gives_up(worlds, side, adj
         assert out.reason == "IK_UNREACHABLE" and "ADJUST_BASE" not in out.states
 
 
+def test_base_shuffles_at_one_table_stay_within_the_bound_of_its_navigation_pose(worlds):
+    # An earlier pick at S3 left the base 2.7 cm towards the table; an object deep on the
+    # table (out of reach from there) asks for more. The base may end at most 3 cm from
+    # the navigation pose towards the table, not 5.4 cm (the bumper then nearly touches
+    # the table): the pick gives up instead.
+    w = make_world("S3", ["R20"])
+    worlds.append(w)
+    nx, ny, th = w.arena.places["S3"].pose
+    c, s = math.cos(th), math.sin(th)
+    w.robot.set_base_pose(nx + 0.027 * c, ny + 0.027 * s, th)
+    pose = w.object_pose("r20-1")
+    w.move_object("r20-1", nx + 0.50 * c, ny + 0.50 * s, pose.z, th + 0.3)
+    assert run_skill(w, "perceive_location", "s3", ROBOT, GRIPPER).succeeded
+    out = run_skill(w, "pick", "r20-1", "s3", ROBOT, GRIPPER)
+    x, y, _ = w.robot.base_pose()
+    forward = (x - nx) * c + (y - ny) * s
+    assert 0.027 - 0.002 <= forward <= 0.03 + 0.002, (forward, out.states)
+    assert out.reason == "IK_UNREACHABLE", out
+
+
 def test_a_path_blocked_briefly_is_waited_out(worlds):
     brief = FaultProfile("brief-block", blocked_path=1.0, blocked_duration_s=6.0)
     w = make_world("S1", ["R20"], mode="kinematic", faults=brief, at="START")
