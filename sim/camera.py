@@ -6,7 +6,10 @@ frame with matplotlib's PNG writer. `Intrinsics` is the pinhole model of a
 rendered frame (square pixels, vertical field of view `CAMERA_FOV_DEG`);
 `camera_in_base(q)` is the arm camera's frame from the arm's forward kinematics
 (`sim.ik.chain`, the model's numbers), never the simulator's link pose;
-`back_project` turns depth pixels into points of any frame.
+`back_project` turns depth pixels into points of any frame. `render_regions` renders
+only boxes of a frame (an off-axis projection each: the same pixels there), and
+`body_boxes` finds the boxes that hold every pixel of some bodies (the renderer's
+culling, as any renderer culls by bounding boxes): perception renders only those.
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ from sim import ik
 from sim import model as m
 
 NEAR, FAR = 0.02, 4.0
+REGION_MARGIN_PX = 5  # pixels kept around a body's projected bounding box (perception's ring: 3)
+REGION_COST_PX = 600  # one region render's fixed cost, in pixels of a frame (measured: ~0.2 ms)
 
 
 @dataclass
@@ -47,6 +52,89 @@ def render(client: int, eye, target, up, width: int, height: int,
     zbuf = np.asarray(depth, dtype=np.float32).reshape(h, w)
     metres = far * NEAR / (far - (far - NEAR) * zbuf)
     return Frame(rgb=rgb, depth=metres, seg=np.asarray(seg, dtype=np.int32).reshape(h, w))
+
+
+def render_regions(client: int, eye, target, up, width: int, height: int,
+                   boxes: list[tuple[int, int, int, int]], fov_deg: float = m.CAMERA_FOV_DEG,
+                   far: float = FAR) -> Frame:
+    """A `width` x `height` frame rendered only inside `boxes` (u0, v0, u1, v1: pixel
+    columns u0..u1-1, rows v0..v1-1), each through the matching part of the full frustum
+    (an off-axis projection), so each box holds the pixels the full render has there
+    (segmentation and colour the same, depth within a few micrometres). Outside them:
+    no body (-1), depth `far`, black."""
+    view = p.computeViewMatrix(list(map(float, eye)), list(map(float, target)),
+                               list(map(float, up)), physicsClientId=client)
+    top = NEAR * math.tan(math.radians(fov_deg) / 2)
+    right = top * width / height
+    px, py = 2 * right / width, 2 * top / height
+    rgb = np.zeros((height, width, 3), dtype=np.uint8)
+    depth = np.full((height, width), far, dtype=np.float32)
+    seg = np.full((height, width), -1, dtype=np.int32)
+    for u0, v0, u1, v1 in boxes:
+        proj = p.computeProjectionMatrix(-right + u0 * px, -right + u1 * px, top - v1 * py,
+                                         top - v0 * py, NEAR, far, physicsClientId=client)
+        w, h, rgba, zbuf, ids = p.getCameraImage(u1 - u0, v1 - v0, view, proj,
+                                                 renderer=p.ER_TINY_RENDERER,
+                                                 physicsClientId=client)
+        rgb[v0:v1, u0:u1] = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]
+        z = np.asarray(zbuf, dtype=np.float32).reshape(h, w)
+        depth[v0:v1, u0:u1] = far * NEAR / (far - (far - NEAR) * z)
+        seg[v0:v1, u0:u1] = np.asarray(ids, dtype=np.int32).reshape(h, w)
+    return Frame(rgb=rgb, depth=depth, seg=seg)
+
+
+def _merged(boxes: list[list[int]]) -> list[tuple[int, int, int, int]]:
+    """Boxes with every overlapping pair replaced by its union, until none overlap."""
+    out = [list(b) for b in boxes]
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(out)):
+            for j in range(i + 1, len(out)):
+                a, b = out[i], out[j]
+                if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
+                    out[i] = [min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]),
+                              max(a[3], b[3])]
+                    del out[j]
+                    merged = True
+                    break
+            if merged:
+                break
+    return [(a, b, c, d) for a, b, c, d in sorted(out)]
+
+
+def body_boxes(client: int, eye, forward, up, width: int, height: int, bodies: list[int],
+               fov_deg: float = m.CAMERA_FOV_DEG) -> list[tuple[int, int, int, int]] | None:
+    """The image boxes (`render_regions`) that hold every pixel of `bodies`: each body's
+    axis-aligned bounding box projected into the frame, REGION_MARGIN_PX around it,
+    overlapping boxes merged (bodies behind the camera have none); None when the whole
+    frame is needed or as cheap (a body across the near plane, or boxes covering about
+    the frame)."""
+    k = Intrinsics.from_fov(width, height, fov_deg)
+    f = np.asarray(forward, dtype=float)
+    u = np.asarray(up, dtype=float)
+    r = np.cross(f, u)
+    boxes = []
+    for body in bodies:
+        lo, hi = p.getAABB(body, physicsClientId=client)
+        corners = np.array([(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                            for z in (lo[2], hi[2])]) - np.asarray(eye, dtype=float)
+        depth = corners @ f
+        if (depth <= NEAR).all():
+            continue  # behind the camera
+        if (depth <= NEAR).any():
+            return None  # across the near plane: no box to project
+        cols = k.cx + k.fx * (corners @ r) / depth
+        rows = k.cy - k.fy * (corners @ u) / depth - 1
+        u0 = max(math.floor(cols.min()) - REGION_MARGIN_PX, 0)
+        u1 = min(math.ceil(cols.max()) + REGION_MARGIN_PX + 1, width)
+        v0 = max(math.floor(rows.min()) - REGION_MARGIN_PX, 0)
+        v1 = min(math.ceil(rows.max()) + REGION_MARGIN_PX + 1, height)
+        if u0 < u1 and v0 < v1:
+            boxes.append([u0, v0, u1, v1])
+    out = _merged(boxes)
+    cost = sum((b[2] - b[0]) * (b[3] - b[1]) + REGION_COST_PX for b in out)
+    return None if cost >= width * height else out
 
 
 @dataclass(frozen=True)
@@ -117,7 +205,17 @@ class ArmCamera:
 
     def __init__(self, world) -> None:
         self.world = world
-        self.last: Frame | None = None  # the latest rendered frame (the viewer shows it)
+        self._last: Frame | None = None
+        self._view: tuple | None = None  # where `render_bodies` last looked from
+
+    @property
+    def last(self) -> Frame | None:
+        """The latest frame in full (the episode's pictures and the viewer show it): after
+        `render_bodies`, the whole view from where it looked, rendered when first asked for."""
+        if self._last is None and self._view is not None:
+            eye, target, up, width, height = self._view
+            self._last = render(self.world.client, eye, target, up, width, height)
+        return self._last
 
     def pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Eye position, viewing direction and image-up vector in the world."""
@@ -128,8 +226,21 @@ class ArmCamera:
     def render(self, width: int = 160, height: int = 120) -> Frame:
         """Render the arm camera's view."""
         eye, forward, up = self.pose()
-        self.last = render(self.world.client, eye, eye + forward, up, width, height)
-        return self.last
+        self._last, self._view = render(self.world.client, eye, eye + forward, up, width,
+                                        height), None
+        return self._last
+
+    def render_bodies(self, width: int, height: int, bodies: list[int]) -> Frame:
+        """The view rendered only where `bodies` can show (`body_boxes`, the renderer's
+        culling): each of their pixels, and those around them, as `render` has them; the
+        rest of the frame is empty. The whole frame when that is as cheap."""
+        eye, forward, up = self.pose()
+        client = self.world.client
+        boxes = body_boxes(client, eye, forward, up, width, height, bodies)
+        if boxes is None:
+            return self.render(width, height)
+        self._last, self._view = None, (eye, eye + forward, up, width, height)
+        return render_regions(client, eye, eye + forward, up, width, height, boxes)
 
     def save_png(self, path: Path, width: int = 320, height: int = 240) -> Path:
         """Render and write the arm camera's view."""

@@ -1,6 +1,9 @@
 """Perception: objects' types and poses from the arm camera's pixels (RGB, depth, segmentation).
 
-One frame: render the arm camera; take the camera's pose from the arm's
+One frame: render the arm camera (only where objects can show: the renderer
+culls to their projected bounding boxes, `sim.camera.render_bodies`, with the
+same pixels there as the whole frame; perception reads no other pixel); take
+the camera's pose from the arm's
 forward kinematics (`sim.camera.camera_in_base` on the measured joint angles,
 on the base pose from odometry), not from the simulator's link pose; for every
 object mask of at least `MIN_PIXELS` pixels, back-project its depth pixels
@@ -126,9 +129,15 @@ class Perception:
                if b in by_body and c >= MIN_PIXELS and by_body[b] != held]
         return sorted(out)
 
+    def _bodies(self) -> list[int]:
+        """The bodies whose pixels perception looks at: the objects but the held one (the
+        renderer draws only where they can show, `ArmCamera.render_bodies`)."""
+        held = self.world.gripper.holding
+        return [o.body for n, o in sorted(self.world.objects.items()) if n != held]
+
     def visible(self, width: int = WIDTH, height: int = HEIGHT) -> dict[str, int]:
         """Sim object name -> pixel count in the current arm-camera view."""
-        frame = self.world.camera.render(width, height)
+        frame = self.world.camera.render_bodies(width, height, self._bodies())
         return {name: count for name, _, count in self._masks(frame.seg)}
 
     def observe(self, width: int = WIDTH, height: int = HEIGHT,
@@ -139,7 +148,7 @@ class Perception:
         (a table's height from the arena map, the platform plate's from the robot model);
         None measures it around each object."""
         t0 = time.perf_counter()
-        frame = self.world.camera.render(width, height)
+        frame = self.world.camera.render_bodies(width, height, self._bodies())
         self.render_ms = (time.perf_counter() - t0) * 1000
         k = cam.Intrinsics.from_fov(width, height)
         pose = self.camera_pose()

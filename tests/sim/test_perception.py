@@ -28,6 +28,39 @@ def test_camera_pose_from_forward_kinematics_is_the_rendered_camera(mode):
             assert np.allclose(fk[:3, :3], rot, atol=1e-6), (place, config)
 
 
+def test_rendering_only_where_objects_show_gives_their_pixels_as_the_whole_frame():
+    """The renderer culls to the objects' projected bounding boxes (perception's frame):
+    every object pixel, and the ring around it, is the whole frame's; the frame costs less."""
+    from scipy.ndimage import binary_dilation
+
+    from sim.camera import body_boxes
+
+    with World(mode="kinematic", seed=0) as w:
+        w.populate({"S1": ["R20", "M20", "F20_20_B"], "S2": ["M30", "S40_40_G"]})
+        bodies = [o.body for o in w.objects.values()]
+        shown = 0
+        for place in ("S1", "S2"):
+            w.robot.set_base_pose(*w.arena.places[place].pose)
+            for view in ("look_at_workspace", "look_at_workspace_left",
+                         "look_at_workspace_right"):
+                w.robot.set_arm_q(configurations()[view])
+                full = w.camera.render(128, 96)
+                eye, forward, up = w.camera.pose()
+                boxes = body_boxes(w.client, eye, forward, up, 128, 96, bodies)
+                assert boxes, (place, view)  # a few boxes, not the whole frame
+                assert sum((u1 - u0) * (v1 - v0) for u0, v0, u1, v1 in boxes) < 128 * 96 / 2
+                part = w.camera.render_bodies(128, 96, bodies)
+                mask = np.isin(full.seg, bodies)
+                ring = binary_dilation(mask, np.ones((3, 3), dtype=bool), iterations=3)
+                assert (part.seg[ring] == full.seg[ring]).all(), (place, view)
+                assert (part.rgb[ring] == full.rgb[ring]).all(), (place, view)
+                assert np.allclose(part.depth[ring], full.depth[ring], atol=1e-5)
+                assert np.isin(part.seg, bodies).sum() == mask.sum()
+                shown += int(mask.sum())
+                assert (w.camera.last.seg == full.seg).all()  # the picture is the whole view
+        assert shown > 1000
+
+
 def test_perceive_reads_no_true_pose(monkeypatch):
     with World(mode="kinematic", seed=3) as w:
         w.populate({"S2": ["F20_20_B", "M30", "R20"]})
