@@ -332,22 +332,28 @@ class Episode:
         beliefs, _ = planning_world(self.executive.gateway)
         obs = outcome.observations
         observations: list[Observation] = []
+        lost: dict[str, str] | None = None
         if obs.objects_at is not None and obs.location is not None:
-            gw = self.executive.gateway
-            lost_names = {str(f["name"]) for f in gw.facts("object-status")
-                          if str(f["status"]) == "LOST"}
-            lost = {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
-                    if str(f["name"]) in lost_names}
+            lost = self._lost()
             observations.append(location_observation(
                 beliefs, obs.location, [seen.type for seen in obs.objects_at], lost))
         if beliefs.stored or any(obs.platform.values()):
             observations.append(platform_observation(beliefs, obs.platform))
         if beliefs.holding is not None or obs.holding is not None:
-            observations.append(gripper_observation(beliefs, obs.holding))
+            if lost is None and obs.holding is not None:
+                lost = self._lost()
+            observations.append(gripper_observation(beliefs, obs.holding, obs.location, lost))
         for observation in observations:
             self._emit("observation", obs_kind=observation.kind, location=observation.location,
                        objects=list(observation.objects))
         return observations
+
+    def _lost(self) -> dict[str, str]:
+        """The LOST instances and their types (they have no location in the beliefs)."""
+        gw = self.executive.gateway
+        names = {str(f["name"]) for f in gw.facts("object-status") if str(f["status"]) == "LOST"}
+        return {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
+                if str(f["name"]) in names}
 
     # ---- ground truth ----
     def goals_achieved(self) -> tuple[int, int]:

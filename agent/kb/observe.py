@@ -57,8 +57,26 @@ def location_observation(world: WorldState, location: str, seen_types: list[str]
     return Observation.seen_at(location, *names)
 
 
-def gripper_observation(world: WorldState, held_type: str | None) -> Observation:
-    """The believed-held object if the grasp monitor reads its type, else an empty gripper."""
-    if world.holding is not None and held_type == _type_of(world, world.holding):
-        return Observation.gripper(world.holding)
-    return Observation.gripper()
+def gripper_observation(world: WorldState, held_type: str | None, location: str | None = None,
+                        lost: Mapping[str, str] | None = None) -> Observation:
+    """The gripper by instance: empty when the grasp monitor reads nothing held; else the
+    believed-held object if the monitor reads its type. Something held of another type (a
+    pick took an object perception had misclassified), or while the beliefs hold nothing,
+    is an instance of the held type: a LOST one first (the misclassified object went
+    missing where it stood), then one believed at `location` (where the skill ran), then
+    one believed on another table. With no such instance the believed-held object stays
+    held: the gripper is not free, whatever it holds. `lost` maps LOST instances (not in
+    `world`) to their types."""
+    if held_type is None:
+        return Observation.gripper()
+    believed = world.holding
+    if believed is not None and held_type == _type_of(world, believed):
+        return Observation.gripper(believed)
+    tables = sorted((o, loc) for o, loc in world.on.items()
+                    if o not in world.inserted and _type_of(world, o) == held_type)
+    candidates = [o for o, kind in sorted((lost or {}).items()) if kind == held_type]
+    candidates += [o for o, loc in tables if loc == location]
+    candidates += [o for o, loc in tables if loc != location]
+    if candidates:
+        return Observation.gripper(candidates[0])
+    return Observation.gripper(believed) if believed is not None else Observation.gripper()

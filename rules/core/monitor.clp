@@ -41,6 +41,26 @@
                            (goal-id (dispatched-goal))))
   (mark-lost ?o))
 
+(defrule monitor-gripper-holds-another
+  "The grasp monitor reads an object held that the beliefs do not: believe it held, MOVED."
+  ;; A pick took another object than believed (perception had misclassified it), or the
+  ;; beliefs held nothing: the gripper is not free, and where the held instance was
+  ;; believed to be it is MOVED (agent/kb/observe.py names the instance by type).
+  (declare (salience ?*SALIENCE-MONITOR*))
+  (observation (kind gripper-contents) (objects ?o))
+  ;; after monitor-gripper-empty took the believed-held object out of the gripper
+  (not (wm-fact (predicate holding)))
+  ?free <- (wm-fact (predicate gripper-is-free) (args ?g))
+  =>
+  (retract ?free)
+  (do-for-all-facts ((?w wm-fact)) (and (eq ?w:predicate on) (eq (nth$ 1 ?w:args) ?o))
+    (assert (belief-mismatch (id (next-id)) (kind MOVED) (predicate on) (args ?w:args)
+                             (goal-id (dispatched-goal))))
+    (retract ?w))
+  (do-for-all-facts ((?s object-status)) (and (eq ?s:name ?o) (eq ?s:status LOST))
+    (retract ?s))
+  (belief-add holding ?g ?o))
+
 (defrule monitor-object-not-seen
   "Perception at a location misses an object believed on it: MISSING and LOST."
   (declare (salience ?*SALIENCE-MONITOR*))
