@@ -10,9 +10,10 @@ true pose (the one place truth is read). Figures: median and 95th-percentile
 position error (footprint centre, mm), yaw error (deg, modulo 180, types that
 are not rotationally symmetric), classification accuracy (an object no view
 showed counts as wrong) and the confusion matrix, and ms per frame (render +
-estimate) with the render alone and a 160x120 reference render measured in the
-same run (the machine's load changes every figure in ms; ratios to the
-reference are steadier). Heavy imports happen inside `run()`.
+estimate; wall clock, and `frame_cpu_ms` the CPU time of the frame's thread, which
+other processes' load changes less) with the render alone and a 160x120
+reference render measured in the same run (the machine's load changes every
+figure in ms; ratios to the reference are steadier). Heavy imports happen inside `run()`.
 """
 
 from __future__ import annotations
@@ -83,12 +84,13 @@ def samples(poses: int = 5, seed: int = 0, types: list[str] | None = None) -> li
                     w.move_object(name, x, y, z, yaw)
                     w.robot.set_base_pose(*place.pose)
                     best = None
-                    frames, renders = [], []
+                    frames, renders, cpus = [], [], []
                     for view in VIEWS:
                         w.robot.set_arm_q(configs[view])
-                        t0 = time.perf_counter()
+                        t0, c0 = time.perf_counter(), time.thread_time()
                         found = w.perception.observe()
                         frames.append((time.perf_counter() - t0) * 1000)
+                        cpus.append((time.thread_time() - c0) * 1000)
                         renders.append(w.perception.render_ms)
                         for meas in found:
                             if meas.report.truth == name and (
@@ -97,7 +99,7 @@ def samples(poses: int = 5, seed: int = 0, types: list[str] | None = None) -> li
                                 best = meas
                     truth = w.object_pose(name)
                     rec: dict = {"height": height, "place": place_name, "type": type_name,
-                                 "pose": k, "frame_ms": frames,
+                                 "pose": k, "frame_ms": frames, "frame_cpu_ms": cpus,
                                  "render_ms": renders}
                     if best is None:
                         rec.update(reported="not seen")
@@ -143,6 +145,7 @@ def summarise(records: list[dict]) -> dict:
     yaw = [r["yaw_deg"] for r in records if "yaw_deg" in r]
     frame = [ms for r in records for ms in r["frame_ms"]]
     render = [ms for r in records for ms in r["render_ms"]]
+    cpu = [ms for r in records for ms in r.get("frame_cpu_ms", ())]
     correct = sum(1 for r in records if r["reported"] == r["type"])
     confusion: dict[str, dict[str, int]] = defaultdict(dict)
     for (true, reported), n in sorted(Counter((r["type"], r["reported"])
@@ -171,6 +174,7 @@ def summarise(records: list[dict]) -> dict:
         "not_seen": sum(1 for r in records if r["reported"] == "not seen"),
         "frame_ms": round(statistics.median(frame), 2),
         "frame_ms_p95": round(_percentile(frame, 95), 2),
+        "frame_cpu_ms": round(statistics.median(cpu), 2) if cpu else None,
         "render_ms": round(statistics.median(render), 2),
         "estimate_ms": round(statistics.median(frame) - statistics.median(render), 2),
         "confusion": dict(confusion),
