@@ -17,9 +17,21 @@
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
 - `portfolio` (what `default` means for a user's own PDDL files, `plan --domain
-  --problem`): `wastar3-compact` (lazy w-A* w = 3, 2, 1 without the greedy phase)
-  and `default` at once, one process per core; on the compact reformulation when
-  the domain is the 2016 atwork model (planning.reformulate), else on the files.
+  --problem`): `chain-compact` and `wastar3-compact` at once, one process per core;
+  on the compact reformulation when the domain is the 2016 atwork model
+  (planning.reformulate), else on the files. `chain-compact`: lama-first's greedy
+  phase, a plus-one greedy phase, then lazy w-A* w = 5, 3, 2, 1, each phase
+  unbounded (it finds its own plan; Fast Downward reports only cheaper ones), so
+  the chain ends by itself (1-3 s at 25 objects); then, on the same core,
+  `tail-compact` (lazy w-A* w = 1 repeated) bounded by the chain's best cost, for
+  the time left (planning.portfolio). `wastar3-compact`: lazy w-A* w = 3
+  unbounded, then w = 2, 1 bounded by the best cost so far, until the limit.
+  Why unbounded phases: a phase bounded by the best cost is all or nothing: when
+  its own weight would find only dearer plans, it searches the whole space below
+  the bound. The former member `default` (greedy, then bounded w = 5..1) found
+  its greedy plan in 0.03 s and then spent the whole rest in the bounded w = 5
+  phase on 4 of 10 random 25-object problems (e.g. 172 for 10 s on seed 5025,
+  where the unbounded chain reaches 134 in 2.4 s; 193 for 60 s on seed 13025).
   Measured in docs/measurements.md ("Plan quality on user PDDL").
 - A configuration may also be an external planner (`command`, from
   `plan --planner-cmd` or a YAML file named as `FILE.yaml:NAME`).
@@ -49,7 +61,7 @@ is < 150 ms); `default` uses its whole time limit on tasks of 5+ objects.
 from __future__ import annotations
 
 import shlex
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from domains.errors import PlanningError
@@ -70,6 +82,7 @@ class PlannerConfig:
     variant: str = "main"  # domain variant the problem is written for: main | compact
     command: tuple[str, ...] = ()  # an external planner: argv with {domain} {problem} {plan}
     members: tuple[str, ...] = ()  # a portfolio: configurations run at once, best plan wins
+    then: str | None = None  # portfolio members: config run next on the same core (bounded)
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
@@ -77,7 +90,8 @@ class PlannerConfig:
             return "command: " + shlex.join(self.command)
         if self.members:
             return "portfolio: " + " + ".join(self.members)
-        return f"--alias {self.alias}" if self.alias else " ".join(self.search)
+        line = f"--alias {self.alias}" if self.alias else " ".join(self.search)
+        return f"{line}; then {self.then} (bound: best cost)" if self.then else line
 
 
 def _lama(pref: str) -> tuple[str, ...]:
@@ -123,19 +137,23 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
     )
 
 
+BOUND_SLOT = "bound=infinity"  # in a `then` config's search: replaced by bound=COST
+
+
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
                    repeat_last: bool = True, greedy: bool = True,
-                   pass_bound: bool = True) -> tuple[str, ...]:
+                   pass_bound: bool = True, bound_slot: bool = False) -> tuple[str, ...]:
     """lama-first's greedy phase (unless not `greedy`), then lazy w-A* (plus-one heuristics)
     for each weight; `repeat_last` keeps searching with the last weight until the time
     limit. `pass_bound=False`: a plus-one greedy phase after the first, and no phase is
     bounded by the best cost so far (each finds a plan of its own and stops; Fast
-    Downward still reports only plans cheaper than the best)."""
+    Downward still reports only plans cheaper than the best). `bound_slot`: the search
+    takes an initial bound (`with_bound`), for a `then` config."""
     phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})"
                       for w in weights)
     if not pass_bound:
         phases = "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false)," + phases
-    bound = "" if pass_bound else ",pass_bound=false"
+    bound = ("" if pass_bound else ",pass_bound=false") + ("," + BOUND_SLOT if bound_slot else "")
     first = ("lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
              "reopen_closed=false)," if greedy else "")
     return (
@@ -186,6 +204,15 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime_search((3, 2, 1), greedy=False), anytime=True, variant="compact"),
         PlannerConfig("lama-2011-compact", "seq-sat-lama-2011 on the compact domain",
                       _lama("true"), anytime=True, variant="compact"),
+        PlannerConfig("chain-compact", "lama-first, plus-one greedy, then lazy w-A* w=5,3,2,1, "
+                      "each unbounded and once, on the compact domain; in a portfolio then "
+                      "tail-compact bounded by its best cost",
+                      anytime_search((5, 3, 2, 1), repeat_last=False, pass_bound=False),
+                      anytime=True, variant="compact", then="tail-compact"),
+        PlannerConfig("tail-compact", "lazy w-A* w=1 (plus-one heuristics) repeated, from an "
+                      "initial bound (the best cost so far), on the compact domain",
+                      anytime_search((1,), greedy=False, bound_slot=True), anytime=True,
+                      variant="compact"),
     ]
     return {c.name: c for c in configs}
 
@@ -199,11 +226,19 @@ CONFIGS["bounded"] = PlannerConfig(
     "(episodes use it)",
     anytime_search((5, 3, 2), repeat_last=False, pass_bound=False), variant="compact")
 CONFIGS["portfolio"] = PlannerConfig(
-    "portfolio", "user PDDL default: wastar3-compact and default at once, one process per "
-    "core, on the compact reformulation when the domain is the 2016 atwork model; best plan",
-    anytime=True, members=("wastar3-compact", "default"))
+    "portfolio", "user PDDL default: chain-compact (then tail-compact) and wastar3-compact at "
+    "once, one process per core, on the compact reformulation when the domain is the 2016 "
+    "atwork model; best plan", anytime=True, members=("chain-compact", "wastar3-compact"))
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
+
+
+def with_bound(config: PlannerConfig, cost: int) -> PlannerConfig:
+    """`config` (built with a bound slot) searching only for plans cheaper than `cost`."""
+    if not any(BOUND_SLOT in arg for arg in config.search):
+        raise PlanningError(f"planner config {config.name} takes no bound")
+    return replace(config, search=tuple(a.replace(BOUND_SLOT, f"bound={cost}")
+                                        for a in config.search))
 
 
 PLACEHOLDERS = ("{domain}", "{problem}", "{plan}")

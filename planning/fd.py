@@ -225,6 +225,9 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     if config.members:
         raise PlanningError(f"planner config {config.name} is a portfolio: it plans PDDL files "
                             "(plan --domain/--problem, planning.pipeline.plan_files)")
+    if config.then:
+        raise PlanningError(f"planner config {config.name} goes on with {config.then}: it runs "
+                            "through planning.pipeline.plan_files (plan --domain/--problem)")
     if config.command and config.alias:
         raise PlanningError(f"planner config {config.name}: command and alias exclude each other")
     if time_limit_s <= 0:

@@ -58,6 +58,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reference-time", type=float, default=None, metavar="S",
                         help="with --user-pddl: also plan every problem with every config for "
                              "S seconds; the best cost found is the reference of the ratios")
+    parser.add_argument("--reference-configs", nargs="+", metavar="NAME",
+                        help="with --reference-time: the configs of the long runs "
+                             "(default: --configs)")
+    parser.add_argument("--references", type=Path, default=None, metavar="FILE",
+                        help="with --user-pddl: known best costs per problem (default "
+                             "agent/bench/data/user_pddl_references.csv); ratios use the "
+                             "lower of it and this run's best")
+    parser.add_argument("--write-references", action="store_true",
+                        help="with --user-pddl: merge this run's best costs into --references")
+    parser.add_argument("--first-run", type=int, default=0, metavar="K",
+                        help="with --user-pddl: seeds 1000 (K + k) + n, k < --runs (held-out "
+                             "problems; default 0)")
 
 
 def _median(values: list[float]) -> float | None:
@@ -246,21 +258,31 @@ def _run_user_pddl(args: argparse.Namespace) -> int:
     from planning.configs import get_config
 
     configs = tuple(args.configs or user.USER_CONFIGS)
-    for name in configs:
+    ref_configs = tuple(args.reference_configs or configs)
+    for name in configs + ref_configs:
         get_config(name)
+    ref_path = args.references or user.REFERENCES
+    references = user.load_references(ref_path)
     sizes = args.sizes or ((5, 25) if args.quick else (5, 10, 15, 20, 25))
     runs = args.runs or (2 if args.quick else 10)
     checkpoints = tuple(args.checkpoints or ((1.0, 3.0) if args.quick else user.CHECKPOINTS))
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     costs, places = _layout_costs()
-    problems = user.write_problems(sizes, runs, costs, places, out)
-    total = len(problems) * len(configs) * (2 if args.reference_time else 1)
+    problems = user.write_problems(sizes, runs, costs, places, out, args.first_run)
+    total = len(problems) * (len(configs) + (len(ref_configs) if args.reference_time else 0))
     with tqdm(total=total, desc="bench planner --user-pddl", unit="run") as progress:
-        rows = user.measure(problems, configs, checkpoints, progress, args.reference_time)
+        rows = user.measure(problems, configs, checkpoints, progress, args.reference_time,
+                            references, ref_configs)
     summary = user.summarise(rows, configs, checkpoints)
     user.write_csv(out / "user_pddl.csv", rows)
     user.write_csv(out / "user_pddl_summary.csv", summary)
     print(_table(summary, list(summary[0])))
+    if args.write_references:
+        long = (f", {' + '.join(ref_configs)} for {args.reference_time:g} s"
+                if args.reference_time else "")
+        source = f"bench: {' + '.join(configs)} for {max(checkpoints):g} s{long}"
+        changed = user.merge_references(ref_path, rows, source)
+        print(f"{changed} reference(s) added or lowered in {ref_path}")
     print(f"written to {out}")
     return 0

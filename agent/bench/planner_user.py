@@ -10,23 +10,81 @@ at checkpoint t is the best validated plan found by t in that run, the first-pla
 time is when the first validated plan appeared. Per size and configuration the
 median and the spread (min..max) over the problems, and the ratio of the cost at
 each checkpoint to the best cost any configuration found for that problem in the
-run (or, with --reference-time, in a separate long run of every configuration).
+run, or a reference cost known from longer runs when that is lower: --reference-time S
+plans every problem once more with each of --reference-configs for S seconds, and
+the reference file (default `agent/bench/data/user_pddl_references.csv`, keyed by the
+SHA-256 of the problem text, so a changed generator never meets stale numbers) holds
+the best costs of earlier long runs; --write-references merges this run's best
+costs into it. --first-run K starts the seeds at 1000 K + n (held-out problems).
 Writes user_pddl.csv (one row per problem and configuration) and user_pddl_summary.csv.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import statistics
 from pathlib import Path
 from typing import Any
 
+from domains.errors import ConfigError
+
 USER_CONFIGS = ("default", "seq-sat-fdss-2023", "lama")
 CHECKPOINTS = (1.0, 3.0, 10.0)
+REFERENCES = Path(__file__).parent / "data" / "user_pddl_references.csv"
+REFERENCE_FIELDS = ("problem", "sha256", "objects", "seed", "cost", "source")
 
 
-def write_problems(sizes, runs, costs, places, out: Path) -> list[tuple[int, int, Path]]:
-    """The problem files: (objects, seed, path), seed 1000*k + n as in the 2016 sweep."""
+def problem_key(path: Path) -> str:
+    """The reference key of a problem file: SHA-256 of its text (first 16 hex digits)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+
+
+def load_references(path: Path) -> dict[str, dict[str, str]]:
+    """Reference rows by problem key; a missing file means none. Lines starting
+    with '#' are comments (how the numbers were made)."""
+    if not Path(path).exists():
+        return {}
+    lines = [ln for ln in Path(path).read_text(encoding="utf-8").splitlines()
+             if ln.strip() and not ln.startswith("#")]
+    out = {}
+    for lineno, row in enumerate(csv.DictReader(lines), start=2):
+        if not row.get("sha256") or not (row.get("cost") or "").isdigit():
+            raise ConfigError(f"{path}: reference row {lineno}: needs sha256 and an integer "
+                             f"cost, got {row}")
+        out[row["sha256"]] = row
+    return out
+
+
+def merge_references(path: Path, rows: list[dict[str, Any]], source: str) -> int:
+    """Merge each problem's best known cost of `rows` into the reference file (the lower
+    cost wins; comments are kept); returns how many entries were added or lowered."""
+    path = Path(path)
+    known = load_references(path)
+    comments = [ln for ln in path.read_text(encoding="utf-8").splitlines()
+                if ln.startswith("#")] if path.exists() else []
+    changed = 0
+    for row in rows:
+        key, best = row["sha256"], row["best_known"]
+        if best is None or (key in known and int(known[key]["cost"]) <= best):
+            continue
+        known[key] = {"problem": row["problem"], "sha256": key, "objects": row["objects"],
+                      "seed": row["seed"], "cost": best, "source": source}
+        changed += 1
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        handle.writelines(c + "\n" for c in comments)
+        writer = csv.DictWriter(handle, fieldnames=list(REFERENCE_FIELDS))
+        writer.writeheader()
+        writer.writerows(sorted(known.values(), key=lambda r: (int(r["objects"]),
+                                                               int(r["seed"]))))
+    return changed
+
+
+def write_problems(sizes, runs, costs, places, out: Path, first_run: int = 0
+                   ) -> list[tuple[int, int, Path]]:
+    """The problem files: (objects, seed, path), seed 1000*k + n as in the 2016 sweep,
+    k = first_run .. first_run + runs - 1."""
     from planning.problem import write_problem
     from planning.randomtask import random_world
 
@@ -34,7 +92,7 @@ def write_problems(sizes, runs, costs, places, out: Path) -> list[tuple[int, int
     folder.mkdir(parents=True, exist_ok=True)
     made = []
     for n in sizes:
-        for k in range(runs):
+        for k in range(first_run, first_run + runs):
             seed = 1000 * k + n
             path = folder / f"atwork-{n:02d}-{seed}.pddl"
             text = write_problem(random_world(n, seed=seed, places=places), costs,
@@ -49,9 +107,12 @@ def _cost_at(anytime, t: float) -> int | None:
     return min(costs) if costs else None
 
 
-def measure(problems, configs, checkpoints, progress, reference_time: float | None = None
-            ) -> list[dict[str, Any]]:
-    """One row per (problem, config): first-plan time and the cost at each checkpoint."""
+def measure(problems, configs, checkpoints, progress, reference_time: float | None = None,
+            references: dict[str, dict[str, str]] | None = None,
+            reference_configs=None) -> list[dict[str, Any]]:
+    """One row per (problem, config): first-plan time and the cost at each checkpoint;
+    `best_known` is the lowest of this run's costs, the --reference-time runs (of
+    `reference_configs`, default `configs`) and the problem's entry in `references`."""
     from domains.paths import domain_dir
     from planning.pipeline import plan_files
 
@@ -63,7 +124,8 @@ def measure(problems, configs, checkpoints, progress, reference_time: float | No
         for name in configs:
             res = plan_files(domain, path, config=name, time_limit_s=limit)
             progress.update(1)
-            row: dict[str, Any] = {"objects": n, "seed": seed, "config": name,
+            row: dict[str, Any] = {"objects": n, "seed": seed, "problem": path.name,
+                                   "sha256": problem_key(path), "config": name,
                                    "status": res.status.value, "valid": res.valid,
                                    "first_plan_s": res.anytime[0][0] if res.anytime else None}
             for t in checkpoints:
@@ -71,13 +133,17 @@ def measure(problems, configs, checkpoints, progress, reference_time: float | No
             mine.append(row)
         known = [r[f"cost_{limit:g}s"] for r in mine if r[f"cost_{limit:g}s"] is not None]
         if reference_time:
-            for name in configs:
+            for name in reference_configs or configs:
                 res = plan_files(domain, path, config=name, time_limit_s=reference_time)
                 progress.update(1)
                 if res.valid and res.cost is not None:
                     known.append(res.cost)
+        ref = (references or {}).get(problem_key(path))
+        if ref is not None:
+            known.append(int(ref["cost"]))
         best = min(known) if known else None
         for row in mine:
+            row["reference"] = int(ref["cost"]) if ref is not None else None
             row["best_known"] = best
             for t in checkpoints:
                 c = row[f"cost_{t:g}s"]

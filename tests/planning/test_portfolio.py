@@ -5,7 +5,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
+from domains.errors import PlanningError
 from domains.paths import domain_dir
+from planning.configs import get_config, with_bound
 from planning.fd import PlanStatus
 from planning.pddl_model import load_domain, load_problem, parse_domain
 from planning.pipeline import plan_files, world_costs
@@ -69,4 +73,25 @@ def test_default_on_other_domains_runs_both_members_on_the_users_files():
     result = plan_files(DATA / "briefcase-domain.pddl", DATA / "briefcase-problem.pddl",
                         time_limit_s=4)
     assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 7
-    assert result.config in ("portfolio: default", "portfolio: wastar3-compact")
+    assert result.config in ("portfolio: chain-compact", "portfolio: wastar3-compact")
+
+
+def test_a_member_that_stops_early_goes_on_bounded_by_its_best_cost(tmp_path):
+    domain, problem = _user_files(tmp_path, n=2, seed=1)
+    logs = tmp_path / "logs"
+    result = plan_files(domain, problem, config="chain-compact", time_limit_s=20, log_dir=logs)
+    assert result.status is PlanStatus.SOLVED and result.valid, result.reason
+    texts = sorted((p.read_text() for p in logs.glob("*.log")), key=len)
+    assert len(texts) == 2  # the chain, then tail-compact in a second process
+    chain = next(t for t in texts if "pass_bound=false" in t or "bound = 2147483647" in t)
+    tail = next(t for t in texts if t is not chain)
+    first = min(int(c) for c in re.findall(r"Plan cost: (\d+)", chain))
+    assert f"bound = {first}" in tail
+    assert result.cost is not None and result.cost <= first
+
+
+def test_with_bound_fills_the_slot_and_refuses_configs_without_one():
+    tail = with_bound(get_config("tail-compact"), 57)
+    assert "bound=57" in tail.search[-1] and "bound=infinity" not in tail.search[-1]
+    with pytest.raises(PlanningError, match="takes no bound"):
+        with_bound(get_config("lama-first"), 57)
