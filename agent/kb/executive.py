@@ -29,11 +29,12 @@ from agent.kb.pddl_facts import DomainModel, load_domain
 from agent.kb.snapshot import assert_domain, assert_world, dump, restore
 from agent.kb.strategies import Strategy, get_strategy
 from agent.kb.suffix import suffix_check
-from domains.errors import RulesError, SkillError
+from domains.errors import PlanningError, RulesError, SkillError
 from domains.experience import Experience
 from domains.paths import domain_dir
 from domains.skill_contract import Observation, SkillRequest, SkillResult
 from domains.world import WorldState
+from planning.configs import get_config
 
 log = logging.getLogger(__name__)
 
@@ -109,6 +110,7 @@ class Executive:
                              f"or expected, got {cost_model!r}")
         self.expansion.cost_model = cost_model
         self.expansion.failure_cost = float(params.get("failure-cost", 10))
+        self._strategy_configs(params)
         self.experience = experience if experience is not None else Experience()
         self.gateway.set_handler("plan-goal", self.expansion)
         self.gateway.set_handler("suffix-check", self._suffix_check)
@@ -116,6 +118,24 @@ class Executive:
         self.gateway.reset()
         self._issued: dict[int, SkillRequest] = {}
         self._started = False
+
+    def _strategy_configs(self, params: Mapping[str, Any]) -> None:
+        """A strategy's own planner configurations (params `planner-config`, first plans,
+        and `replan-config`, replans) win over the caller's: learned costs mean nothing to
+        a unit-cost search, so `learned-costs` names a cost-aware one for both."""
+        for key, attr in (("planner-config", "config"), ("replan-config", "replan_config")):
+            if key not in params:
+                continue
+            name = str(params[key])
+            try:
+                config = get_config(name)
+            except PlanningError as exc:
+                raise RulesError(f"strategy {self.strategy.name}: param {key}: {exc}") from None
+            if config.anytime or config.members or config.alias or config.command:
+                raise RulesError(f"strategy {self.strategy.name}: param {key}: {name!r} runs "
+                                 "until its time limit, so its plans depend on machine speed; "
+                                 "name a configuration that stops by itself")
+            setattr(self.expansion, attr, name)
 
     # ---- trace ----
     def _trace(self, kind: Any, ident: Any, *rest: Any) -> None:

@@ -54,6 +54,9 @@
   ;; task.clp: release a task goal from an unusable object, then decide achievability
   ?*SALIENCE-TASK-GOAL-RELEASE* = 5
   ?*SALIENCE-TASK-GOAL-STATUS* = 4
+  ;; revalidate-suffix.clp: a claimed revalidation is decided only after the task goals
+  ;; have settled (below TASK-GOAL-STATUS), and before the next action is selected (at 0)
+  ?*SALIENCE-RV-READY* = 3
   ;; rules-only.clp: the greedy choice of the next action, in this order of preference
   ?*SALIENCE-RO-PLACE* = 5
   ?*SALIENCE-RO-STAGE* = 4

@@ -28,7 +28,8 @@
   (slot goal-id (type INTEGER))
   (slot action-id (type INTEGER) (default 0))
   (slot trigger (type SYMBOL) (allowed-symbols FAILURE MISMATCH))
-  (slot reason (type SYMBOL) (default NONE)))
+  (slot reason (type SYMBOL) (default NONE))
+  (slot ready (type SYMBOL) (allowed-symbols FALSE TRUE) (default FALSE)))
 
 ;;; ---- helpers ----
 
@@ -89,15 +90,23 @@
 
 ;; forget the perception, assume a missed object is still there, insert perceive_location
 ;; before the pick.
+;; The perception goes in now when the robot is at the pick's table (before the plan's next
+;; action: forgetting `perceived` there would break every pick at that table before ?pick),
+;; else just before ?pick.
+(deffunction rv-perceive-anchor
+  "The plan action a new perception of pick ?pick's table goes in before."
+  (?p ?pick)
+  (if (eq (robot-location) (rv-action-arg ?pick 2)) then (rv-first-pending ?p) else ?pick))
+
 (deffunction rv-perceive-edits
-  "suffix-check edits for perceiving again before pick ?pick."
-  (?pick)
+  "suffix-check edits for perceiving again before pick ?pick of plan ?p."
+  (?p ?pick)
   (bind ?o (rv-action-arg ?pick 1))
   (bind ?l (rv-action-arg ?pick 2))
   (bind ?edits (create$ (str-cat "!perceived " ?l)))
   (if (not (belief-holds on ?o ?l)) then (bind ?edits (create$ ?edits (str-cat "+on " ?o " " ?l))))
-  (create$ ?edits (str-cat "<" ?pick " perceive_location " ?l " " (robot-name) " "
-                           (gripper-name))))
+  (create$ ?edits (str-cat "<" (rv-perceive-anchor ?p ?pick) " perceive_location " ?l " "
+                           (robot-name) " " (gripper-name))))
 
 (deffunction rv-in-plan
   "Does a PENDING action of plan ?p name ?o?"
@@ -278,11 +287,24 @@
 
 ;;; ---- the decision, on the beliefs after the readings (no sensing-pending) ----
 
+;; The claims fire before the task-goal bookkeeping (release an unusable object's task goal,
+;; decide achievability), and a rule's test CEs are evaluated only when its patterns change:
+;; deciding on the claim itself would simulate the suffix against task goals that are about
+;; to change. rv-ready fires once everything above ?*SALIENCE-RV-READY* has settled; the
+;; decisions match the ready revalidation, so their tests see the settled fact base.
+(defrule rv-ready
+  "The beliefs and task goals have settled after a claim: the revalidation can be decided."
+  (declare (salience ?*SALIENCE-RV-READY*))
+  (not (sensing-pending))
+  ?rv <- (revalidation (ready FALSE))
+  =>
+  (modify ?rv (ready TRUE)))
+
 (defrule rv-nothing-left
   "A mismatch after the plan's last action: nothing to revalidate, the goal completes."
   (declare (salience ?*SALIENCE-RV-NOTHING-LEFT*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (trigger MISMATCH))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (trigger MISMATCH))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (not (plan-action (plan-id ?p) (state PENDING)))
   =>
@@ -292,7 +314,7 @@
   "The remaining plan (without the failed action) is still valid: carry on."
   (declare (salience ?*SALIENCE-RV-CONTINUE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-first-pending ?p) 0))
   (test (eq (suffix-check ?p (if (> ?a 0) then (str-cat "-" ?a) else (create$))) ""))
@@ -309,7 +331,7 @@
   ;; robot to pick whatever was misclassified.
   (declare (salience ?*SALIENCE-RV-KEEP-PLAN*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (trigger MISMATCH))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (trigger MISMATCH))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (belief-mismatch (kind MOVED) (predicate on) (args ?o ?old))
   (plan-action (plan-id ?p) (state PENDING) (action-name pick) (param-values ?o ?old $?))
@@ -323,16 +345,17 @@
   "Perceive the pick's table again first (the object may have been missed or moved a little), then pick."
   (declare (salience ?*SALIENCE-RV-PERCEIVE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a) (reason ~GRIPPER_NOT_FREE))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a) (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (< (rv-attempts (rv-pick-to-repair ?a ?p)) (param max-repairs 2)))
-  (test (eq (suffix-check ?p (rv-perceive-edits (rv-pick-to-repair ?a ?p))) ""))
+  (test (eq (suffix-check ?p (rv-perceive-edits ?p (rv-pick-to-repair ?a ?p))) ""))
   =>
   (bind ?pick (rv-pick-to-repair ?a ?p))
   (bind ?l (rv-action-arg ?pick 2))
+  (bind ?anchor (rv-perceive-anchor ?p ?pick))
   (belief-remove perceived ?l)
-  (rv-splice ?pick (str-cat "perceive_location " ?l " " (robot-name) " " (gripper-name)))
+  (rv-splice ?anchor (str-cat "perceive_location " ?l " " (robot-name) " " (gripper-name)))
   (rv-bump ?pick)
   (rv-decide ?rv PERCEIVE 1 (str-cat "perceive " ?l " before " (rv-action-words ?pick))))
 
@@ -340,7 +363,7 @@
   "The failed action can run again with the same arguments and the plan stays valid."
   (declare (salience ?*SALIENCE-RV-RETRY*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE)
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE)
                        (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (< (rv-attempts ?a) (param max-repairs 2)))
@@ -353,7 +376,7 @@
   "Pick another instance of the same kind from the same table instead."
   (declare (salience ?*SALIENCE-RV-SUBSTITUTE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (neq (rv-spare-instance ?p (rv-pick-to-repair ?a ?p)) nil))
@@ -374,7 +397,7 @@
   "An object the plan will unstage was seen on a table: go back for it, then carry on."
   (declare (salience ?*SALIENCE-RV-FETCH*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (length$ (rv-fetch-target ?p)) 0))
   (test (eq (suffix-check ?p (rv-before (rv-first-pending ?p)
@@ -393,7 +416,7 @@
   "Leave out the actions of objects now LOST."
   (declare (salience ?*SALIENCE-RV-SKIP-LOST*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (length$ (rv-lost-actions ?p)) 0))
   (test (eq (suffix-check ?p (rv-skip-edits (rv-lost-actions ?p))) ""))
@@ -406,7 +429,7 @@
   "No local repair makes the remaining plan valid: fail it, replan-on-failure replans."
   (declare (salience ?*SALIENCE-RV-REPLAN*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (goal-id ?g) (action-id ?a) (trigger ?t) (reason ?why))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (goal-id ?g) (action-id ?a) (trigger ?t) (reason ?why))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   =>

@@ -158,6 +158,29 @@ def test_a_missed_object_is_perceived_again_on_the_hypothesis_it_is_still_there(
     assert replans(ex) == 0
 
 
+def test_a_missed_second_object_is_perceived_again_before_the_first_pick() -> None:
+    # two objects on s1: perception misses the one the plan picks second. The new
+    # perception goes in before the plan's next action (the first pick at s1), not before
+    # the broken pick: forgetting `perceived s1` there would invalidate the first pick.
+    ex = Executive("revalidate-suffix", costs=load_cost_table())
+    ex.start(parse_task("BTT<initialsituation(<S1,(o1,o2)><S2,o3>);"
+                        "goalsituation(<S5,line(o1,o2,o3)>)>"))
+    requests = ex.step()
+    picks = [a for _i, a in remaining_actions(ex.gateway, plan_id(ex)) if a[0] == "pick"]
+    first, second = picks[0][1], picks[1][1]
+    assert picks[0][2] == picks[1][2] == "s1"
+    skills = ScriptedSkills(observations={2: [Observation.seen_at("s1", first)],
+                                          3: [Observation.seen_at("s1", first, second)]})
+    for request in requests:  # the first move, dispatched with the plan
+        ex.report(skills.answer(request))
+    drive(ex, skills)
+    assert repairs(ex)[0] == ("PERCEIVE", "MISMATCH", 1)
+    assert replans(ex) == 0
+    assert ex.status().state == "COMPLETED"
+    names = [r.action for r in skills.requests[:4]]
+    assert names == ["move_base_safe", "perceive_location", "perceive_location", "pick"]
+
+
 def test_replan_records_plan_stability_for_replan_on_failure() -> None:
     ex, _ = run("replan-on-failure", "pick-fails-once")
     (first, second) = ex.expansion.calls

@@ -10,7 +10,7 @@ from scripted_skills import ScriptedSkills, drive
 
 from agent.kb.executive import Executive
 from agent.kb.strategies import get_strategy, load_strategies
-from domains.errors import ConfigError
+from domains.errors import ConfigError, RulesError
 from domains.taskspec import parse_task
 from planning.reference import load_cost_table
 
@@ -80,3 +80,21 @@ def test_adding_a_strategy_is_a_clp_file_and_a_yaml_entry(tmp_path: Path) -> Non
     drive(ex, ScriptedSkills([Script("pick", ["GRASP_FAILED"], arg="o1-1")]))
     assert [g.outcome for g in ex.status().goals] == ["FAILED"]
     assert ex.status().state == "FAILED"
+
+
+def test_a_strategy_may_name_its_own_planner_configurations(tmp_path: Path) -> None:
+    (tmp_path / "strategies").mkdir()
+    (tmp_path / "strategies" / "none.clp").write_text(";; nothing\n", encoding="utf-8")
+    entry = "x:\n  expansion: planner\n  files: [strategies/none.clp]\n  params: {{{}}}\n"
+    path = tmp_path / "s.yaml"
+    path.write_text(entry.format("planner-config: lama-first, replan-config: bounded"),
+                    encoding="utf-8")
+    ex = Executive("x", strategies_path=path, planner_config="fast", replan_config="fast")
+    assert (ex.expansion.config, ex.expansion.replan_config) == ("lama-first", "bounded")
+    path.write_text(entry.format("replan-config: nope"), encoding="utf-8")
+    with pytest.raises(RulesError, match=r"strategy x: param replan-config: .*'nope'"):
+        Executive("x", strategies_path=path)
+    path.write_text(entry.format("planner-config: anytime"), encoding="utf-8")
+    with pytest.raises(RulesError, match=r"strategy x: param planner-config: 'anytime' runs "
+                                         r"until its time limit"):
+        Executive("x", strategies_path=path)
