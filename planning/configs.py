@@ -148,6 +148,23 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
     )
 
 
+def cost_aware_search(weights: tuple[int, ...] = (2, 1)) -> tuple[str, ...]:
+    """lama-first's greedy phase (unit costs: a plan fast), then eager w-A* over ff with
+    plus-one costs for each weight, every phase once and unbounded, so the search stops by
+    itself; Fast Downward keeps the cheapest plan. The eager phases are what make costs
+    count: on bench-5 with learned move costs (S2 failing) `bounded` (lazy phases) kept two
+    visits to S2 in task 2 and added one in task 4, these phases visit it once."""
+    phases = ",".join(f"eager_wastar([hff2],preferred=[hff2],w={w})" for w in weights)
+    return (
+        "--search",
+        f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
+        "let(hff1,eval_modify_costs(ff(),cost_type=one),"
+        "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
+        "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
+        f"reopen_closed=false),{phases}],repeat_last=false,pass_bound=false))))",
+    )
+
+
 def _registry() -> dict[str, PlannerConfig]:
     configs = [
         PlannerConfig("lama-first", "driver alias: greedy search, ff + landmarks, unit costs",
@@ -198,6 +215,11 @@ CONFIGS["bounded"] = PlannerConfig(
     "on the compact domain: stops by itself, so its plans do not depend on machine speed "
     "(episodes use it)",
     anytime_search((5, 3, 2), repeat_last=False, pass_bound=False), variant="compact")
+CONFIGS["cost-aware"] = PlannerConfig(
+    "cost-aware", "lama-first, then eager w-A* w=2 and w=1 over ff with plus-one costs, each "
+    "unbounded and once, on the compact domain: stops by itself and weighs action costs "
+    "(learned-costs plans with it)",
+    cost_aware_search(), variant="compact")
 CONFIGS["portfolio"] = PlannerConfig(
     "portfolio", "user PDDL default: wastar3-compact and default at once, one process per "
     "core, on the compact reformulation when the domain is the 2016 atwork model; best plan",

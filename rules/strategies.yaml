@@ -27,17 +27,20 @@ rules-only:
   files: [strategies/rules-only.clp, strategies/give-up-after-k.clp]
   params: {max-goals: 10, give-up-after: 3, max-actions: 200}
 revalidate-suffix:
-  description: after a failure or mismatch, simulate the remaining plan; continue, splice one local repair, or replan
+  description: after a failure or mismatch, simulate the remaining plan; continue, splice one local repair, or replan; an object that failed give-up-after times is left out
   expansion: planner
-  files: [strategies/replan-on-failure.clp, strategies/revalidate-suffix.clp]
-  params: {max-goals: 10, max-repairs: 2}
+  files: [strategies/replan-on-failure.clp, strategies/give-up-after-k.clp, strategies/revalidate-suffix.clp]
+  params: {max-goals: 10, max-repairs: 2, give-up-after: 3}
 learned-costs:
   description: replan on failure, planning with expected navigation costs learned from the experience counts (failure rate per place, Beta prior)
   expansion: planner
   files: [strategies/replan-on-failure.clp, strategies/learned-costs.clp]
-  params: {max-goals: 10, cost-model: expected, failure-cost: 10}
+  params: {max-goals: 10, cost-model: expected, failure-cost: 10, planner-config: cost-aware,
+           replan-config: cost-aware}
 revalidate-learned:
   description: hybrid; revalidate-suffix's local repairs for cheap recoveries, the planner with learned expected costs only when no repair works
   expansion: planner
-  files: [strategies/replan-on-failure.clp, strategies/revalidate-suffix.clp, strategies/learned-costs.clp]
-  params: {max-goals: 10, max-repairs: 2, cost-model: expected, failure-cost: 10}
+  files: [strategies/replan-on-failure.clp, strategies/give-up-after-k.clp, strategies/revalidate-suffix.clp,
+          strategies/learned-costs.clp]
+  params: {max-goals: 10, max-repairs: 2, give-up-after: 3, cost-model: expected, failure-cost: 10,
+           planner-config: cost-aware, replan-config: cost-aware}

@@ -9,8 +9,9 @@
 ;;;   RETRY       the failed action again, same arguments;
 ;;;   SUBSTITUTE  pick another instance of the same kind on the same table;
 ;;;   FETCH       go back for an object believed staged that was seen on a table;
-;;;   SKIP-LOST   leave out the actions of objects now LOST (their task goals are
-;;;               unassigned: the planner could not serve them either);
+;;;   SKIP-LOST   leave out the actions of objects now LOST, or GIVEN-UP after
+;;;               give-up-after failures (give-up-after-k.clp, loaded before this file;
+;;;               their task goals are unassigned: the planner could not serve them either);
 ;;;   REPLAN      none: the action fails (or, for a mismatch, the goal fails) and
 ;;;               replan-on-failure.clp (loaded before this file) replans.
 ;;; Every decision is a plan-repair fact (path, actions changed), counted per episode.
@@ -108,6 +109,14 @@
   (create$ ?edits (str-cat "<" (rv-perceive-anchor ?p ?pick) " perceive_location " ?l " "
                            (robot-name) " " (gripper-name))))
 
+(deffunction rv-believed-elsewhere
+  "Is the object of pick ?pick believed on another location than the pick's?"
+  (?pick)
+  (bind ?o (rv-action-arg ?pick 1))
+  (bind ?l (rv-action-arg ?pick 2))
+  (any-factp ((?f wm-fact)) (and (eq ?f:predicate on) (eq (nth$ 1 ?f:args) ?o)
+                                 (neq (nth$ 2 ?f:args) ?l))))
+
 (deffunction rv-in-plan
   "Does a PENDING action of plan ?p name ?o?"
   (?p ?o)
@@ -174,16 +183,22 @@
   (foreach ?a ?actions (bind ?out (create$ ?out (str-cat "<" ?anchor " " ?a))))
   ?out)
 
+;; A LOST object believed staged or held was seen again (its actions still serve); a GIVEN-UP
+;; one (give-up-after-k.clp) stays where it is, on the platform too, unless it is held.
 (deffunction rv-lost-actions
-  "Ids of the PENDING actions of plan ?p that name an object now LOST or GIVEN-UP and neither held nor staged."
+  "Ids of the PENDING actions of plan ?p that name an object now LOST (neither held nor staged) or GIVEN-UP (not held)."
   (?p)
   (bind ?out (create$))
   (do-for-all-facts ((?a plan-action)) (and (eq ?a:plan-id ?p) (eq ?a:state PENDING))
     (foreach ?v ?a:param-values
-      (if (and (any-factp ((?s object-status)) (eq ?s:name ?v))
+      (if (and (any-factp ((?s object-status))
+                          (and (eq ?s:name ?v)
+                               (or (eq ?s:status GIVEN-UP)
+                                   (not (any-factp ((?f wm-fact))
+                                                   (and (eq ?f:predicate stored)
+                                                        (member$ ?v ?f:args)))))))
                (not (any-factp ((?f wm-fact))
-                               (and (member$ ?f:predicate (create$ holding stored))
-                                    (member$ ?v ?f:args))))
+                               (and (eq ?f:predicate holding) (member$ ?v ?f:args))))
                (not (member$ ?a:id ?out)))
         then (bind ?out (create$ ?out ?a:id)))))
   ?out)
@@ -349,6 +364,9 @@
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (< (rv-attempts (rv-pick-to-repair ?a ?p)) (param max-repairs 2)))
+  ;; seen on another table (and, after rv-keep-plan-on-moved, not found here): no
+  ;; hypothesis that it is still here; the planner fetches it where it was seen
+  (test (not (rv-believed-elsewhere (rv-pick-to-repair ?a ?p))))
   (test (eq (suffix-check ?p (rv-perceive-edits ?p (rv-pick-to-repair ?a ?p))) ""))
   =>
   (bind ?pick (rv-pick-to-repair ?a ?p))

@@ -113,15 +113,17 @@ def test_pick_fails_once_perceives_again_without_replanning() -> None:
     assert ex.status().repairs == 1 and ex.status().repair_changed == 1
 
 
-def test_pick_always_fails_repairs_twice_then_replans() -> None:
+def test_pick_always_fails_repairs_twice_then_gives_the_object_up() -> None:
+    # two repairs, then the third failure gives o1-1 up (give-up-after 3,
+    # give-up-after-k.clp): its actions are left out, the rest of the plan goes on
     ex, _ = run("revalidate-suffix", "pick-always-fails")
     paths = [p for p, _t, _c in repairs(ex)]
-    assert paths[:3] == ["PERCEIVE", "PERCEIVE", "REPLAN"]
-    assert replans(ex) >= 1
-    assert ex.status().state != "COMPLETED"
-    # the first goal failed on the pick after its two repairs
-    assert goal_outcomes(ex)[0][0] == "FAILED"
-    assert "GRASP_FAILED" in goal_outcomes(ex)[0][1]
+    assert paths == ["PERCEIVE", "PERCEIVE", "SKIP-LOST"]
+    assert replans(ex) == 0
+    assert ex.status().state == "PARTIAL"
+    assert task_goal_states(ex) == ["UNACHIEVABLE", "ACHIEVED", "ACHIEVED"]
+    statuses = {str(f["name"]): str(f["status"]) for f in ex.gateway.facts("object-status")}
+    assert statuses == {"o1-1": "GIVEN-UP"}
 
 
 def test_an_object_lost_from_the_platform_is_left_out_not_replanned() -> None:
