@@ -1,7 +1,9 @@
 ;;; revalidate-suffix.clp -- after every failed action or belief mismatch of a dispatched
-;;; plan, simulate the remaining plan forward from the current beliefs over the PDDL model
-;;; in the fact base (Python function suffix-check, agent/kb/suffix.py: it reads the
-;;; domain-precondition / domain-effect facts, the wm-facts and the plan-action facts).
+;;; TRANSPORT plan (a SEARCH tour serves no task goal, so it has no suffix to keep valid;
+;;; search.clp ends it when the object is seen), simulate the remaining plan forward from
+;;; the current beliefs over the PDDL model in the fact base (Python function suffix-check,
+;;; agent/kb/suffix.py: it reads the domain-precondition / domain-effect facts, the
+;;; wm-facts and the plan-action facts).
 ;;; In this order, the first path whose simulated suffix is valid is taken:
 ;;;   CONTINUE    the remaining plan is still valid (a failed action is left out);
 ;;;   PERCEIVE    before a pick: forget that the location was perceived, perceive it again
@@ -270,6 +272,7 @@
   ?pa <- (plan-action (id ?id) (plan-id ?p) (goal-id ?g) (state EXECUTION-FAILED)
                       (failure-reason ?why))
   (plan (id ?p) (incremental FALSE))
+  (goal (id ?g) (class TRANSPORT))
   =>
   (do-for-all-facts ((?r revalidation)) (eq ?r:plan-id ?p) (retract ?r))
   (modify ?pa (state PENDING))
@@ -282,7 +285,7 @@
   "An observation removed a belief while a plan is dispatched."
   (declare (salience ?*SALIENCE-RV-CLAIM*))
   ?m <- (belief-mismatch (handled FALSE) (goal-id ?g))
-  (goal (id ?g) (mode DISPATCHED))
+  (goal (id ?g) (mode DISPATCHED) (class TRANSPORT))
   (plan (id ?p) (goal-id ?g) (incremental FALSE))
   =>
   (modify ?m (handled TRUE))
@@ -294,7 +297,7 @@
   (declare (salience ?*SALIENCE-RV-FOUND*))
   (observation (kind objects-at) (objects $? ?o $?))
   (object-status (name ?o) (status LOST))
-  (goal (id ?g) (mode DISPATCHED))
+  (goal (id ?g) (mode DISPATCHED) (class TRANSPORT))
   (plan (id ?p) (goal-id ?g) (incremental FALSE))
   (not (revalidation (plan-id ?p)))
   =>
