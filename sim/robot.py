@@ -25,6 +25,23 @@ FINGER_JOINTS = ("gripper_finger_joint_l", "gripper_finger_joint_r")
 _ZERO_VEL = [[0.0]] * 8  # targetVelocities rows for resetJointStatesMultiDof
 
 
+_URDF_DIR: tempfile.TemporaryDirectory | None = None  # this process's, removed at exit
+_URDFS: dict[float, Path] = {}
+
+
+def _urdf_file(finger_travel: float) -> Path:
+    """The generated URDF for `finger_travel`, written once per process (every world of a
+    sweep loads the same text)."""
+    global _URDF_DIR
+    path = _URDFS.get(finger_travel)
+    if path is None or not path.is_file():
+        if _URDF_DIR is None or not Path(_URDF_DIR.name).is_dir():
+            _URDF_DIR = tempfile.TemporaryDirectory(prefix="youbot-urdf-")
+        path = write_urdf(Path(_URDF_DIR.name) / f"youbot-{len(_URDFS)}.urdf", finger_travel)
+        _URDFS[finger_travel] = path
+    return path
+
+
 @dataclass(frozen=True)
 class Pose:
     """Position of a centre in the world and its yaw (rad)."""
@@ -47,9 +64,8 @@ class Robot:
     def __init__(self, client: int, finger_travel: float = m.FINGER_TRAVEL) -> None:
         self.client = client
         self.finger_travel = finger_travel
-        with tempfile.TemporaryDirectory(prefix="youbot-urdf-") as tmp:
-            path = write_urdf(Path(tmp) / "youbot.urdf", finger_travel)
-            self.body = p.loadURDF(str(path), useFixedBase=True, physicsClientId=client)
+        self.body = p.loadURDF(str(_urdf_file(finger_travel)), useFixedBase=True,
+                               physicsClientId=client)
         self.joint: dict[str, int] = {}
         self.link: dict[str, int] = {"odom": -1}
         for j in range(p.getNumJoints(self.body, physicsClientId=client)):

@@ -51,6 +51,12 @@ MODES = ("dynamic", "kinematic")
 SLIP_STEPS = 12  # kinematic jumps while a grasp slip is pending (20 Hz palm-travel samples)
 
 
+# Headless clients of closed kinematic worlds, empty, for the next one (`World.close`):
+# `_build` starts every world with resetSimulation and sets every engine parameter it uses.
+_IDLE_CLIENTS: list[int] = []
+CLIENTS_KEPT = 2
+
+
 @dataclass
 class SimObject:
     """One object in the world: instance name, catalogue type, body id."""
@@ -101,7 +107,9 @@ class World:
         self.finger_travel = finger_travel
         self.dt = DT
         self._initial: list[tuple[str, list[str]]] = []
-        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        self._pooled = mode == "kinematic" and not gui
+        self.client = _IDLE_CLIENTS.pop() if self._pooled and _IDLE_CLIENTS else \
+            p.connect(p.GUI if gui else p.DIRECT)
         if self.client < 0:
             raise SimError("cannot connect to PyBullet (no display for --gui?)")
         self._build()
@@ -377,9 +385,16 @@ class World:
         return cam.render(self.client, eye, target, up, width, height, fov, far=20.0)
 
     def close(self) -> None:
-        """Disconnect the PyBullet client."""
+        """Release the PyBullet client: a kinematic world's headless client is emptied
+        (resetSimulation) and kept for the next kinematic world of this process (connecting
+        costs more than a short episode's world building); any other is disconnected."""
         if self.client >= 0:
-            p.disconnect(physicsClientId=self.client)
+            if self._pooled and len(_IDLE_CLIENTS) < CLIENTS_KEPT \
+                    and p.isConnected(physicsClientId=self.client):
+                p.resetSimulation(physicsClientId=self.client)
+                _IDLE_CLIENTS.append(self.client)
+            else:
+                p.disconnect(physicsClientId=self.client)
             self.client = -1
 
     def __enter__(self) -> World:

@@ -168,3 +168,21 @@ def test_world_takes_the_arena_object_it_is_given_not_a_name():
         assert w.arena is arena
     with pytest.raises(SimError, match="takes an Arena"):
         World(arena="2015")
+
+
+def test_a_closed_kinematic_world_hands_its_emptied_client_to_the_next():
+    """A kinematic world's headless client is reset and reused by the next kinematic world
+    of the process, which builds the same state as on a fresh client; dynamic worlds
+    always connect afresh."""
+    import sim.world as sw
+
+    with World(mode="kinematic", seed=4) as first:
+        first.populate({"S1": ["R20", "M20"]})
+        client, fresh = first.client, first.state_hash()
+    assert client in sw._IDLE_CLIENTS
+    with World(mode="kinematic", seed=4) as again:
+        again.populate({"S1": ["R20", "M20"]})
+        assert again.client == client and again.state_hash() == fresh
+    with World(mode="dynamic", seed=4) as dyn:
+        assert dyn.client != client
+    assert client in sw._IDLE_CLIENTS
