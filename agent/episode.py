@@ -198,7 +198,6 @@ class Episode:
                  progress: Callable[[str], None] | None = None,
                  folder: RunFolder | None = None) -> None:
         from domains.arena import load_arena
-        from sim.world import World
 
         if config.mode not in MODES:
             raise AgentError(f"unknown mode {config.mode!r}; known: {', '.join(MODES)}")
@@ -210,6 +209,7 @@ class Episode:
         self.progress = progress or (lambda _line: None)
         self.arena = load_arena(config.arena)
         self.task = load_task(config.task, self.arena)
+        from sim.world import World  # after the task: a bad one is one line, no PyBullet banner
         interrupts.raise_pending()
         self.world = World(arena=self.arena, mode=config.mode, seed=config.seed,
                            faults=config.faults, gui=config.gui, start=self.task.start)

@@ -6,7 +6,8 @@ changes are recorded as CLIPS prints them under `(watch facts)`:
 `{"kind": "assert", "fact": "f-12", "text": "(at youbot START)"}` and
 `{"kind": "retract", "fact": "f-12", "text": ...}`, so replay needs no knowledge of
 the templates. A run killed with SIGKILL leaves at most one partial last line;
-`read_trace` stops before it.
+`read_trace` stops before it; it reads regular files only, a line at most
+`MAX_LINE_BYTES` long.
 """
 
 from __future__ import annotations
@@ -18,6 +19,9 @@ from pathlib import Path
 from typing import IO, Any
 
 from domains.errors import AgentError
+from domains.files import open_regular
+
+MAX_LINE_BYTES = 16 * 1024 * 1024  # a longer trace line is an error (events are < 100 KiB)
 
 
 class TraceError(AgentError):
@@ -77,14 +81,17 @@ def read_trace(path: Path) -> Iterator[dict[str, Any]]:
     """
     path = Path(path)
     try:
-        fh = path.open("rb")
+        fh = open_regular(path)
     except OSError as exc:
         raise TraceError(f"cannot read trace {path}: {exc.strerror}") from exc
     with fh:
         lineno = 0
-        for raw in fh:
+        while raw := fh.readline(MAX_LINE_BYTES + 1):
             lineno += 1
             complete = raw.endswith(b"\n")
+            if len(raw) > MAX_LINE_BYTES:
+                raise TraceError(f"{path}:{lineno}: a line longer than "
+                                 f"{MAX_LINE_BYTES // (1024 * 1024)} MiB; not read")
             if not raw.strip():
                 continue
             try:

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from domains.errors import ConfigError
+from domains.files import read_capped
 from domains.paths import domain_dir
 from domains.yaml_files import MAX_BYTES, parse_yaml
 
@@ -220,9 +221,7 @@ def load_arena(name_or_path: str | Path = "2015") -> Arena:
     """
     path = arena_path(name_or_path)
     try:
-        if path.is_file() and path.stat().st_size > MAX_BYTES:
-            raise ConfigError(f"arena {path}: larger than {MAX_BYTES} bytes; not read")
-        raw = path.read_bytes()
+        raw = read_capped(path, MAX_BYTES)
     except OSError as exc:
         known = ", ".join(available_arenas())
         raise ConfigError(f"arena {str(name_or_path)!r}: cannot read {path} ({exc.strerror}); "

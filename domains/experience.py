@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from domains.errors import ConfigError
+from domains.files import MAX_BYTES, read_capped
 
 FORMAT = "youbot-agent-experience"
 VERSION = 1
@@ -133,9 +134,11 @@ def load_experience(path: str | Path, missing_ok: bool = True) -> Experience:
             return Experience()
         raise ConfigError(f"{path}: experience file not found")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_capped(path, MAX_BYTES).decode("utf-8")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read experience file: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

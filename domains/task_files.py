@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from domains.errors import ConfigError
+from domains.files import MAX_BYTES, read_capped
 from domains.paths import domain_dir
 
 DEFAULT_TASKS = "default"
@@ -43,10 +44,12 @@ def read_task_file(name_or_path: str | Path) -> list[TaskLine]:
     """The spec lines of a task file, with their 1-based line numbers."""
     path = task_file_path(name_or_path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_capped(path, MAX_BYTES).decode("utf-8")
     except (OSError, UnicodeDecodeError) as exc:
+        why = (exc.strerror if isinstance(exc, OSError) else
+               f"not UTF-8 text (byte {exc.start})")
         shipped = ", ".join(sorted(p.stem for p in tasks_dir().glob("*.txt")))
-        raise ConfigError(f"cannot read task file {path}: {exc}; shipped task files: "
+        raise ConfigError(f"cannot read task file {path}: {why}; shipped task files: "
                           f"{shipped}") from None
     out = []
     for number, raw in enumerate(text.splitlines(), start=1):

@@ -3,8 +3,10 @@
 One place turns an unreadable or malformed file into a `ConfigError` that names
 the file, the line and the column: where the YAML parser stopped, or the value it
 refuses. Stricter than `yaml.safe_load`: a key given twice in one mapping, a number
-that is not finite (`.nan`, `.inf`, `1e999`) and text that is not UTF-8 are errors,
-and a file larger than `MAX_BYTES` is not read.
+that is not finite (`.nan`, `.inf`, `1e999`), text that is not UTF-8 and aliases that
+expand to more than `MAX_VALUES` values (a "billion laughs" file) are errors,
+and a file larger than `MAX_BYTES`, or not a regular file (a FIFO, `/dev/zero`), is not
+read (`domains.files`).
 
 `user_file(name)` is how a user points the program at their own copy of a shipped
 data file: with `YOUBOT_AGENT_DATA=/some/folder`, a file of the same name there
@@ -21,10 +23,11 @@ from typing import Any
 import yaml
 
 from domains.errors import ConfigError
+from domains.files import MAX_BYTES, read_capped
 
 DATA_ENV = "YOUBOT_AGENT_DATA"
-MAX_BYTES = 4 * 1024 * 1024
 QUOTE_MAX = 80
+MAX_VALUES = 1_000_000  # values in one file, aliases expanded (the shipped ones: < 5,000)
 
 
 def _quoted(value: Any) -> str:
@@ -68,6 +71,33 @@ class _StrictLoader(yaml.SafeLoader):
 _StrictLoader.add_constructor("tag:yaml.org,2002:float", _StrictLoader.construct_yaml_float)
 
 
+def _expanded_size(root: yaml.Node) -> int:
+    """How many values `root` holds once every alias is expanded (each node counted once
+    per reference), without expanding anything."""
+    sizes: dict[int, int] = {}
+    order: list[yaml.Node] = []
+    stack = [root]
+    while stack:  # the nodes, children after their parents (a DAG: aliases share nodes)
+        node = stack.pop()
+        if id(node) in sizes:
+            continue
+        sizes[id(node)] = 1
+        order.append(node)
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(v for pair in node.value for v in pair)
+    for node in reversed(order):  # children first
+        if isinstance(node, yaml.SequenceNode):
+            kids = node.value
+        elif isinstance(node, yaml.MappingNode):
+            kids = [v for pair in node.value for v in pair]
+        else:
+            continue
+        sizes[id(node)] = min(1 + sum(sizes[id(k)] for k in kids), MAX_VALUES + 1)
+    return sizes[id(root)]
+
+
 def parse_yaml(text: str | bytes, path: str | Path) -> Any:
     """The data of YAML `text` read from `path`; ConfigError with file:line:column."""
     if isinstance(text, bytes):
@@ -79,7 +109,13 @@ def parse_yaml(text: str | bytes, path: str | Path) -> Any:
     try:
         loader = _StrictLoader(text)  # reads the first characters: may raise already
         loader.path = str(path)
-        return loader.get_single_data()
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        if _expanded_size(node) > MAX_VALUES:
+            raise ConfigError(f"{path}: its aliases expand to more than {MAX_VALUES:,} values "
+                              f"(an alias bomb?); not read")
+        return loader.construct_document(node)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark is not None else str(path)
@@ -96,10 +132,7 @@ def load_yaml(path: str | Path, what: str = "file") -> Any:
     """The data of the YAML file at `path` (`what` names it in the error, e.g. 'arena')."""
     path = Path(path)
     try:
-        if path.stat().st_size > MAX_BYTES:
-            raise ConfigError(f"{what} {path}: larger than {MAX_BYTES // (1024 * 1024)} MiB; "
-                              f"not read")
-        raw = path.read_bytes()
+        raw = read_capped(path, MAX_BYTES)
     except OSError as exc:
         raise ConfigError(f"cannot read {what} {path}: {exc.strerror}") from None
     return parse_yaml(raw, path)
@@ -114,4 +147,6 @@ def user_file(name: str, shipped: Path) -> Path:
     if not Path(folder).is_dir():
         raise ConfigError(f"{DATA_ENV}={_quoted(folder)}: not a folder")
     candidate = Path(folder) / name
+    if candidate.exists() and not candidate.is_file():
+        raise ConfigError(f"{DATA_ENV}: {candidate} is not a regular file")
     return candidate if candidate.is_file() else shipped

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from domains.errors import PlanningError
+from domains.files import read_capped
 from planning.axioms import Axiom, stratify
 from planning.pddl_formula import (
     And,
@@ -39,6 +40,15 @@ from planning.pddl_formula import (
     typed_list,
 )
 from planning.pddl_sexpr import Node, read_sexpr
+
+MAX_PDDL_BYTES = 64 * 1024 * 1024  # a PDDL file larger than this is not read
+REQUIREMENTS = frozenset({
+    ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
+    ":equality", ":existential-preconditions", ":universal-preconditions",
+    ":quantified-preconditions", ":conditional-effects", ":fluents", ":numeric-fluents",
+    ":object-fluents", ":adl", ":durative-actions", ":duration-inequalities",
+    ":continuous-effects", ":derived-predicates", ":timed-initial-literals",
+    ":preferences", ":constraints", ":action-costs"})
 
 __all__ = ["Action", "Domain", "Problem", "UnsupportedPDDL", "load_domain", "load_problem",
            "parse_domain", "parse_problem", "read_file"]
@@ -205,6 +215,15 @@ def _parse_action(node: Node, scope: Scope) -> Action:
     return Action(name, params, pre, effects, cost, node.line)
 
 
+def _check_requirements(nodes: list[Node], source: str) -> None:
+    """Every requirement flag is one PDDL defines (3.1), at its line if not."""
+    for node in nodes:
+        flag = node.text()
+        if node.is_list or flag not in REQUIREMENTS:
+            raise _err(source, node, f"unknown requirement {flag[:60]!r} (not one of "
+                                     f"PDDL 3.1's)")
+
+
 def parse_domain(text: str, source: str = "<domain>") -> Domain:
     """Parse domain text; `source` names the file in error messages."""
     root = read_sexpr(text, source)
@@ -212,6 +231,7 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
     for key in sections:
         if key not in (":requirements", ":types", ":constants", ":predicates", ":functions"):
             raise _err(source, sections[key], f"unknown domain section {key}")
+    _check_requirements(_body(sections, ":requirements"), source)
     lines: dict[str, int] = {}
     types: dict[str, str] = {}
     for node_type in typed_list(_body(sections, ":types"), source):
@@ -367,7 +387,7 @@ class _AnyTypes(set):
 def read_file(path: Path) -> str:
     """Read a PDDL file or raise PlanningError naming it (missing, unreadable, not UTF-8)."""
     try:
-        data = Path(path).read_bytes()
+        data = read_capped(path, MAX_PDDL_BYTES)
     except OSError as exc:
         raise PlanningError(f"cannot read PDDL file {path}: {exc.strerror}") from None
     try:

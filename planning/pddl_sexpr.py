@@ -2,7 +2,8 @@
 
 `read_sexpr` turns one `(define ...)` form into `Node`s; every later error can
 then say `file:line`. Comments (`;` to end of line) are dropped and tokens are
-lower-cased (PDDL is case-insensitive).
+lower-cased (PDDL is case-insensitive). Nesting deeper than `MAX_DEPTH` is an error
+at its line, so no later recursive walk can overflow.
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ class Node:
 
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
+MAX_DEPTH = 100  # list nesting (real domains: < 20); deeper would overflow the recursive walks
 
 
 def read_sexpr(text: str, source: str) -> Node:
@@ -57,6 +59,9 @@ def read_sexpr(text: str, source: str) -> Node:
         for match in _TOKEN.finditer(line):
             tok = match.group(0)
             if tok == "(":
+                if len(stack) > MAX_DEPTH:
+                    raise PlanningError(f"{source}:{lineno}: nested more than {MAX_DEPTH} "
+                                        f"levels deep (the reader stops there)")
                 stack.append([])
                 opened.append(lineno)
             elif tok == ")":

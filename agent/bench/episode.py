@@ -32,6 +32,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from agent.cli import args as types
+
 STRATEGIES = ("replan-on-failure", "rules-only")
 MODES = ("kinematic", "dynamic")
 CACHES = ("cold", "warm")
@@ -40,7 +42,8 @@ CACHES = ("cold", "warm")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the episode benchmark."""
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--runs", type=int, default=3, help="runs per figure (median)")
+    parser.add_argument("--runs", type=types.positive_int, default=3,
+                        help="runs per figure (median)")
     parser.add_argument("--task", default="@bench-5",
                         help="task string, 'default' or @FILE (first task; default @bench-5)")
     parser.add_argument("--modes", default=",".join(MODES),

@@ -21,6 +21,8 @@ import statistics
 import time
 from typing import Any
 
+from agent.cli import args as types
+
 TASK_2016 = "BTT<initialsituation(<S1,o1><S4,o2><S2,o3>);goalsituation(<S5,line(o1,o2,o3)>)>"
 TASK_5 = ("BTT<initialsituation(<S1,(o1,o2)><S2,o3><S3,o4><S4,o5>);"
           "goalsituation(<S5,line(o1,o2,o3)><S6,line(o4,o5)>)>")
@@ -29,8 +31,9 @@ TASK_5 = ("BTT<initialsituation(<S1,(o1,o2)><S2,o3><S3,o4><S4,o5>);"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """--json, --runs, --facts."""
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--runs", type=int, default=5, help="repetitions per figure (median)")
-    parser.add_argument("--facts", type=int, default=20_000,
+    parser.add_argument("--runs", type=types.positive_int, default=5,
+                        help="repetitions per figure (median)")
+    parser.add_argument("--facts", type=types.positive_int, default=20_000,
                         help="facts asserted and retracted per fact-change run")
 
 

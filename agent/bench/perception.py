@@ -25,14 +25,17 @@ import statistics
 import time
 from collections import Counter, defaultdict
 
+from agent.cli import args as types
+
 VIEWS = ("look_at_workspace", "look_at_workspace_left", "look_at_workspace_right")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the perception benchmark."""
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--poses", type=int, default=5, help="poses per type and table height")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the poses")
+    parser.add_argument("--poses", type=types.positive_int, default=5,
+                        help="poses per type and table height")
+    parser.add_argument("--seed", type=types.seed, default=0, help="seed of the poses")
     parser.add_argument("--types", default="", help="comma-separated types (default: all)")
 
 

@@ -23,6 +23,8 @@ import re
 import statistics
 from pathlib import Path
 
+from agent.cli import args as types
+
 QUICK_SIZES = (1, 3, 5)
 QUICK_CONFIGS = ("fast", "2016-c2-w5", "default")
 QUICK_COSTS = (1, 2, 10, 205)
@@ -33,13 +35,14 @@ OWN_CONFIGS = ("lama-first", "fast", "anytime", "default")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the planner benchmark."""
     parser.add_argument("--quick", action="store_true", help="a small subset (< 1 minute)")
-    parser.add_argument("--out", type=Path, default=Path("out/bench-planner"), metavar="DIR")
+    parser.add_argument("--out", type=types.path, default=Path("out/bench-planner"), metavar="DIR")
     parser.add_argument("--configs", nargs="+", metavar="NAME",
                         help="configurations (default: the ten 2016 sets + own)")
-    parser.add_argument("--sizes", nargs="+", type=int, metavar="N",
+    parser.add_argument("--sizes", nargs="+", type=types.positive_int, metavar="N",
                         help="object counts (default 1..25)")
-    parser.add_argument("--runs", type=int, default=None, help="seeds per cell (default 3)")
-    parser.add_argument("--time-limit", type=float, default=None, metavar="S",
+    parser.add_argument("--runs", type=types.positive_int, default=None,
+                        help="seeds per cell (default 3)")
+    parser.add_argument("--time-limit", type=types.seconds, default=None, metavar="S",
                         help="per-run planner limit (default 60, quick 3)")
     parser.add_argument("--costs", nargs="+", type=int, metavar="C",
                         help="navigation costs of the cost-range experiment")
@@ -53,9 +56,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              ".py): default vs seq-sat-fdss-2023 and lama, first plan and cost "
                              "at --checkpoints; --sizes (default 5 10 15 20 25), --runs "
                              "problems per size (default 10)")
-    parser.add_argument("--checkpoints", nargs="+", type=float, metavar="S",
+    parser.add_argument("--checkpoints", nargs="+", type=types.seconds, metavar="S",
                         help="with --user-pddl: the times costs are read at (default 1 3 10)")
-    parser.add_argument("--reference-time", type=float, default=None, metavar="S",
+    parser.add_argument("--reference-time", type=types.seconds, default=None, metavar="S",
                         help="with --user-pddl: also plan every problem with every config for "
                              "S seconds; the best cost found is the reference of the ratios")
 

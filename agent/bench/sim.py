@@ -13,6 +13,8 @@ import json
 import statistics
 import time
 
+from agent.cli import args as types
+
 OBJECTS = {"S1": ["R20", "M20", "F20_20_B"], "S2": ["M30", "M20_100", "F20_20_G"],
            "S4": ["S40_40_B", "M20", "R20"], "S5": ["F20_20_B", "S40_40_G", "M30"]}
 
@@ -20,8 +22,9 @@ OBJECTS = {"S1": ["R20", "M20", "F20_20_B"], "S2": ["M30", "M20_100", "F20_20_G"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the sim benchmark."""
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--runs", type=int, default=3, help="runs per figure (median)")
-    parser.add_argument("--steps", type=int, default=2400, help="steps per run")
+    parser.add_argument("--runs", type=types.positive_int, default=3,
+                        help="runs per figure (median)")
+    parser.add_argument("--steps", type=types.positive_int, default=2400, help="steps per run")
 
 
 def _steps_per_s(mode: str, steps: int, objects: bool, seed: int) -> float:

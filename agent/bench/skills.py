@@ -18,6 +18,8 @@ import statistics
 import sys
 from collections import defaultdict
 
+from agent.cli import args as types
+
 R, G = "youbot", "gripper"
 SCENARIO: tuple[tuple[str, ...], ...] = (
     ("move_base_safe", "start", "s1", R, G),
@@ -38,7 +40,8 @@ INITIAL = {"S1": ["R20", "M20_100"], "S2": ["CONTAINER_B"]}
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the skill benchmark."""
-    parser.add_argument("--runs", type=int, default=5, help="seeded runs per mode (default 5)")
+    parser.add_argument("--runs", type=types.positive_int, default=5,
+                        help="seeded runs per mode (default 5)")
     parser.add_argument("--modes", nargs="+", default=["kinematic", "dynamic"],
                         choices=["kinematic", "dynamic"], help="fidelity modes")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")

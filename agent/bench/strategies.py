@@ -71,8 +71,11 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from agent.cli import args as types
+
 DEFAULT_TASKS = "bench-5"
 DEFAULT_OUT = Path("out/bench-strategies")
+MAX_EPISODES = 100_000  # episodes in one sweep (tasks x strategies x faults x seeds)
 
 
 @dataclass(frozen=True)
@@ -171,13 +174,6 @@ def _csv_list(text: str) -> list[str]:
     return items
 
 
-def _positive(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number >= 1, got {text!r}")
-    return value
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `bench strategies` (the module docstring is the --help text)."""
     parser.description = __doc__
@@ -192,23 +188,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--faults", type=_csv_list, default=["none"], metavar="P,Q",
                         help="comma-separated fault profiles of sim/faults.yaml "
                              "(default: none)")
-    parser.add_argument("--seeds", type=_positive, default=3, metavar="N",
+    parser.add_argument("--seeds", type=types.positive_int, default=3, metavar="N",
                         help="seeds per combination: FIRST..FIRST+N-1 (default 3)")
-    parser.add_argument("--first-seed", type=int, default=0, metavar="FIRST")
+    parser.add_argument("--first-seed", type=types.seed, default=0, metavar="FIRST")
     parser.add_argument("--mode", choices=("kinematic", "dynamic"), default="kinematic",
                         help="physics fidelity (default kinematic)")
-    parser.add_argument("--workers", type=_positive, default=os.cpu_count() or 1,
+    parser.add_argument("--workers", type=types.positive_int, default=os.cpu_count() or 1,
                         metavar="K", help="worker processes (default: os.cpu_count())")
     parser.add_argument("--backend", default="local", help="local (default) or dask")
     parser.add_argument("--scheduler", default=None, metavar="ADDR",
                         help="dask scheduler address (default: a LocalCluster)")
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, metavar="DIR",
+    parser.add_argument("--out", type=types.path, default=DEFAULT_OUT, metavar="DIR",
                         help=f"output folder (default {DEFAULT_OUT})")
-    parser.add_argument("--budget", type=float, default=900.0, metavar="S",
+    parser.add_argument("--budget", type=types.seconds, default=900.0, metavar="S",
                         help="sim-time budget per episode in seconds (default 900)")
     parser.add_argument("--planner-config", default=None, metavar="NAME",
                         help="planner configuration for the planner strategies")
-    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+    parser.add_argument("--experience", type=types.path, default=None, metavar="FILE",
                         help="experience file (JSON): every episode starts from its counts; "
                              "the sweep's counts are added and saved at the end (created if "
                              "missing). Seeds it was trained on (same fault profile) may not "
@@ -219,11 +215,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--list-faults", action="store_true",
                         help="list the fault profiles (one line each) and exit")
-    parser.add_argument("--compare", nargs=2, type=Path, metavar=("A", "B"), default=None,
+    parser.add_argument("--compare", nargs=2, type=types.path, metavar=("A", "B"), default=None,
                         help="compare two results.csv (or folders); exit 0 when identical")
-    parser.add_argument("--report", type=Path, metavar="DIR", default=None,
+    parser.add_argument("--report", type=types.path, metavar="DIR", default=None,
                         help="only re-render summary.md and the plots from DIR's CSVs")
-    parser.add_argument("--planner-report", type=Path, metavar="DIR", default=None,
+    parser.add_argument("--planner-report", type=types.path, metavar="DIR", default=None,
                         help="render `bench planner` CSVs in DIR as DIR/summary.md")
 
 
@@ -314,6 +310,13 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
         from agent.cli.args import check_names
 
         check_names(planner_config=args.planner_config)
+    tasks = tuple(resolve_tasks(args.tasks, args.task))
+    episodes = len(tasks) * len(set(strategies)) * len(set(args.faults)) * args.seeds
+    if episodes > MAX_EPISODES:
+        raise ConfigError(f"--seeds {args.seeds}: {len(tasks)} tasks x {len(set(strategies))} "
+                          f"strategies x {len(set(args.faults))} fault profiles x "
+                          f"{args.seeds} seeds = {episodes:,} episodes; at most "
+                          f"{MAX_EPISODES:,} in one sweep")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     experience: tuple[tuple[str, str, str, int, int], ...] = ()
     if getattr(args, "experience", None) is not None:
@@ -328,7 +331,7 @@ def build_sweep(args: argparse.Namespace) -> Sweep:
                     f"{', '.join(map(str, overlap))} of fault profile {profile!r}, which this "
                     f"sweep would test on; keep training and test seeds apart (--first-seed)")
         experience = tuple((a, p, k, n, f) for (a, p, k), (n, f) in sorted(exp.counts.items()))
-    return Sweep(tuple(resolve_tasks(args.tasks, args.task)), tuple(dict.fromkeys(strategies)),
+    return Sweep(tasks, tuple(dict.fromkeys(strategies)),
                  tuple(dict.fromkeys(args.faults)), seeds, args.mode, args.budget,
                  args.planner_config, experience)
 

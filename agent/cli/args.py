@@ -1,8 +1,9 @@
 """Argument types and checks shared by the subcommands: numbers in range, names that exist.
 
-The number types are `argparse` types (a bad value is a usage error, exit 2, naming
-the option and the value). `check_names` runs right after parsing, before any
-work, and raises `ConfigError` (exit 1) for an unknown strategy, fault profile or
+The number and path types are `argparse` types (a bad value is a usage error, exit
+2, naming the option and the value; an empty path is refused: it would mean '.').
+Seconds are capped at `MAX_SECONDS`. `check_names` runs right after parsing, before
+any work, and raises `ConfigError` (exit 1) for an unknown strategy, fault profile or
 planner configuration, listing the known ones.
 """
 
@@ -12,10 +13,12 @@ import argparse
 import math
 import os
 import sys
+from pathlib import Path
 
 from domains.errors import ConfigError
 
 QUOTE_MAX = 80
+MAX_SECONDS = 1e6  # budgets and time limits: about 11.6 days (larger overflows timers)
 
 
 def _quoted(text: str) -> str:
@@ -57,15 +60,35 @@ def positive_int(text: str) -> int:
 
 def port(text: str) -> int:
     """A TCP port, 1..65535."""
+    return _port(text, 1)
+
+
+def any_port(text: str) -> int:
+    """A TCP port to listen on, 0..65535 (0: a free one)."""
+    return _port(text, 0)
+
+
+def _port(text: str, low: int) -> int:
     value = seed(text)
-    if not 1 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"must be a port 1..65535, got {value}")
+    if not low <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a port {low}..65535, got {value}")
     return value
 
 
 def seconds(text: str) -> float:
-    """A finite number of seconds > 0."""
-    return _positive(text, "a number of seconds")
+    """A finite number of seconds > 0, at most `MAX_SECONDS`."""
+    value = _positive(text, "a number of seconds")
+    if value > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_SECONDS:,.0f} s, got "
+                                         f"{_quoted(text)}")
+    return value
+
+
+def path(text: str) -> Path:
+    """A file or folder path; the empty string is refused (it would mean '.')."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected a path, got {_quoted(text)}")
+    return Path(text)
 
 
 def ratio(text: str) -> float:

@@ -31,7 +31,7 @@ from agent.cli import args as types
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """FILES, --bare and --time-limit."""
-    parser.add_argument("files", nargs="*", type=Path, metavar="FILES",
+    parser.add_argument("files", nargs="*", type=types.path, metavar="FILES",
                         help=".clp files to check (default: every strategy's files)")
     parser.add_argument("--bare", action="store_true",
                         help="do not load the core saliences, templates and functions before FILES")

@@ -32,8 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     src = parser.add_mutually_exclusive_group()
     src.add_argument("--task", metavar="SPEC",
                      help="referee-box task string (BTT/BMT/PPT), 'default', or @FILE (first line)")
-    src.add_argument("--domain", type=Path, metavar="D", help="PDDL domain file (with --problem)")
-    parser.add_argument("--problem", type=Path, metavar="P", help="PDDL problem file")
+    src.add_argument("--domain", type=types.path, metavar="D",
+                     help="PDDL domain file (with --problem)")
+    parser.add_argument("--problem", type=types.path, metavar="P", help="PDDL problem file")
     parser.add_argument("--arena", default=None, metavar="A",
                         help="arena name or YAML path (default 2015)")
     parser.add_argument("--config", default="default", metavar="NAME",
@@ -45,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "are all validated")
     parser.add_argument("--time-limit", type=types.seconds, default=10.0, metavar="S",
                         help="planner time limit in seconds (default 10)")
-    parser.add_argument("--pddl-out", type=Path, metavar="DIR",
+    parser.add_argument("--pddl-out", type=types.path, metavar="DIR",
                         help="keep problem, plan and planner log in DIR")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--list-configs", action="store_true",
@@ -69,6 +70,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.list_configs:
         return _list_configs()
+    if args.planner_cmd is not None and not args.planner_cmd.strip():
+        raise PlanningError("--planner-cmd '': an empty planner command")
     if args.planner_cmd:
         from planning.configs import command_config
         args.config = command_config(args.planner_cmd)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 from agent.cli import args as types
 from agent.replay import format_replay, replay
@@ -22,7 +21,8 @@ from agent.trace import TraceError, read_trace
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `youbot-agent replay`."""
-    parser.add_argument("trace", type=Path, help="a trace.jsonl written by `youbot-agent run`")
+    parser.add_argument("trace", type=types.path,
+                        help="a trace.jsonl written by `youbot-agent run`")
     parser.add_argument("--step", type=types.step, default=None,
                         help="event number >= 0 to stop at (default: the last event)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")

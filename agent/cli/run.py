@@ -59,7 +59,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode", choices=("dynamic", "kinematic"), default="dynamic",
                         help="physics fidelity (default dynamic)")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
-    parser.add_argument("--out", type=Path, default=None,
+    parser.add_argument("--out", type=types.path, default=None,
                         help="folder for trace.jsonl, summary.json and the pictures")
     parser.add_argument("--budget", type=types.seconds, default=900.0,
                         help="sim-time budget in seconds (default 900)")
@@ -67,7 +67,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="wall-clock limit in seconds (default 1800)")
     parser.add_argument("--planner-config", default=None,
                         help="planner configuration (see `youbot-agent plan --list-configs`)")
-    parser.add_argument("--experience", type=Path, default=None, metavar="FILE",
+    parser.add_argument("--experience", type=types.path, default=None, metavar="FILE",
                         help="experience file (JSON): attempt / failure counts loaded at the "
                              "start and saved with this episode's counts at the end "
                              "(created if missing)")
@@ -75,7 +75,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--list-strategies", action="store_true",
                         help="list the strategies and exit")
-    parser.add_argument("--video", type=Path, default=None, metavar="FILE",
+    parser.add_argument("--video", type=types.path, default=None, metavar="FILE",
                         help="record the episode from a fixed overhead camera (.gif or .mp4; "
                              "one frame per sim second, slow)")
     parser.add_argument("--serve", action="store_true",

@@ -17,16 +17,16 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
+from agent.cli import args as types
 from agent.trace_diff import TraceRules, diff_traces
 from domains.errors import ConfigError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """OLD, NEW and what the comparison forgives."""
-    parser.add_argument("old", type=Path, help="the trace before the change")
-    parser.add_argument("new", type=Path, help="the trace after the change")
+    parser.add_argument("old", type=types.path, help="the trace before the change")
+    parser.add_argument("new", type=types.path, help="the trace after the change")
     parser.add_argument("--rename", action="append", default=[], metavar="OLD=NEW",
                         help="a word renamed by the change (slot, template, rule, key)")
     parser.add_argument("--ignore-rule", action="append", default=[], metavar="RULE",
@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a slot added by the change: cut it, drop changes of it alone")
     parser.add_argument("--unordered", action="append", default=[], metavar="TEMPLATE",
                         help="compare runs of consecutive asserts of TEMPLATE in sorted order")
-    parser.add_argument("--limit", type=int, default=10, help="differences to print")
+    parser.add_argument("--limit", type=types.positive_int, default=10, help="differences to print")
 
 
 def _rules(args: argparse.Namespace) -> TraceRules:

@@ -18,16 +18,17 @@ examples:
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+
+from agent.cli import args as types
 
 DEFAULT_PORT = 8765
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `youbot-agent view`."""
-    parser.add_argument("path", type=Path,
+    parser.add_argument("path", type=types.path,
                         help="a run folder, a trace.jsonl or a `bench strategies` folder")
-    parser.add_argument("--port", type=int, default=DEFAULT_PORT,
+    parser.add_argument("--port", type=types.any_port, default=DEFAULT_PORT,
                         help=f"TCP port (default {DEFAULT_PORT}; 0 picks a free one)")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only)")

@@ -35,6 +35,7 @@ from domains.errors import RulesError
 TIME_LIMIT_S = 20.0
 MEMORY_LIMIT_B = 2 * 1024**3
 _LOADING = "loading "
+NO_FILE_YET = "check-rules (before the first file)"
 
 
 @dataclass(frozen=True)
@@ -107,7 +108,10 @@ def _in_child(sets: list[LoadSet], time_limit_s: float) -> list[str]:
         if stuck is None:
             break
         # Go on without the file that did not finish (the sets before it are done).
-        index = next(k for k, s in enumerate(absolute) if stuck in (*s.context, *s.files))
+        index = next((k for k, s in enumerate(absolute) if stuck in (*s.context, *s.files)),
+                     None)
+        if index is None:  # stopped before it started a file (a tiny time limit)
+            break
         rest = absolute[index]
         absolute = absolute[index + 1:]
         if stuck in rest.files and rest.keep_going:
@@ -166,7 +170,7 @@ def _kill(proc: subprocess.Popen[str]) -> None:
 
 def _last_loading(err: str) -> str:
     names = [line[len(_LOADING):] for line in err.splitlines() if line.startswith(_LOADING)]
-    return names[-1] if names else ""
+    return names[-1] if names else NO_FILE_YET
 
 
 def _load_sets(sets: list[dict[str, Any]]) -> list[str]:

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from domains.errors import RulesError
+from domains.files import MAX_BYTES, read_capped
 
 # Functions a rule file may not call: they run programs, write, read or remove files,
 # load more code, or build and call code from strings (which would hide the others).
@@ -120,7 +121,15 @@ def scan_clp(text: str, path: str | Path) -> ClpSource:
         elif ch == "(":
             depth += 1
             i += 1
-            while i < n and text[i] in " \t\r":
+            # CLIPS takes the next word as the function whatever comes between: blanks,
+            # line breaks, comments (`(\n system ...)` is a call of system).
+            while i < n and (text[i].isspace() or text[i] == ";"):
+                if text[i] == ";":
+                    while i < n and text[i] != "\n":
+                        i += 1
+                    continue
+                if text[i] == "\n":
+                    line += 1
                 i += 1
             word, i = _token(text, i)
             if depth == 1:
@@ -167,7 +176,7 @@ def _record(src: ClpSource, top: tuple[int, str], tokens: list[str]) -> None:
 def read_clp(path: Path) -> ClpSource:
     """Scan the file at `path`; RulesError if it cannot be read as UTF-8 text."""
     try:
-        raw = path.read_bytes()
+        raw = read_capped(path, MAX_BYTES)
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1

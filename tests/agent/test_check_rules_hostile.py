@@ -34,6 +34,10 @@ REFUSED = {  # fixture -> (line, what the message says)
                                    r"rules/core/functions\.clp:\d+"),
     "core-rule-name.clp": (2, r"defrule nav-expand-waypoints is already defined at .*"
                               r"rules/core/navigation\.clp:\d+"),
+    # the name of the function on another line than its '(' (CLIPS still calls it)
+    "newline-system.clp": (3, r"\(system \.\.\.\) is not allowed"),
+    "comment-system.clp": (2, r"\(system \.\.\.\) is not allowed"),
+    "newline-remove.clp": (3, r"\(remove \.\.\.\) is not allowed"),
 }
 NEEDS_CORE = {"duplicate-core-rule.clp", "core-rule-name.clp"}
 
@@ -91,3 +95,10 @@ def test_a_strategy_rule_named_like_a_core_rule_is_refused(tmp_path: Path) -> No
     with pytest.raises(RulesError, match=rf"clash\.clp:1: defrule {first_rule[1]} is already "
                                          rf"defined at .*goals\.clp:\d+"):
         gw.load([clash])
+
+
+def test_a_tiny_time_limit_is_a_problem_not_a_traceback(capsys: pytest.CaptureFixture) -> None:
+    assert main(["check-rules", "--time-limit", "1e-9"]) == 1
+    err = capsys.readouterr().err
+    assert "loading did not finish within 1e-09 s" in err and "Traceback" not in err, err
+    assert not err.startswith(":"), err  # names where it stopped

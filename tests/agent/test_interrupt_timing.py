@@ -1,7 +1,8 @@
 """SIGINT and SIGTERM at many moments after `youbot-agent` is spawned, for real.
 
 `run` gets each signal at delays from 0 to 1.5 s after the spawn (Python starting,
-imports, argument parsing, world building, planning, the first skills): whenever
+imports, argument parsing, world building, planning, the first skills), and at a few
+delays after its handlers exist (the same moments on a slow, loaded machine): whenever
 the CLI's handlers were in place when the signal was sent (`/proc/PID/status`,
 SigCgt: Python itself never catches SIGTERM), the run must exit 130 / 143 with no
 traceback and leave summary.json INTERRUPTED (or, had the episode already ended,
@@ -28,9 +29,12 @@ from agent.trace import read_trace
 
 pytestmark = pytest.mark.slow
 TIMEOUT_S = 120.0
-# Dense where start-up happens (the first 0.2 s), sparser later.
-DELAYS_S = (0.0, 0.01, 0.02, 0.03, 0.045, 0.06, 0.08, 0.1, 0.13, 0.17, 0.22, 0.3, 0.4,
-            0.55, 0.75, 1.0, 1.25, 1.5)
+# (counted from, seconds): from the spawn, dense where start-up happens (the first 0.2 s)
+# and sparser later; and from the moment the handlers exist, so the handled moments are
+# reached however slowly a loaded machine starts Python.
+MOMENTS = tuple(("spawn", d) for d in (0.0, 0.01, 0.02, 0.03, 0.045, 0.06, 0.08, 0.1, 0.13,
+                                       0.17, 0.22, 0.3, 0.4, 0.55, 0.75, 1.0, 1.25, 1.5)) + \
+    tuple(("handlers", d) for d in (0.0, 0.02, 0.1, 0.4))
 TASK = "BTT<initialsituation(<S1,R20>);goalsituation(<S5,R20>)>"
 
 
@@ -48,6 +52,16 @@ def _handlers_installed(pid: int) -> bool:
         return False
     mask = next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:"))
     return bool(int(mask, 16) & (1 << (signal.SIGTERM - 1)))
+
+
+def _wait(procs: Sequence[subprocess.Popen[str]], since: str, delay_s: float) -> None:
+    """Sleep `delay_s` after the spawn, or after every process's handlers exist."""
+    deadline = time.monotonic() + TIMEOUT_S
+    while since == "handlers" and not all(_handlers_installed(p.pid) or p.poll() is not None
+                                          for p in procs):
+        assert time.monotonic() < deadline, "the handlers never appeared"
+        time.sleep(0.001)
+    time.sleep(delay_s)
 
 
 def _spawn(args: Sequence[str], cache: Path) -> subprocess.Popen[str]:
@@ -92,7 +106,7 @@ def _check_run(out: Path, signum: int, ours: bool, rc: int, stderr: str) -> str:
 
 def test_run_survives_signals_at_any_moment(tmp_path: Path) -> None:
     phases: dict[str, int] = {}
-    for k, delay in enumerate(DELAYS_S):
+    for k, (since, delay) in enumerate(MOMENTS):
         # Both signals at once, each to its own run (halves the wall time).
         runs = []
         for signum in (signal.SIGINT, signal.SIGTERM):
@@ -100,7 +114,7 @@ def test_run_survives_signals_at_any_moment(tmp_path: Path) -> None:
             proc = _spawn(["run", "--mode", "kinematic", "--quiet", "--task", TASK,
                            "--out", str(out)], tmp_path / "cache")
             runs.append((signum, out, proc))
-        time.sleep(delay)
+        _wait([proc for _s, _o, proc in runs], since, delay)
         sent = []
         for signum, out, proc in runs:
             ours = _handlers_installed(proc.pid)
@@ -110,10 +124,9 @@ def test_run_survives_signals_at_any_moment(tmp_path: Path) -> None:
             rc, _stdout, stderr = _finish(proc)
             phase = _check_run(out, signum, ours, rc, stderr)
             phases[phase] = phases.get(phase, 0) + 1
-    # The handled phases were reached (the test would prove nothing otherwise); how many
-    # trials fall in Python's own start-up depends on the machine's load (~0.05 s when
-    # quiet: 14 of 36; under load 22).
-    assert phases.get("setup", 0) + phases.get("episode", 0) >= 6, phases
+    # How many trials fall in Python's own start-up depends on the machine's load (~0.05 s
+    # when quiet: 14 of 44); those counted from the handlers are always handled.
+    assert phases.get("setup", 0) + phases.get("episode", 0) >= 8, phases
 
 
 @pytest.mark.parametrize("command", [
@@ -132,17 +145,16 @@ def test_other_commands_take_an_early_sigint_without_a_traceback(
     trace.write_text('{"seq":0,"kind":"tick","t":0.0,"step":0}\n', encoding="utf-8")
     args = [str(trace) if a == "TRACE" else str(tmp_path / "bench") if a == "OUT" else a
             for a in command]
-    handled = 0
-    for delay in (0.0, 0.03, 0.08, 0.2, 0.5):
+    for since, delay in (("spawn", 0.0), ("spawn", 0.03), ("handlers", 0.0),
+                         ("handlers", 0.05), ("handlers", 0.3)):
         proc = _spawn(args, tmp_path / "cache")
-        time.sleep(delay)
+        _wait([proc], since, delay)
         ours = _handlers_installed(proc.pid)
         os.kill(proc.pid, signal.SIGINT)
         rc, _stdout, stderr = _finish(proc)
         if not ours and rc in (-signal.SIGINT, 1):
+            assert since == "spawn", stderr
             assert rc == -signal.SIGINT or "KeyboardInterrupt" in stderr, stderr
             continue  # Python was still starting (see the run test)
-        handled += 1
         assert "Traceback" not in stderr, stderr
         assert rc in (0, 130), f"rc {rc}: {stderr}"  # 0: it had finished (or view's end)
-    assert handled >= 2

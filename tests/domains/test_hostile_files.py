@@ -75,6 +75,13 @@ def test_a_truncated_last_line_is_the_end_of_the_trace() -> None:
     ["run", "--wall-limit", "0"], ["run", "--wall-limit", "inf"],
     ["plan", "--time-limit", "nan"], ["plan", "--time-limit", "-3"],
     ["check-rules", "--time-limit", "0"],
+    # too large for the timers (OverflowError before), and empty paths (they meant '.')
+    ["run", "--budget", "1e308"], ["run", "--serve-wait", "1e308"],
+    ["plan", "--time-limit", "1e308"], ["check-rules", "--time-limit", "2e6"],
+    ["run", "--out", ""], ["plan", "--task", "default", "--pddl-out", ""],
+    ["view", "x", "--port", "70000"], ["trace-diff", "a", "b", "--limit", "0"],
+    ["bench", "strategies", "--budget", "nan"], ["bench", "strategies", "--first-seed", "-1"],
+    ["bench", "kb", "--runs", "0"],
 ])
 def test_bad_numbers_are_usage_errors(argv: list[str], capsys: pytest.CaptureFixture) -> None:
     with pytest.raises(SystemExit) as info:
@@ -117,3 +124,60 @@ def test_gui_without_a_display_is_one_line(monkeypatch: pytest.MonkeyPatch,
 def test_verbose_after_the_command(capsys: pytest.CaptureFixture) -> None:
     assert main(["parse-task", "default", "-v"]) == 0
     assert main(["-v", "parse-task", "default", "-v"]) == 0
+
+
+def _special(kind: str, tmp_path: Path, name: str) -> Path:
+    """A path where a data file is expected that is no regular file (or one too large)."""
+    import os
+
+    path = tmp_path / name
+    if kind == "fifo":
+        os.mkfifo(path)  # opening it for reading would wait for a writer forever
+    elif kind == "folder":
+        path.mkdir()
+    elif kind == "huge":
+        with path.open("wb") as fh:
+            fh.truncate(17 * 1024 * 1024)  # sparse: 17 MiB without a line break
+    else:
+        return Path("/dev/zero")  # endless
+    return path
+
+
+@pytest.mark.parametrize("kind", ["fifo", "devzero", "folder", "huge"])
+@pytest.mark.parametrize(("argv", "message"), [
+    (["parse-task", "default", "--arena", "X"], "cannot read X"),
+    (["parse-task", "@X"], "cannot read task file X"),
+    (["replay", "X"], "X"),
+    (["trace-diff", "X", "X"], "X"),
+    (["run", "--experience", "X"], "X"),
+])
+def test_a_special_or_huge_file_is_one_line_not_a_hang(
+        kind: str, argv: list[str], message: str, tmp_path: Path,
+        capsys: pytest.CaptureFixture) -> None:
+    path = _special(kind, tmp_path, "data.yaml")
+    argv = [str(path) if a == "X" else a.replace("X", str(path)) for a in argv]
+    assert main(argv) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1, err
+    assert message.replace("X", str(path)) in err and "Traceback" not in err, err
+
+
+def test_a_data_folder_entry_that_is_no_regular_file_is_named(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    os.mkfifo(tmp_path / "faults.yaml")
+    monkeypatch.setenv("YOUBOT_AGENT_DATA", str(tmp_path))
+    with pytest.raises(ConfigError, match=r"faults\.yaml is not a regular file"):
+        profile_names()
+
+
+def test_a_sweep_too_large_is_refused_before_any_work(capsys: pytest.CaptureFixture) -> None:
+    assert main(["bench", "strategies", "--seeds", "1000000000", "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "at most 100,000 in one sweep" in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_an_empty_planner_command_is_refused(capsys: pytest.CaptureFixture) -> None:
+    assert main(["plan", "--task", "default", "--planner-cmd", ""]) == 1
+    assert "an empty planner command" in capsys.readouterr().err

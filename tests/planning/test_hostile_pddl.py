@@ -20,7 +20,31 @@ CASES = [
                                                      r"closed"),
     (str(IPC / "ferry-domain.pddl"), "not-utf8-problem.pddl",
      r"not-utf8-problem\.pddl:1: not UTF-8"),
+    ("unknown-requirement-domain.pddl", "ferry-problem.pddl",
+     r"unknown-requirement-domain\.pddl:\d+: unknown requirement ':quantum-teleport'"),
+    ("deep-domain.pddl", "ferry-problem.pddl",
+     r"deep-domain\.pddl:2: nested more than 100 levels deep"),
 ]
+
+
+@pytest.mark.parametrize("special", ["fifo", "/dev/zero", "folder", "huge"])
+def test_a_pddl_path_that_is_no_regular_file_or_too_large_is_one_line(
+        special: str, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    import os
+
+    path = tmp_path / "x.pddl"
+    if special == "fifo":
+        os.mkfifo(path)  # opening it for reading would wait for a writer forever
+    elif special == "folder":
+        path.mkdir()
+    elif special == "huge":
+        with path.open("wb") as fh:
+            fh.truncate(65 * 1024 * 1024)  # sparse: 65 MiB of NUL bytes
+    else:
+        path = Path(special)
+    assert main(["plan", "--domain", str(path), "--problem", str(PDDL / "ferry-problem.pddl")]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and f"cannot read PDDL file {path}" in err, err
 
 
 @pytest.mark.parametrize(("domain", "problem", "message"), CASES, ids=[c[0] for c in CASES])
