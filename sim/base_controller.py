@@ -9,17 +9,23 @@ end a proportional fine alignment. Velocities and accelerations are bounded.
 Dynamic mode drives the virtual x / y / yaw joints with velocity motors of
 bounded force; kinematic mode integrates the pose, resets the joints and checks
 the footprint against walls, tables and obstacles every step.
+A drive that starts too close to the arena backs off before it turns;
+`command_shift` moves the base a short straight offset exactly (pick's shuffles).
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections import OrderedDict
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import pybullet as p
 
+from domains.errors import SimError
 from sim import model as m
 from sim.angles import wrap
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
@@ -35,6 +41,9 @@ TURN_IN = 0.6  # m of remaining path over which the heading turns to the goal he
 ACCEL = 1.0  # m/s^2
 YAW_ACCEL = 2.0  # rad/s^2
 ALIGN_SPEED = 0.10  # m/s cap during fine alignment
+SHIFT_SPEED = 0.08  # m/s cap of a short straight shift (`command_shift`)
+SHIFT_TOL = 0.001  # m: a shift is done this close to its target
+SHIFT_SLACK_S = 2.0  # s a shift may take beyond twice its nominal time
 BLOCK_RANGE = 0.30  # m: laser return closer than this in the direction of travel
 BLOCK_SCAN_RANGE = 0.9  # m: the blocked check casts short rays (every 2nd of 181)
 MAP_MATCH = 0.06  # m: laser returns this close to a mapped wall or table are the map
@@ -44,6 +53,10 @@ HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
+ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
+ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
+ESCAPE_DIRECTIONS = 16  # directions tried, straight back first, then alternating either side
+ESCAPE_TRIES = 40  # free back-off points tried (a grid path and a heading schedule each)
 TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
@@ -51,6 +64,11 @@ TRACK_CHECK_RAD = 0.05  # ... and this often while turning
 # the blocked scan's reach (laser offset + BLOCK_SCAN_RANGE) + BLOCK_RANGE + an object's size.
 NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
+CLEAR_SLACK = 0.10  # m added to the footprint's reach before a pose is sure to be free
+OBSTACLE_REACH = 0.25  # m: at least an obstacle's half diagonal (sim.scene.spawn_obstacle)
+_HALF_DIAG = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2)
+# farthest from the base centre a point the blocked check counts can be (`_out_of_sight`)
+SIGHT_M = math.hypot(_HALF_DIAG + BLOCK_RANGE, _HALF_DIAG)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
 
@@ -139,11 +157,99 @@ class Footprint:
         inside, occ = grid_cells(self.grid, wx, wy)
         return np.all(inside & ~occ, axis=2)
 
+    def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
+        """Points reached by a straight move from (x, y) at heading th where the footprint
+        is free, nearest first (every ESCAPE_STEP_M up to ESCAPE_MAX_M); at each distance
+        straight back first, then directions turning away from it on either side in turn
+        (ESCAPE_DIRECTIONS in all)."""
+        half = ESCAPE_DIRECTIONS // 2
+        turns = [0, *itertools.chain.from_iterable((k, -k) for k in range(1, half)), half]
+        for i in range(1, round(ESCAPE_MAX_M / ESCAPE_STEP_M) + 1):
+            d = i * ESCAPE_STEP_M
+            for k in turns:
+                a = th + math.pi + 2 * math.pi * k / ESCAPE_DIRECTIONS
+                ex, ey = x + d * math.cos(a), y + d * math.sin(a)
+                if self.free(ex, ey, th):
+                    yield ex, ey
+
     def sweep_free(self, x: float, y: float, th: float, to: float) -> bool:
         """Whether turning in place from th to `to` keeps the footprint free."""
         delta = wrap(to - th)
         n = max(1, int(abs(delta) / math.radians(10)) + 1)
         return all(self.free(x, y, th + delta * k / n) for k in range(n + 1))
+
+
+ROUTE_MEMO = 96  # kinematic routes kept per process (see `BaseController.command_goto`)
+
+
+@dataclass(eq=False)
+class _Route:
+    """A command's path, heading schedule (`BaseController._schedule`) and law run ahead."""
+
+    path: tuple[tuple[float, float], ...]
+    samples: list = field(default_factory=list)
+    headings: list = field(default_factory=list)
+    turns: list = field(default_factory=list)
+    rest: list = field(default_factory=list)
+    to_stop: list = field(default_factory=list)
+    heading_plan_ok: bool = False
+    length: float = 0.0
+    law: tuple[list[tuple], list[float]] | None = None
+
+
+_ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
+
+
+def _arena_key(arena) -> tuple:
+    """What a route and the clearance depend on in an arena: its boxes, bounds, grid."""
+    return (tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls)
+            + tuple((t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values()),
+            tuple(arena.bounds), arena.resolution, arena.robot)
+
+
+class Clearance:
+    """Distances from the arena's walls and tables, for skipping collision tests.
+
+    `clear(x, y)`: the base footprint centred at (x, y) is, at every heading, farther
+    than CLEAR_SLACK from every wall and table box (2-D, so any height): the distance
+    at the nearest cell centre (exact point-to-box distance, computed once per arena),
+    less half a cell diagonal (distance changes at most as fast as the point moves),
+    exceeds the footprint's half diagonal plus the slack."""
+
+    _cache: ClassVar[dict[tuple, Clearance]] = {}
+
+    def __init__(self, boxes: tuple, bounds: tuple, resolution: float) -> None:
+        x0, y0, x1, y1 = bounds
+        self.origin, self.res = (x0, y0), resolution
+        cols = math.ceil((x1 - x0) / resolution)
+        rows = math.ceil((y1 - y0) / resolution)
+        gx, gy = np.meshgrid(x0 + (np.arange(cols) + 0.5) * resolution,
+                             y0 + (np.arange(rows) + 0.5) * resolution)
+        dist = np.full((rows, cols), np.inf)
+        for cx, cy, sx, sy, yaw in boxes:
+            c, s = math.cos(yaw), math.sin(yaw)
+            du = np.maximum(np.abs(c * (gx - cx) + s * (gy - cy)) - sx / 2.0, 0.0)
+            dv = np.maximum(np.abs(-s * (gx - cx) + c * (gy - cy)) - sy / 2.0, 0.0)
+            dist = np.minimum(dist, np.hypot(du, dv))
+        self.reach = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2) + CLEAR_SLACK
+        self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
+        self._shape = (rows, cols)
+
+    @classmethod
+    def of(cls, arena) -> Clearance:
+        """The table of an arena (cached by its boxes)."""
+        key = _arena_key(arena)
+        if key not in cls._cache:
+            cls._cache[key] = cls(key[0], key[1], key[2])
+        return cls._cache[key]
+
+    def clear(self, x: float, y: float) -> bool:
+        """See the class docstring (outside the table: False)."""
+        col = math.floor((x - self.origin[0]) / self.res)
+        row = math.floor((y - self.origin[1]) / self.res)
+        if not (0 <= row < self._shape[0] and 0 <= col < self._shape[1]):
+            return False
+        return self._free[row][col]
 
 
 class BaseController:
@@ -165,6 +271,7 @@ class BaseController:
         self._blocked_for = 0.0
         self._tick = 0
         self._vel_cmd: tuple[float, float, float, float] | None = None
+        self._shift: tuple[float, float, float, float, float] | None = None
         self._length = 0.0
         self._parked = False
         self._heading: float | None = None
@@ -175,36 +282,47 @@ class BaseController:
         self._track: list[tuple[float, float, float, float, Control]] | None = None
         self._track_steps = 0
         self._track_d0 = 0.0
+        self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
+        self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
+        self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
+        self._clearance: Clearance | None = None
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
         """Plan a path to (x, y) and drive it, ending at heading theta. `resume` marks a
         new attempt at the same goal (after waiting for a blocked path): it is not a new
-        base goal, so the per-goal faults are not drawn again."""
-        from domains.navgraph import grid_path
+        base goal, so the per-goal faults are not drawn again.
 
-        sx, sy, _ = self.robot.base_pose()
-        arena = self.world.arena
-        inflate = arena.robot.inflate
-        # Approach the goal straight along its heading from PRE_GOAL behind it, so that the
-        # base turns with room around it rather than right in front of the table.
-        pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))
-        path = []
-        if arena.occupancy(inflate).is_free(*pre) and math.dist((sx, sy), (x, y)) > PRE_GOAL:
-            path = grid_path(arena, (sx, sy), pre, inflate)
-            if path:
-                path = [*path, (x, y)]
-        if not path:
-            path = grid_path(arena, (sx, sy), (x, y), inflate)
-        self.goal = (float(x), float(y), float(theta))
+        Kinematic mode keeps the route (path, heading schedule, the law run ahead) of the
+        last ROUTE_MEMO commands per process, by exact start pose, velocity and goal: a
+        sweep drives the same legs from the same poses again and again."""
+        start = self.robot.base_pose()
+        goal = (float(x), float(y), float(theta))
+        key = None
+        if self.world.mode == "kinematic":
+            key = (_arena_key(self.world.arena), start, tuple(self._vel), goal)
+        route = _ROUTES.get(key) if key is not None else None
+        if route is None:
+            route = self._route(start, goal)
+            if key is not None:
+                _ROUTES[key] = route
+                while len(_ROUTES) > ROUTE_MEMO:
+                    _ROUTES.popitem(last=False)
+        else:
+            _ROUTES.move_to_end(key)
+        self.goal = goal
         self._vel_cmd = None
-        if not path:
+        self._shift = None
+        self._ahead = 0
+        if not route.path:
             self.path = []
             self.status = Control(FAILED, "NO_PATH")
             return self.status
-        self.path = [(float(a), float(b)) for a, b in path]
-        self._schedule(self.robot.base_pose()[2], float(theta))
-        self._length = sum(math.dist(a, b) for a, b in zip(self.path, self.path[1:], strict=False))
+        self.path = list(route.path)
+        self._samples, self._headings, self._turns = route.samples, route.headings, route.turns
+        self._rest, self._to_stop = route.rest, route.to_stop
+        self.heading_plan_ok = route.heading_plan_ok
+        self._length = route.length
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
         self._heading = None
@@ -216,8 +334,60 @@ class BaseController:
         if self.on_path is not None and not resume:
             self.on_path(self.path)
         if self._trackable():
-            self._plan_track()
+            if route.law is None:
+                route.law = self._run_law()
+            self._plan_track(route.law)
         return self.status
+
+    def _grid_route(self, sx: float, sy: float, x: float, y: float,
+                    theta: float) -> list[tuple[float, float]]:
+        """A grid path from (sx, sy) to (x, y) that enters the goal straight along its
+        heading from PRE_GOAL behind it where it can (so that the base turns with room
+        around it rather than right in front of the table); [] if there is none."""
+        from domains.navgraph import grid_path
+
+        arena = self.world.arena
+        inflate = arena.robot.inflate
+        pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))
+        if arena.occupancy(inflate).is_free(*pre) and math.dist((sx, sy), (x, y)) > PRE_GOAL:
+            path = grid_path(arena, (sx, sy), pre, inflate)
+            if path:
+                return [*path, (x, y)]
+        return grid_path(arena, (sx, sy), (x, y), inflate)
+
+    def _route(self, start: tuple[float, float, float],
+               goal: tuple[float, float, float]) -> _Route:
+        """The grid path from `start` to `goal` and its heading schedule (no path: empty).
+
+        A base standing closer to the arena than the footprint margin (a pick's base
+        shuffles bring it towards the table) would sweep a corner into the table when it
+        turns: it first backs off at its heading, to the nearest point
+        (`Footprint.escapes`) from which the rest of the path has a free heading schedule.
+        If no such point lies within ESCAPE_MAX_M (ESCAPE_TRIES tried), the path starts
+        where the base is, as from anywhere else."""
+        sx, sy, sth = start
+        x, y, theta = goal
+        path = [(float(a), float(b)) for a, b in self._grid_route(sx, sy, x, y, theta)]
+        if not path:
+            return _Route(())
+        schedule = None
+        if not self._footprint.free(sx, sy, sth):
+            for tries, (ex, ey) in enumerate(self._footprint.escapes(sx, sy, sth)):
+                if tries >= ESCAPE_TRIES:
+                    break
+                rest = self._grid_route(ex, ey, x, y, theta)
+                if not rest:
+                    continue
+                out = [(float(sx), float(sy)), *((float(a), float(b)) for a, b in rest)]
+                backed = self._schedule(out, sth, theta, len(resample(out[:2])))
+                if backed[-1]:  # the heading plan held
+                    path, schedule = out, backed
+                    break
+        if schedule is None:
+            schedule = self._schedule(path, sth, theta)
+        route = _Route(tuple(path), *schedule)
+        route.length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+        return route
 
     def command_place(self, name: str, resume: bool = False) -> Control:
         """Drive to a named place's navigation pose (`resume`: see `command_goto`)."""
@@ -229,16 +399,60 @@ class BaseController:
         self.goal = None
         self.path = []
         self._vel_cmd = (float(vx), float(vy), float(wz), float(duration))
+        self._shift = None
         self._track = None
+        self._ahead = 0
         self._elapsed = 0.0
         self.status = Control(RUNNING)
+        return self.status
+
+    def command_shift(self, dx: float, dy: float, speed: float = SHIFT_SPEED) -> Control:
+        """Move the base straight by (dx, dy) in its own frame, heading held, at up to
+        `speed`: position feedback on the remaining offset, slowing to stop on the target
+        (within SHIFT_TOL: the base moves what is asked, with no ramp lost or overshot).
+        FAILED `COLLISION` (kinematic mode) on contact, `TIMEOUT` after twice the nominal
+        time plus SHIFT_SLACK_S."""
+        x, y, th = self.robot.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        self.goal = None
+        self.path = []
+        self._vel_cmd = None
+        self._track = None
+        self._ahead = 0
+        self._elapsed = 0.0
+        self._shift = (x + c * dx - s * dy, y + s * dx + c * dy, th, float(speed),
+                       2.0 * math.hypot(dx, dy) / max(speed, 1e-6) + SHIFT_SLACK_S)
+        self.status = Control(RUNNING)
+        return self.status
+
+    def _shift_step(self, x: float, y: float, th: float, dt: float) -> Control:
+        tx, ty, th0, speed, budget = self._shift
+        ex, ey = tx - x, ty - y
+        dist = float(_hypot(ex, ey))
+        if dist < SHIFT_TOL and max(map(abs, self._vel)) < 0.02:
+            self._shift = None
+            self._vel = [0.0, 0.0, 0.0]
+            self._apply(_ZERO, dt)
+            self.status = Control(DONE, progress=1.0)
+            return self.status
+        if self._elapsed > budget:
+            self._shift = None
+            return self._fail("TIMEOUT", dt)
+        v = min(speed, math.sqrt(2 * 0.5 * ACCEL * dist), dist / dt)
+        want = [ex / dist * v, ey / dist * v, _clip(2.0 * wrap(th0 - th), 0.5)] if dist > 1e-9 \
+            else [0.0, 0.0, 0.0]
+        if self._drive(want, dt):
+            self._shift = None
+            return self._fail("COLLISION", dt)
         return self.status
 
     def stop(self) -> None:
         """Stop now; the command ends IDLE."""
         self._vel = [0.0, 0.0, 0.0]
         self._vel_cmd = None
+        self._shift = None
         self._track = None
+        self._ahead = 0
         self.goal = None
         self._apply(_ZERO, self.world.dt)
         self.status = Control(IDLE)
@@ -246,6 +460,13 @@ class BaseController:
     # --- tick ---------------------------------------------------------------------------
     def update(self, dt: float) -> Control:
         """Advance the running command by one step of dt seconds."""
+        if self._ahead:
+            # `run_ahead` already stepped the law over this update's steps
+            if round(dt / self.world.dt) != self._ahead:
+                raise SimError(f"base update over {dt / self.world.dt:g} steps after "
+                               f"running {self._ahead} ahead")
+            self._ahead = 0
+            return self.status
         if self.status.state != RUNNING:
             if self.world.mode == "dynamic" and not self._parked:
                 self._apply(_ZERO, dt)
@@ -256,6 +477,8 @@ class BaseController:
             return self._follow_track(dt)
         self._elapsed += dt
         x, y, th = self._pose()
+        if self._shift is not None:
+            return self._shift_step(x, y, th, dt)
         if self._vel_cmd is not None:
             vx, vy, wz, duration = self._vel_cmd
             c, s = math.cos(th), math.sin(th)
@@ -296,27 +519,30 @@ class BaseController:
         return self.status
 
     # --- internals ----------------------------------------------------------------------
-    def _schedule(self, start_heading: float, goal_heading: float) -> None:
-        """Dense samples of the path, the heading of each leg, distances to the next stop."""
-        pts = resample(self.path)
-        hs = plan_headings(self._footprint, pts, start_heading, goal_heading)
-        self.heading_plan_ok = hs is not None
+    def _schedule(self, path: list[tuple[float, float]], start_heading: float,
+                  goal_heading: float, lead: int = 1) -> tuple[list, list, list, list, list, bool]:
+        """Dense samples of the path, the heading of each leg, which samples turn, path
+        length after each, distances to the next stop; whether the heading plan held.
+        `lead`: the first samples, a back-off, are driven at the start heading."""
+        pts = resample(path)
+        hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead)
+        plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]
             hs.append(goal_heading)
-        self._samples, self._headings = pts, hs
-        self._turns = [k > 0 and abs(wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
+        turns = [k > 0 and abs(wrap(hs[k] - hs[k - 1])) > 1e-6 for k in range(len(hs))]
         n = len(pts)
         # rest[k]: path length after point k; to_stop[k]: from point k to the next turn point.
-        self._rest = [0.0] * n
-        self._to_stop = [0.0] * n
+        rest = [0.0] * n
+        to_stop = [0.0] * n
         for k in range(n - 2, -1, -1):
             seg = math.dist(pts[k], pts[k + 1])
-            self._rest[k] = self._rest[k + 1] + seg
+            rest[k] = rest[k + 1] + seg
             turns_next = k + 1 == n - 1 or abs(wrap(hs[k + 1] - hs[k])) > 1e-6
-            self._to_stop[k] = seg + (0.0 if turns_next else self._to_stop[k + 1])
+            to_stop[k] = seg + (0.0 if turns_next else to_stop[k + 1])
         # Driving towards point k, the next stop is to_stop[k] beyond it (0 if k turns).
-        self._to_stop = [*self._to_stop[1:], 0.0] if n > 1 else [0.0]
+        to_stop = [*to_stop[1:], 0.0] if n > 1 else [0.0]
+        return pts, hs, turns, rest, to_stop, plan_ok
 
     def _follow(self, x: float, y: float, th: float) -> tuple[list[float], float]:
         pts, hs = self._samples, self._headings
@@ -350,6 +576,11 @@ class BaseController:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
+        if speed > 1e-6 and self._sensed is not None:  # running ahead
+            if self._out_of_sight():
+                speed = 0.0  # nothing the check could count is near: it finds nothing
+            else:  # the laser needs the pose stepping would have
+                self.robot.set_base_pose(*self._sensed)
         seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += dt * LASER_PERIOD
@@ -418,7 +649,8 @@ class BaseController:
                 x, y, th = self._virtual
                 nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
                 self._virtual = [nx, ny, math.atan2(math.sin(nth), math.cos(nth))]
-                self.distance_m += math.hypot(nx - x, ny - y)
+                self._moved = math.hypot(nx - x, ny - y)
+                self.distance_m += self._moved
             return False
         if self.world.mode == "dynamic":
             before = robot.base_pose()
@@ -428,21 +660,33 @@ class BaseController:
                                         force=f, physicsClientId=client)
             self._last = before
             return False
-        x, y, th = robot.base_pose()
+        x, y, th = self._pose()
         if not any(vel):
             return False
         nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
-        robot.set_base_pose(nx, ny, nth)
-        if self.world.base_in_collision():
-            robot.set_base_pose(x, y, th)
-            self._vel = [0.0, 0.0, 0.0]
-            return True
+        sensed = self._sensed is not None
+        # Running ahead, pybullet tests only poses the arena could touch (`Clearance`).
+        if not sensed or not self._clear_at(nx, ny):
+            robot.set_base_pose(nx, ny, nth)
+            if self.world.base_in_collision():
+                robot.set_base_pose(x, y, th)
+                if sensed:
+                    self._sensed = [x, y, th]
+                self._vel = [0.0, 0.0, 0.0]
+                return True
+        if sensed:
+            self._sensed = [nx, ny, nth]
         self.distance_m += math.hypot(nx - x, ny - y)
         return False
 
     # --- kinematic tracks -------------------------------------------------------------
     def _pose(self) -> tuple[float, float, float]:
-        return tuple(self._virtual) if self._virtual is not None else self.robot.base_pose()
+        if self._virtual is not None:
+            return tuple(self._virtual)
+        if self._sensed is not None:  # what robot.base_pose() reads back after stepping
+            x, y, th = self._sensed
+            return x, y, math.atan2(math.sin(th), math.cos(th))
+        return self.robot.base_pose()
 
     def _trackable(self) -> bool:
         """Kinematic mode drives a precomputed track (see `_plan_track`)."""
@@ -460,33 +704,48 @@ class BaseController:
                 out.append((px, py))
         return out
 
-    def _plan_track(self) -> None:
+    def _run_law(self) -> tuple[list[tuple], list[float]]:
         """Run this command's control law ahead at 60 Hz on a virtual pose (the same law,
-        no pybullet), test the footprint along the result, and keep the poses: `update`
-        then only looks the pose up, and `steps_left` says when the command ends."""
+        no pybullet) until it ends: per row (x, y, th, status, law state) and the distance
+        it added (the distances are summed from the odometer of each command)."""
         saved_vel, d0 = self._vel, self.distance_m
-        start = self.robot.base_pose()
-        self._virtual = list(start)
+        self._virtual = list(self.robot.base_pose())
         dt = TRACK_STEPS * self.world.dt
         rows: list[tuple] = []
+        moved: list[float] = []
         try:
             while self.status.state == RUNNING:
+                self._moved = 0.0
                 self.update(dt)
                 x, y, th = self._virtual
                 law = (list(self._vel), self._idx, self._phase, self._elapsed)
-                rows.append((x, y, th, self.distance_m - d0, self.status, law))
+                rows.append((x, y, th, self.status, law))
+                moved.append(self._moved)
         finally:
             self._virtual = None
+            self._vel, self.distance_m = saved_vel, d0
+        return rows, moved
+
+    def _plan_track(self, law: tuple[list[tuple], list[float]]) -> None:
+        """The track of this command from its law run ahead (`_run_law`): the footprint
+        tested along it, cut where something unmapped is near; `update` then only looks the
+        pose up, and `steps_left` says when the command ends."""
+        d0 = self.distance_m
+        start = self.robot.base_pose()
+        rows: list[tuple] = []
+        odometer = d0
+        for (x, y, th, status, state), step in zip(*law, strict=True):
+            odometer += step  # as the law adds each step to the odometer
+            rows.append((x, y, th, odometer - d0, status, state))
         # Near anything unmapped the laser could see, the law is stepped with its laser
         # from the row before (the track ends RUNNING there and hands its state over).
         near = self._first_near(rows, self._unmapped())
         if near is not None:
             rows = rows[:near]
             if rows:
-                x, y, th, dist, status, law = rows[-1]
-                rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), law)
+                x, y, th, dist, status, state = rows[-1]
+                rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), state)
         rows = self._clear_rows(start, rows)
-        self._vel, self.distance_m = saved_vel, d0
         self._elapsed = 0.0
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
@@ -551,6 +810,80 @@ class BaseController:
             vel, self._idx, self._phase, self._elapsed = law
             self._vel = list(vel)
         return self.status
+
+    def stepped(self) -> bool:
+        """Kinematic mode, a command running without a track: the law is stepped at 240 Hz
+        (near something unmapped, after a hand-over, short velocity moves)."""
+        return (self.world.mode == "kinematic" and self.status.state == RUNNING
+                and self._track is None)
+
+    def run_ahead(self, limit: int, drop_at: float | None = None) -> int:
+        """Kinematic mode, the law stepped: step it now, up to `limit` steps, exactly as
+        `update(dt)` once per step would, and stop after the step whose status is no
+        longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
+        steps returned only takes the result (the World moves the rest over them then).
+        The pose stays in Python: pybullet sees it at every laser check, at every step the
+        arena could touch the footprint (`Clearance`), and at the end."""
+        if not self.stepped() or limit < 1:
+            return 0
+        start = self.robot.base_pose()
+        states = p.getJointStates(self.robot.body, self.robot.base_joints,
+                                  physicsClientId=self.world.client)
+        raw = [start[0], start[1], states[2][0]]
+        self._sensed = list(raw)
+        if self._clearance is None:
+            self._clearance = Clearance.of(self.world.arena)
+        self._near = [tuple(self.world.body_position(b)[:2])
+                      for b in self.world.obstacle_bodies()]
+        self._seeable = self._in_laser_plane()
+        dt, steps = self.world.dt, 0
+        try:
+            while steps < limit:
+                self.update(dt)
+                steps += 1
+                if self.status.state != RUNNING or (
+                        drop_at is not None and self.distance_m >= drop_at):
+                    break
+        finally:
+            pose, self._sensed = self._sensed, None
+            if pose != raw:
+                self.robot.set_base_pose(*pose)
+        self._ahead = steps
+        return steps
+
+    def _in_laser_plane(self) -> list[tuple[float, float, float]]:
+        """(x, y, reach) of what the blocked check could count: obstacles, and objects
+        reaching down to the lasers' plane (not those riding on the platform or held up
+        high); reach: the farthest a counted return or proximity point on it can be from
+        the base centre while its centre is at (x, y)."""
+        w = self.world
+        out = [(x, y, OBSTACLE_REACH) for x, y in self._near]
+        plane = m.BASE_LINK_Z + m.LASER_FRONT[2] + 1e-3
+        for obj in w.objects.values():
+            low, _high = p.getAABB(obj.body, physicsClientId=w.client)
+            if low[2] < plane:
+                x, y, _ = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
+                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2))
+        return out
+
+    def _out_of_sight(self) -> bool:
+        """Running ahead: nothing the blocked check could count (`_in_laser_plane`) is
+        within its reach of the base. A counted laser return lies ahead of the footprint
+        by less than BLOCK_RANGE and beside it by less than its half width, so within
+        SIGHT_M of the centre; a proximity point lies within BLOCK_RANGE of the box."""
+        assert self._sensed is not None
+        x, y = self._sensed[0], self._sensed[1]
+        return all(math.hypot(x - ox, y - oy) > SIGHT_M + reach + CLEAR_SLACK
+                   for ox, oy, reach in self._seeable)
+
+    def _clear_at(self, x: float, y: float) -> bool:
+        """Whether the footprint centred at (x, y), at any heading, surely touches no wall,
+        table or obstacle (so pybullet's test would find nothing)."""
+        assert self._clearance is not None
+        if not self._clearance.clear(x, y):
+            return False
+        reach = self._clearance.reach + OBSTACLE_REACH
+        return all(math.hypot(x - ox, y - oy) > reach for ox, oy in self._near)
 
     def steps_left(self) -> int | None:
         """Kinematic mode: steps until the running command may change its status (a track's
