@@ -126,23 +126,6 @@ def test_verbose_after_the_command(capsys: pytest.CaptureFixture) -> None:
     assert main(["-v", "parse-task", "default", "-v"]) == 0
 
 
-def _special(kind: str, tmp_path: Path, name: str) -> Path:
-    """A path where a data file is expected that is no regular file (or one too large)."""
-    import os
-
-    path = tmp_path / name
-    if kind == "fifo":
-        os.mkfifo(path)  # opening it for reading would wait for a writer forever
-    elif kind == "folder":
-        path.mkdir()
-    elif kind == "huge":
-        with path.open("wb") as fh:
-            fh.truncate(17 * 1024 * 1024)  # sparse: 17 MiB without a line break
-    else:
-        return Path("/dev/zero")  # endless
-    return path
-
-
 @pytest.mark.parametrize("kind", ["fifo", "devzero", "folder", "huge"])
 @pytest.mark.parametrize(("argv", "message"), [
     (["parse-task", "default", "--arena", "X"], "cannot read X"),
@@ -152,9 +135,9 @@ def _special(kind: str, tmp_path: Path, name: str) -> Path:
     (["run", "--experience", "X"], "X"),
 ])
 def test_a_special_or_huge_file_is_one_line_not_a_hang(
-        kind: str, argv: list[str], message: str, tmp_path: Path,
+        kind: str, argv: list[str], message: str, special_file,
         capsys: pytest.CaptureFixture) -> None:
-    path = _special(kind, tmp_path, "data.yaml")
+    path = special_file(kind, 17 * 1024 * 1024)  # huge: over 16 MiB, no line break
     argv = [str(path) if a == "X" else a.replace("X", str(path)) for a in argv]
     assert main(argv) == 1
     err = capsys.readouterr().err

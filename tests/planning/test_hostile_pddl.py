@@ -27,21 +27,10 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("special", ["fifo", "/dev/zero", "folder", "huge"])
+@pytest.mark.parametrize("kind", ["fifo", "devzero", "folder", "huge"])
 def test_a_pddl_path_that_is_no_regular_file_or_too_large_is_one_line(
-        special: str, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    import os
-
-    path = tmp_path / "x.pddl"
-    if special == "fifo":
-        os.mkfifo(path)  # opening it for reading would wait for a writer forever
-    elif special == "folder":
-        path.mkdir()
-    elif special == "huge":
-        with path.open("wb") as fh:
-            fh.truncate(65 * 1024 * 1024)  # sparse: 65 MiB of NUL bytes
-    else:
-        path = Path(special)
+        kind: str, special_file, capsys: pytest.CaptureFixture) -> None:
+    path = special_file(kind, 65 * 1024 * 1024)  # huge: over the 64 MiB of a PDDL file
     assert main(["plan", "--domain", str(path), "--problem", str(PDDL / "ferry-problem.pddl")]) == 1
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and f"cannot read PDDL file {path}" in err, err
