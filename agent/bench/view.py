@@ -33,7 +33,6 @@ from typing import Any
 
 from tqdm import tqdm
 
-from agent.cli import args as types
 from domains.errors import AgentError
 
 CONDITIONS = ("plain", "serve", "serve+page")
@@ -41,7 +40,7 @@ CONDITIONS = ("plain", "serve", "serve+page")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `youbot-agent bench view`."""
-    parser.add_argument("--runs", type=types.positive_int, default=5, help="rounds (default 5)")
+    parser.add_argument("--runs", type=int, default=5, help="rounds (default 5)")
     parser.add_argument("--task", default="default",
                         help="task as `run --task` takes it (default: the default BTT)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
