@@ -75,12 +75,20 @@ def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
     """The beliefs as a `WorldState` (goals: OPEN task goals) and those goals' task-goal ids."""
     atoms = beliefs(gw)
     unusable = {str(f["name"]) for f in gw.facts("object-status")}
+    given_up = {str(f["name"]) for f in gw.facts("object-status") if f["status"] == "GIVEN-UP"}
     by_pred: dict[str, list[tuple[str, ...]]] = {}
     for pred, args in atoms:
         by_pred.setdefault(pred, []).append(args)
     holding = next((o for _g, o in by_pred.get("holding", [])), None)
     stored = {o: s for o, s in by_pred.get("stored", [])}
-    keep = {o for o in stored} | ({holding} if holding else set())
+    # An unusable object on the platform keeps its slot (a LOST one seen again is usable
+    # again by then); a GIVEN-UP one stays there for good: the planner gets neither it nor
+    # its slot, or it would plan to unstage it out of the way, as often as it fails. A slot
+    # believed occupied by nothing believed stored (core/monitor.clp: monitor-slot-occupied)
+    # is left out too.
+    taken = {s for o, s in stored.items() if o in given_up}
+    taken |= {s for (s,) in by_pred.get("occupied", []) if s not in stored.values()}
+    keep = {o for o in stored if o not in given_up} | ({holding} if holding else set())
     objects = {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
                if f["type"] == "object" and (str(f["name"]) not in unusable
                                               or str(f["name"]) in keep)}
@@ -95,7 +103,7 @@ def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
                               obj=None if f["obj"] == "nil" else str(f["obj"])))
         ids.append(int(f["id"]))
     slots = tuple(str(f["name"]) for f in gw.facts("domain-object")
-                  if f["type"] == "robot-platform")
+                  if f["type"] == "robot-platform" and str(f["name"]) not in taken)
     world = WorldState(
         robot_at=robot_at,
         objects=objects,

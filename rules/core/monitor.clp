@@ -76,6 +76,19 @@
   (retract ?s)
   (belief-add on ?o ?l))
 
+(defrule monitor-slot-occupied
+  "A stage failed because the platform monitor saw its slot taken: believe the slot occupied."
+  ;; The platform reading names the objects on the platform, not their slots, so an object
+  ;; that slid back into a slot after it was missed there is not believed again; the stage
+  ;; skill's check names the slot. agent/kb/snapshot.py: planning_world leaves a slot that is
+  ;; occupied by nothing believed stored out of the platform the planner plans with.
+  (declare (salience ?*SALIENCE-MONITOR*))
+  (plan-action (state EXECUTION-FAILED) (action-name stage) (failure-reason SLOT_OCCUPIED)
+               (param-values ? ?slot ?))
+  (not (wm-fact (predicate occupied) (args ?slot)))
+  =>
+  (belief-add occupied ?slot))
+
 (defrule monitor-observation-done
   "Every monitor rule has seen the observation: retract it."
   (declare (salience ?*SALIENCE-MONITOR-DONE*))

@@ -236,3 +236,19 @@ def test_a_sighting_that_moves_an_object_elsewhere_keeps_the_plan() -> None:
     assert (str(facts[0]["path"]), str(facts[0]["trigger"])) == ("CONTINUE", "MISMATCH")
     assert str(facts[0]["detail"]).startswith("kept the plan: o3-1 expected on s2")
     assert ex.status().state == "COMPLETED"
+
+
+def test_a_slot_found_occupied_is_left_out_of_the_replan() -> None:
+    # the platform monitor sees platform-left taken (an object the beliefs lost slid back
+    # into it): staging there fails with SLOT_OCCUPIED every time. The core believes the
+    # slot occupied; the planner plans with the other two slots and never stages there again.
+    for strategy in ("replan-on-failure", "revalidate-suffix"):
+        ex = Executive(strategy, costs=load_cost_table())
+        ex.start(parse_task(TASK_2016))
+        skills = ScriptedSkills([Script("stage", ["SLOT_OCCUPIED"], arg="platform-left",
+                                        repeat_last=True)])
+        drive(ex, skills)
+        assert ex.status().state == "COMPLETED", strategy
+        stages = [r.args for r in skills.requests if r.action == "stage"]
+        assert sum(1 for a in stages if "platform-left" in a) == 1, (strategy, stages)
+        assert replans(ex) == 1, strategy

@@ -32,6 +32,22 @@ def test_world_round_trip_through_the_fact_base() -> None:
     assert ("gripper-is-free", ("gripper",)) not in beliefs(ex.gateway)
 
 
+def test_a_given_up_object_on_the_platform_takes_its_slot_out_of_planning() -> None:
+    world = WorldState(robot_at="s2", objects={"r20-1": "R20", "m20-1": "M20"},
+                       on={"r20-1": "s1"}, stored={"m20-1": "platform-left"},
+                       goals=(GoalSpec("R20", "s5"), GoalSpec("M20", "s5")))
+    ex = Executive("give-up-after-k", costs=load_cost_table())
+    ex.start(world)
+    ex.gateway.assert_fact("object-status", name="m20-1", status="LOST")
+    lost, _ = planning_world(ex.gateway)  # LOST on the platform: still planned with
+    assert lost.stored == {"m20-1": "platform-left"} and "platform-left" in lost.slots
+    for fact in ex.gateway.find("object-status", name="m20-1"):
+        ex.gateway.modify(fact, status="GIVEN-UP")
+    back, _ = planning_world(ex.gateway)
+    assert "m20-1" not in back.objects and back.stored == {}
+    assert back.slots == ("platform-middle", "platform-right")
+
+
 def test_task_world_round_trip() -> None:
     world = task_world(parse_task(TASK_2016))
     ex = Executive("rules-only", costs=load_cost_table())
