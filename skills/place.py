@@ -11,7 +11,7 @@ The placed object is added to the memory.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from domains.errors import SimError, SkillError
 from sim.grasp import release_tcp_z
@@ -21,6 +21,17 @@ from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
 
 SPOT_TRIES = 12
+
+
+def footprint(world: Any, type_name: str) -> tuple[float, float]:
+    """Length and width of a sighting of `type_name`; a sighting perception could not name
+    ("unknown") keeps clear the largest footprint of any object that is no container."""
+    cat = world.catalogue
+    if type_name in cat:
+        size = cat[type_name].size
+        return size[0], size[1]
+    sizes = [cat[t].size for t in cat if t not in cat.containers()]
+    return max(z[0] for z in sizes), max(z[1] for z in sizes)
 
 
 class Place(ManipulationSkill):
@@ -52,8 +63,7 @@ class Place(ManipulationSkill):
         w = self.world
         otype = w.catalogue[w.objects[self.held_name].type]
         table = self.location.table
-        taken = [corners(s.pose.x, s.pose.y, s.pose.yaw, w.catalogue[s.type].size[0] + GAP,
-                         w.catalogue[s.type].size[1] + GAP)
+        taken = [corners(s.pose.x, s.pose.y, s.pose.yaw, *(d + GAP for d in footprint(w, s.type)))
                  for s in self.memory.at(self.location.name)]
         # keyed by what it is for (common random numbers), not by the sim step
         n = w.faults.occurrence("place_spot", self.held_name, self.location.name)

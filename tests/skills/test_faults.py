@@ -192,3 +192,16 @@ def test_blocked_path_fails_only_after_the_patience(worlds):
     out = run_skill(w, "move_base_safe", "start", "s1", ROBOT, GRIPPER)
     assert out.reason == "NAV_BLOCKED"
     assert out.sim_s >= PATIENCE_S
+
+
+def test_place_keeps_clear_of_a_sighting_perception_could_not_name(worlds):
+    w = make_world("S1", ["R20", "M20"])
+    worlds.append(w)
+    assert run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER).succeeded
+    other = next(s for s in memory_for(w).at("s1") if s.type == "M20")
+    assert run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER).succeeded
+    # the M20 left on the table was seen but not named (a misclassification as "unknown")
+    memory_for(w).record("s1", [dataclasses.replace(other, type="unknown")])
+    out = run_skill(w, "place", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.succeeded, out
+    assert w.object_place("r20-1") == "S1"
