@@ -9,6 +9,8 @@ end a proportional fine alignment. Velocities and accelerations are bounded.
 Dynamic mode drives the virtual x / y / yaw joints with velocity motors of
 bounded force; kinematic mode integrates the pose, resets the joints and checks
 the footprint against walls, tables and obstacles every step.
+A drive that starts too close to the arena backs off before it turns;
+`command_shift` moves the base a short straight offset exactly (pick's shuffles).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -39,6 +41,9 @@ TURN_IN = 0.6  # m of remaining path over which the heading turns to the goal he
 ACCEL = 1.0  # m/s^2
 YAW_ACCEL = 2.0  # rad/s^2
 ALIGN_SPEED = 0.10  # m/s cap during fine alignment
+SHIFT_SPEED = 0.08  # m/s cap of a short straight shift (`command_shift`)
+SHIFT_TOL = 0.001  # m: a shift is done this close to its target
+SHIFT_SLACK_S = 2.0  # s a shift may take beyond twice its nominal time
 BLOCK_RANGE = 0.30  # m: laser return closer than this in the direction of travel
 BLOCK_SCAN_RANGE = 0.9  # m: the blocked check casts short rays (every 2nd of 181)
 MAP_MATCH = 0.06  # m: laser returns this close to a mapped wall or table are the map
@@ -48,6 +53,10 @@ HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
+ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
+ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
+ESCAPE_DIRECTIONS = 16  # directions tried, straight back first, then alternating either side
+ESCAPE_TRIES = 40  # free back-off points tried (a grid path and a heading schedule each)
 TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
@@ -148,6 +157,21 @@ class Footprint:
         inside, occ = grid_cells(self.grid, wx, wy)
         return np.all(inside & ~occ, axis=2)
 
+    def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
+        """Points reached by a straight move from (x, y) at heading th where the footprint
+        is free, nearest first (every ESCAPE_STEP_M up to ESCAPE_MAX_M); at each distance
+        straight back first, then directions turning away from it on either side in turn
+        (ESCAPE_DIRECTIONS in all)."""
+        half = ESCAPE_DIRECTIONS // 2
+        turns = [0, *itertools.chain.from_iterable((k, -k) for k in range(1, half)), half]
+        for i in range(1, round(ESCAPE_MAX_M / ESCAPE_STEP_M) + 1):
+            d = i * ESCAPE_STEP_M
+            for k in turns:
+                a = th + math.pi + 2 * math.pi * k / ESCAPE_DIRECTIONS
+                ex, ey = x + d * math.cos(a), y + d * math.sin(a)
+                if self.free(ex, ey, th):
+                    yield ex, ey
+
     def sweep_free(self, x: float, y: float, th: float, to: float) -> bool:
         """Whether turning in place from th to `to` keeps the footprint free."""
         delta = wrap(to - th)
@@ -247,6 +271,7 @@ class BaseController:
         self._blocked_for = 0.0
         self._tick = 0
         self._vel_cmd: tuple[float, float, float, float] | None = None
+        self._shift: tuple[float, float, float, float, float] | None = None
         self._length = 0.0
         self._parked = False
         self._heading: float | None = None
@@ -287,6 +312,7 @@ class BaseController:
             _ROUTES.move_to_end(key)
         self.goal = goal
         self._vel_cmd = None
+        self._shift = None
         self._ahead = 0
         if not route.path:
             self.path = []
@@ -313,29 +339,53 @@ class BaseController:
             self._plan_track(route.law)
         return self.status
 
-    def _route(self, start: tuple[float, float, float],
-               goal: tuple[float, float, float]) -> _Route:
-        """The grid path from `start` to `goal` and its heading schedule (no path: empty)."""
+    def _grid_route(self, sx: float, sy: float, x: float, y: float,
+                    theta: float) -> list[tuple[float, float]]:
+        """A grid path from (sx, sy) to (x, y) that enters the goal straight along its
+        heading from PRE_GOAL behind it where it can (so that the base turns with room
+        around it rather than right in front of the table); [] if there is none."""
         from domains.navgraph import grid_path
 
-        sx, sy, sth = start
-        x, y, theta = goal
         arena = self.world.arena
         inflate = arena.robot.inflate
-        # Approach the goal straight along its heading from PRE_GOAL behind it, so that the
-        # base turns with room around it rather than right in front of the table.
         pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))
-        path = []
         if arena.occupancy(inflate).is_free(*pre) and math.dist((sx, sy), (x, y)) > PRE_GOAL:
             path = grid_path(arena, (sx, sy), pre, inflate)
             if path:
-                path = [*path, (x, y)]
-        if not path:
-            path = grid_path(arena, (sx, sy), (x, y), inflate)
+                return [*path, (x, y)]
+        return grid_path(arena, (sx, sy), (x, y), inflate)
+
+    def _route(self, start: tuple[float, float, float],
+               goal: tuple[float, float, float]) -> _Route:
+        """The grid path from `start` to `goal` and its heading schedule (no path: empty).
+
+        A base standing closer to the arena than the footprint margin (a pick's base
+        shuffles bring it towards the table) would sweep a corner into the table when it
+        turns: it first backs off at its heading, to the nearest point
+        (`Footprint.escapes`) from which the rest of the path has a free heading schedule.
+        If no such point lies within ESCAPE_MAX_M (ESCAPE_TRIES tried), the path starts
+        where the base is, as from anywhere else."""
+        sx, sy, sth = start
+        x, y, theta = goal
+        path = [(float(a), float(b)) for a, b in self._grid_route(sx, sy, x, y, theta)]
         if not path:
             return _Route(())
-        path = [(float(a), float(b)) for a, b in path]
-        route = _Route(tuple(path), *self._schedule(path, sth, theta))
+        schedule = None
+        if not self._footprint.free(sx, sy, sth):
+            for tries, (ex, ey) in enumerate(self._footprint.escapes(sx, sy, sth)):
+                if tries >= ESCAPE_TRIES:
+                    break
+                rest = self._grid_route(ex, ey, x, y, theta)
+                if not rest:
+                    continue
+                out = [(float(sx), float(sy)), *((float(a), float(b)) for a, b in rest)]
+                backed = self._schedule(out, sth, theta, len(resample(out[:2])))
+                if backed[-1]:  # the heading plan held
+                    path, schedule = out, backed
+                    break
+        if schedule is None:
+            schedule = self._schedule(path, sth, theta)
+        route = _Route(tuple(path), *schedule)
         route.length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
         return route
 
@@ -349,16 +399,58 @@ class BaseController:
         self.goal = None
         self.path = []
         self._vel_cmd = (float(vx), float(vy), float(wz), float(duration))
+        self._shift = None
         self._track = None
         self._ahead = 0
         self._elapsed = 0.0
         self.status = Control(RUNNING)
         return self.status
 
+    def command_shift(self, dx: float, dy: float, speed: float = SHIFT_SPEED) -> Control:
+        """Move the base straight by (dx, dy) in its own frame, heading held, at up to
+        `speed`: position feedback on the remaining offset, slowing to stop on the target
+        (within SHIFT_TOL: the base moves what is asked, with no ramp lost or overshot).
+        FAILED `COLLISION` (kinematic mode) on contact, `TIMEOUT` after twice the nominal
+        time plus SHIFT_SLACK_S."""
+        x, y, th = self.robot.base_pose()
+        c, s = math.cos(th), math.sin(th)
+        self.goal = None
+        self.path = []
+        self._vel_cmd = None
+        self._track = None
+        self._ahead = 0
+        self._elapsed = 0.0
+        self._shift = (x + c * dx - s * dy, y + s * dx + c * dy, th, float(speed),
+                       2.0 * math.hypot(dx, dy) / max(speed, 1e-6) + SHIFT_SLACK_S)
+        self.status = Control(RUNNING)
+        return self.status
+
+    def _shift_step(self, x: float, y: float, th: float, dt: float) -> Control:
+        tx, ty, th0, speed, budget = self._shift
+        ex, ey = tx - x, ty - y
+        dist = float(_hypot(ex, ey))
+        if dist < SHIFT_TOL and max(map(abs, self._vel)) < 0.02:
+            self._shift = None
+            self._vel = [0.0, 0.0, 0.0]
+            self._apply(_ZERO, dt)
+            self.status = Control(DONE, progress=1.0)
+            return self.status
+        if self._elapsed > budget:
+            self._shift = None
+            return self._fail("TIMEOUT", dt)
+        v = min(speed, math.sqrt(2 * 0.5 * ACCEL * dist), dist / dt)
+        want = [ex / dist * v, ey / dist * v, _clip(2.0 * wrap(th0 - th), 0.5)] if dist > 1e-9 \
+            else [0.0, 0.0, 0.0]
+        if self._drive(want, dt):
+            self._shift = None
+            return self._fail("COLLISION", dt)
+        return self.status
+
     def stop(self) -> None:
         """Stop now; the command ends IDLE."""
         self._vel = [0.0, 0.0, 0.0]
         self._vel_cmd = None
+        self._shift = None
         self._track = None
         self._ahead = 0
         self.goal = None
@@ -385,6 +477,8 @@ class BaseController:
             return self._follow_track(dt)
         self._elapsed += dt
         x, y, th = self._pose()
+        if self._shift is not None:
+            return self._shift_step(x, y, th, dt)
         if self._vel_cmd is not None:
             vx, vy, wz, duration = self._vel_cmd
             c, s = math.cos(th), math.sin(th)
@@ -426,11 +520,12 @@ class BaseController:
 
     # --- internals ----------------------------------------------------------------------
     def _schedule(self, path: list[tuple[float, float]], start_heading: float,
-                  goal_heading: float) -> tuple[list, list, list, list, list, bool]:
+                  goal_heading: float, lead: int = 1) -> tuple[list, list, list, list, list, bool]:
         """Dense samples of the path, the heading of each leg, which samples turn, path
-        length after each, distances to the next stop; whether the heading plan held."""
+        length after each, distances to the next stop; whether the heading plan held.
+        `lead`: the first samples, a back-off, are driven at the start heading."""
         pts = resample(path)
-        hs = plan_headings(self._footprint, pts, start_heading, goal_heading)
+        hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead)
         plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]
@@ -675,11 +770,15 @@ class BaseController:
         TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION."""
         robot = self.robot
         last = start
+        self._near_obstacles()
         try:
             for i, (x, y, th, _, status, _law) in enumerate(rows):
                 final = i == len(rows) - 1
                 if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
+                    continue
+                last = (x, y, th)
+                if self._clear_at(x, y):  # pybullet would find nothing there
                     continue
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
@@ -688,7 +787,6 @@ class BaseController:
                         *start, 0.0, status, None)
                     failed = Control(FAILED, "COLLISION", before.progress)
                     return [*keep, (px, py, pth, dist, failed, law)]
-                last = (x, y, th)
         finally:
             robot.set_base_pose(*start)
         return rows
@@ -736,10 +834,7 @@ class BaseController:
                                   physicsClientId=self.world.client)
         raw = [start[0], start[1], states[2][0]]
         self._sensed = list(raw)
-        if self._clearance is None:
-            self._clearance = Clearance.of(self.world.arena)
-        self._near = [tuple(self.world.body_position(b)[:2])
-                      for b in self.world.obstacle_bodies()]
+        self._near_obstacles()
         self._seeable = self._in_laser_plane()
         dt, steps = self.world.dt, 0
         try:
@@ -755,6 +850,13 @@ class BaseController:
                 self.robot.set_base_pose(*pose)
         self._ahead = steps
         return steps
+
+    def _near_obstacles(self) -> None:
+        """Before `_clear_at`: the arena's clearance, where the obstacles stand now."""
+        if self._clearance is None:
+            self._clearance = Clearance.of(self.world.arena)
+        self._near = [tuple(self.world.body_position(b)[:2])
+                      for b in self.world.obstacle_bodies()]
 
     def _in_laser_plane(self) -> list[tuple[float, float, float]]:
         """(x, y, reach) of what the blocked check could count: obstacles, and objects
