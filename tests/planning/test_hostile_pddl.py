@@ -20,7 +20,20 @@ CASES = [
                                                      r"closed"),
     (str(IPC / "ferry-domain.pddl"), "not-utf8-problem.pddl",
      r"not-utf8-problem\.pddl:1: not UTF-8"),
+    ("unknown-requirement-domain.pddl", "ferry-problem.pddl",
+     r"unknown-requirement-domain\.pddl:\d+: unknown requirement ':quantum-teleport'"),
+    ("deep-domain.pddl", "ferry-problem.pddl",
+     r"deep-domain\.pddl:2: nested more than 100 levels deep"),
 ]
+
+
+@pytest.mark.parametrize("kind", ["fifo", "devzero", "folder", "huge"])
+def test_a_pddl_path_that_is_no_regular_file_or_too_large_is_one_line(
+        kind: str, special_file, capsys: pytest.CaptureFixture) -> None:
+    path = special_file(kind, 65 * 1024 * 1024)  # huge: over the 64 MiB of a PDDL file
+    assert main(["plan", "--domain", str(path), "--problem", str(PDDL / "ferry-problem.pddl")]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and f"cannot read PDDL file {path}" in err, err
 
 
 @pytest.mark.parametrize(("domain", "problem", "message"), CASES, ids=[c[0] for c in CASES])
