@@ -525,7 +525,7 @@ class BaseController:
         length after each, distances to the next stop; whether the heading plan held.
         `lead`: the first samples, a back-off, are driven at the start heading."""
         pts = resample(path)
-        hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead)
+        hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead, TURN_GATE)
         plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]

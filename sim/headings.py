@@ -39,12 +39,15 @@ def resample(path: list[tuple[float, float]],
 
 
 def plan_headings(footprint, points: list[tuple[float, float]], start: float,
-                  goal: float, lead: int = 1) -> list[float] | None:
+                  goal: float, lead: int = 1, settle: float = 0.0) -> list[float] | None:
     """Heading after any turn at each point (held while driving on), or None if none is free.
 
     The first entry may differ from `start` (a turn in place at the start); the last
     entry is `goal`. The first `lead` points count as free at the start heading: the
     robot is where it is (1), or backs out from there at its heading (a back-off leg).
+    `settle` (rad): a base that drives on while the last `settle` of a turn is still to
+    go (the controller's turn gate) needs the footprint free at the next point at those
+    headings too (the fine headings up to `settle` short of the new one).
     """
     fine = [-math.pi + 2 * math.pi * k / FINE for k in range(FINE)]
     cand = [wrap(start), wrap(goal), *fine[::COARSE_EVERY]]
@@ -65,6 +68,20 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
         return free_f[:, idx].all(axis=1) if idx else np.ones(n, dtype=bool)
 
+    settle_steps = math.ceil(settle / (2 * math.pi / FINE) - 1e-9)
+
+    def settle_column(a: int, b: int) -> np.ndarray:
+        """settle[i]: after turning at point i from cand[a] to cand[b], the next point is free
+        at the fine headings up to `settle` short of cand[b] (the turn's last part)."""
+        delta = wrap(cand[b] - cand[a])
+        steps = round(abs(delta) / (2 * math.pi / FINE))
+        sign = 1 if delta > 0 else -1
+        idx = [(fine_idx[b] - sign * k) % FINE for k in range(1, min(settle_steps, steps - 1) + 1)]
+        out = np.ones(n, dtype=bool)
+        if idx:
+            out[:-1] = free_f[1:, idx].all(axis=1)
+        return out
+
     # Per candidate j: (k, turn cost, sweep-free column as a list) for every neighbour k;
     # the costs are the same floats the search always added (computed once here).
     turns: list[list[tuple[int, float, list[bool]]]] = []
@@ -72,7 +89,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         near = [k for k in range(n_c) if k != j and
                 (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
         turns.append([(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
-                       sweep_column(j, k).tolist()) for k in near])
+                       (sweep_column(j, k) & settle_column(j, k)).tolist()) for k in near])
     free_rows = free_c.tolist()
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}

@@ -21,22 +21,37 @@
 (defrule task-goal-achieved
   "An object of the goal's kind is believed on the goal's place: ACHIEVED."
   (declare (salience ?*SALIENCE-TASK-PROGRESS*))
-  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into nil) (obj ?pin))
+  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into nil) (obj ?pin)
+                   (assigned ?a))
   (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
   (wm-fact (predicate on) (args ?o ?l))
   (not (task-goal (achieved-by ?o)))
+  ;; Of several such goals, the one assigned to ?o, else an unassigned one: a goal assigned
+  ;; to another instance (on its way there, on the platform) stays that instance's.
+  (not (task-goal (id ~?id) (state OPEN) (object-type ?k) (place ?l) (into nil)
+                  (assigned ?o&~?a)))
+  (not (task-goal (id ~?id) (state OPEN) (object-type ?k) (place ?l) (into nil)
+                  (obj ?p2&:(or (eq ?p2 nil) (eq ?p2 ?o)))
+                  (assigned nil&:(and (neq ?a nil) (neq ?a ?o)))))
   =>
   (modify ?t (state ACHIEVED) (achieved-by ?o)))
 
 (defrule task-goal-achieved-into
   "An object of the goal's kind is believed in a fitting container on the place: ACHIEVED."
   (declare (salience ?*SALIENCE-TASK-PROGRESS*))
-  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into ?c&~nil) (obj ?pin))
+  ?t <- (task-goal (id ?id) (state OPEN) (object-type ?k) (place ?l) (into ?c&~nil) (obj ?pin)
+                   (assigned ?a))
   (domain-object (name ?o&:(or (eq ?pin nil) (eq ?pin ?o))) (kind ?k))
   (wm-fact (predicate on) (args ?o ?l))
   (wm-fact (predicate in) (args ?o ?h))
   (domain-object (name ?h) (kind ?hk&:(or (eq ?h ?c) (eq ?hk ?c))))
   (not (task-goal (achieved-by ?o)))
+  ;; the goal assigned to ?o first, then an unassigned one (see task-goal-achieved)
+  (not (task-goal (id ~?id) (state OPEN) (object-type ?k) (place ?l) (into ?c)
+                  (assigned ?o&~?a)))
+  (not (task-goal (id ~?id) (state OPEN) (object-type ?k) (place ?l) (into ?c)
+                  (obj ?p2&:(or (eq ?p2 nil) (eq ?p2 ?o)))
+                  (assigned nil&:(and (neq ?a nil) (neq ?a ?o)))))
   =>
   (modify ?t (state ACHIEVED) (achieved-by ?o)))
 

@@ -110,6 +110,16 @@ def test_two_base_shuffles_at_one_table_do_not_trap_the_base(strategy: str) -> N
     assert summary.failed_actions == 0
 
 
+def test_two_goals_of_one_kind_at_one_place_each_keep_their_instance() -> None:
+    # formats.txt: two R20 to S4. rules-only assigns each goal an instance; the first one
+    # placed achieved the goal assigned to the other (still on the platform), whose goal
+    # then stayed open for the one already placed: "no applicable action", PARTIAL 1 / 2.
+    spec = "BTT<initialsituation(<S2,V20><S7,R20>);goalsituation(<S4,(R20,R20)>)>"
+    summary = run_episode(EpisodeConfig(task=spec, strategy="rules-only", mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == summary.goals_total == 2
+
+
 @pytest.mark.slow
 def test_default_episode_dynamic_completes(tmp_path: Path) -> None:
     # how long it takes is `youbot-agent bench episode`'s to say; a wall-clock bound here
