@@ -120,6 +120,24 @@ def test_two_goals_of_one_kind_at_one_place_each_keep_their_instance() -> None:
     assert summary.goals_achieved == summary.goals_total == 2
 
 
+def test_a_pick_of_a_misclassified_object_leaves_the_gripper_believed_full(tmp_path: Path) -> None:
+    # Bench-5 task 3, seed 0, perception-high: a pick took an object perception had
+    # reported with another type. The grasp monitor read the held type, unlike the believed
+    # one, and the fact base believed the gripper free while it held the object: every
+    # pick after it failed GRIPPER_NOT_FREE, FAILED 0 / 5. Now the held instance is named by
+    # its type (monitor-gripper-holds-another) and the gripper stays believed full.
+    spec = read_task_file("bench-5")[2].spec
+    summary = run_episode(EpisodeConfig(task=spec, strategy="replan-on-failure", seed=0,
+                                        faults="perception-high", mode="kinematic",
+                                        out=tmp_path, pictures=False))
+    events = list(read_trace(tmp_path / "trace.jsonl"))
+    assert any(e.get("kind") == "fire" and e.get("rule") == "monitor-gripper-holds-another"
+               for e in events)
+    assert not [e for e in events if e.get("kind") == "skill-result"
+                and e.get("reason") == "GRIPPER_NOT_FREE"]
+    assert summary.status == "COMPLETED", summary.message
+
+
 @pytest.mark.slow
 def test_default_episode_dynamic_completes(tmp_path: Path) -> None:
     # how long it takes is `youbot-agent bench episode`'s to say; a wall-clock bound here
