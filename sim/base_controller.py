@@ -56,7 +56,7 @@ TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closel
 ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
 ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
 ESCAPE_DIRECTIONS = 16  # directions tried, straight back first, then alternating either side
-ESCAPE_TRIES = 40  # free back-off points tried (a grid path and a heading schedule each)
+ESCAPE_TRIES = 60  # free back-off points tried (a grid path and a heading schedule each)
 TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
@@ -159,15 +159,15 @@ class Footprint:
 
     def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
         """Points reached by a straight move from (x, y) at heading th where the footprint
-        is free, nearest first (every ESCAPE_STEP_M up to ESCAPE_MAX_M); at each distance
-        straight back first, then directions turning away from it on either side in turn
-        (ESCAPE_DIRECTIONS in all)."""
+        is free: straight back first, then directions turning away from it on either side
+        in turn (ESCAPE_DIRECTIONS in all), each nearest first (every ESCAPE_STEP_M up to
+        ESCAPE_MAX_M)."""
         half = ESCAPE_DIRECTIONS // 2
         turns = [0, *itertools.chain.from_iterable((k, -k) for k in range(1, half)), half]
-        for i in range(1, round(ESCAPE_MAX_M / ESCAPE_STEP_M) + 1):
-            d = i * ESCAPE_STEP_M
-            for k in turns:
-                a = th + math.pi + 2 * math.pi * k / ESCAPE_DIRECTIONS
+        for k in turns:
+            a = th + math.pi + 2 * math.pi * k / ESCAPE_DIRECTIONS
+            for i in range(1, round(ESCAPE_MAX_M / ESCAPE_STEP_M) + 1):
+                d = i * ESCAPE_STEP_M
                 ex, ey = x + d * math.cos(a), y + d * math.sin(a)
                 if self.free(ex, ey, th):
                     yield ex, ey
@@ -361,8 +361,9 @@ class BaseController:
 
         A base standing closer to the arena than the footprint margin (a pick's base
         shuffles bring it towards the table) would sweep a corner into the table when it
-        turns: it first backs off at its heading, to the nearest point
-        (`Footprint.escapes`) from which the rest of the path has a free heading schedule.
+        turns: it first backs off at its heading, straight back where it can, to the nearest
+        point (`Footprint.escapes`) from which the rest of the path has a free heading
+        schedule.
         If no such point lies within ESCAPE_MAX_M (ESCAPE_TRIES tried), the path starts
         where the base is, as from anywhere else."""
         sx, sy, sth = start
