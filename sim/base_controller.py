@@ -526,7 +526,11 @@ class BaseController:
         length after each, distances to the next stop; whether the heading plan held.
         `lead`: the first samples, a back-off, are driven at the start heading."""
         pts = resample(path)
+        # Turns whose last TURN_GATE the base drives through free space where there are
+        # (D1 -> S2 brushed the pillar otherwise); where there are none, turns as before.
         hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead, TURN_GATE)
+        if hs is None:
+            hs = plan_headings(self._footprint, pts, start_heading, goal_heading, lead)
         plan_ok = hs is not None
         if hs is None:  # no free schedule on the grid: face along the path, turn at the end
             hs = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(pts)]

@@ -59,7 +59,17 @@
     (retract ?w))
   (do-for-all-facts ((?s object-status)) (and (eq ?s:name ?o) (eq ?s:status LOST))
     (retract ?s))
-  (belief-add holding ?g ?o))
+  (belief-add holding ?g ?o)
+  ;; The object believed held (monitor-gripper-empty made it LOST) was never picked: it was
+  ;; last believed on the table here, and is MISSING there, so the search may look for it.
+  (do-for-all-facts ((?m belief-mismatch) (?w wm-fact) (?s object-status))
+                    (and (eq ?m:kind MISSING) (eq ?m:predicate holding) (not ?m:handled)
+                         (eq (nth$ 1 ?m:args) ?g) (neq (nth$ 2 ?m:args) ?o)
+                         (eq ?w:predicate at) (eq ?s:name (nth$ 2 ?m:args))
+                         (eq ?s:status LOST))
+    (assert (belief-mismatch (id (next-id)) (kind MISSING) (predicate on)
+                             (args (nth$ 2 ?m:args) (nth$ 2 ?w:args))
+                             (goal-id (dispatched-goal))))))
 
 (defrule monitor-object-not-seen
   "Perception at a location misses an object believed on it: MISSING and LOST."
