@@ -30,6 +30,7 @@ ALONG_STEP_M = 0.01  # grasp points along the long axis, this far apart
 ALONG_MARGIN_M = 0.005  # a finger stays this far inside the object's end
 SEEN_LENGTH = 0.8  # an unnamed report locates the object if it shows this share of its length
 TOP_MARGIN_M = 0.001  # the TCP stays this far below the top: the fingertips reach beyond it
+SYMMETRIC_YAW_STEP = math.radians(15)  # grasp yaws tried for a nut lying flat
 
 
 class Unstage(ManipulationSkill):
@@ -117,19 +118,28 @@ class Unstage(ManipulationSkill):
         bx, by, yaw = self.grasp_at
         reach = max(0.0, otype.size[0] / 2 - m.FINGER_BOX[0] / 2 - ALONG_MARGIN_M)
         z0 = grasp_tcp_z(plate + height / 2, height, plate)
+        yaws = [yaw]
+        if otype.shape == "cylinder" and otype.axis == "z":
+            # A nut lying flat grips alike at any yaw: behind the arm (platform-middle) the
+            # 5-DOF arm reaches some yaws only.
+            yaws += [wrap(yaw + k * SYMMETRIC_YAW_STEP) for k in
+                     range(1, round(math.pi / SYMMETRIC_YAW_STEP))]
         best = None
-        for d in sorted({min(max(k * ALONG_STEP_M, -reach), reach) for k in range(-4, 5)},
-                        key=abs):
-            x, y = bx + d * math.cos(yaw), by + d * math.sin(yaw)
-            z = z0
-            while z <= plate + height - TOP_MARGIN_M:
-                res = ik.solve(x, y, z, grasp_yaw(yaw), None, plate, self.open_to)
-                if res.ok:
-                    tilt = math.pi - abs(res.pitch)
-                    if best is None or tilt < best[0] - 1e-6:
-                        best = (tilt, res, z)
-                    break
-                z += RAISE_STEP_M
+        for yaw in yaws:
+            for d in sorted({min(max(k * ALONG_STEP_M, -reach), reach) for k in range(-4, 5)},
+                            key=abs):
+                x, y = bx + d * math.cos(yaw), by + d * math.sin(yaw)
+                z = z0
+                while z <= plate + height - TOP_MARGIN_M:
+                    res = ik.solve(x, y, z, grasp_yaw(yaw), None, plate, self.open_to)
+                    if res.ok:
+                        tilt = math.pi - abs(res.pitch)
+                        if best is None or tilt < best[0] - 1e-6:
+                            best = (tilt, res, z)
+                        break
+                    z += RAISE_STEP_M
+            if best is not None:
+                break
         if best is None:
             self.fail("IK_UNREACHABLE", f"no grasp on {self.slot} at ({bx:.3f}, {by:.3f}) in "
                       f"the base frame")

@@ -138,6 +138,17 @@ def test_a_pick_of_a_misclassified_object_leaves_the_gripper_believed_full(tmp_p
     assert summary.status == "COMPLETED", summary.message
 
 
+def test_a_nut_on_the_middle_slot_is_unstaged() -> None:
+    # formats.txt, learned-costs: the M30 staged on platform-middle (right behind the arm)
+    # could not be unstaged at the yaw perception gave it: IK_UNREACHABLE ten times, PARTIAL.
+    # A nut lying flat grips alike at any yaw, and the arm reaches some of them there.
+    spec = ("BTT<initialsituation(<S1,line(R20,M30)><T2,S40_40_B>);"
+            "goalsituation(<S6,zigzag(M30,R20)><T3,S40_40_B>)>")
+    summary = run_episode(EpisodeConfig(task=spec, strategy="learned-costs", mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.failed_actions == 0
+
+
 @pytest.mark.slow
 def test_default_episode_dynamic_completes(tmp_path: Path) -> None:
     # how long it takes is `youbot-agent bench episode`'s to say; a wall-clock bound here
