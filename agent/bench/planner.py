@@ -67,6 +67,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "lower of it and this run's best")
     parser.add_argument("--write-references", action="store_true",
                         help="with --user-pddl: merge this run's best costs into --references")
+    parser.add_argument("--rescore", type=Path, default=None, metavar="CSV",
+                        help="with --user-pddl: rate an earlier run's user_pddl.csv against "
+                             "--references again (no planning); writes into --out")
     parser.add_argument("--first-run", type=int, default=0, metavar="K",
                         help="with --user-pddl: seeds 1000 (K + k) + n, k < --runs (held-out "
                              "problems; default 0)")
@@ -250,6 +253,21 @@ def _layout_costs() -> tuple[dict[tuple[str, str], int], tuple[str, ...]]:
     return costs, places
 
 
+def _rescore(args: argparse.Namespace, references: dict) -> int:
+    """--user-pddl --rescore CSV: the earlier rows against the current references."""
+    from agent.bench import planner_user as user
+
+    rows, checkpoints = user.rescore(args.rescore, references)
+    configs = tuple(dict.fromkeys(r["config"] for r in rows))
+    summary = user.summarise(rows, configs, checkpoints)
+    args.out.mkdir(parents=True, exist_ok=True)
+    user.write_csv(args.out / "user_pddl.csv", rows)
+    user.write_csv(args.out / "user_pddl_summary.csv", summary)
+    print(_table(summary, list(summary[0])))
+    print(f"written to {args.out}")
+    return 0
+
+
 def _run_user_pddl(args: argparse.Namespace) -> int:
     """The --user-pddl mode (see agent/bench/planner_user.py)."""
     from tqdm import tqdm
@@ -263,6 +281,8 @@ def _run_user_pddl(args: argparse.Namespace) -> int:
         get_config(name)
     ref_path = args.references or user.REFERENCES
     references = user.load_references(ref_path)
+    if args.rescore:
+        return _rescore(args, references)
     sizes = args.sizes or ((5, 25) if args.quick else (5, 10, 15, 20, 25))
     runs = args.runs or (2 if args.quick else 10)
     checkpoints = tuple(args.checkpoints or ((1.0, 3.0) if args.quick else user.CHECKPOINTS))

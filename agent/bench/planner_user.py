@@ -138,18 +138,51 @@ def measure(problems, configs, checkpoints, progress, reference_time: float | No
                 progress.update(1)
                 if res.valid and res.cost is not None:
                     known.append(res.cost)
-        ref = (references or {}).get(problem_key(path))
-        if ref is not None:
-            known.append(int(ref["cost"]))
-        best = min(known) if known else None
-        for row in mine:
-            row["reference"] = int(ref["cost"]) if ref is not None else None
-            row["best_known"] = best
-            for t in checkpoints:
-                c = row[f"cost_{t:g}s"]
-                row[f"ratio_{t:g}s"] = round(c / best, 4) if c is not None and best else None
-        rows += mine
+        rows += rate(mine, checkpoints, known, (references or {}).get(problem_key(path)))
     return rows
+
+
+def rate(mine: list[dict[str, Any]], checkpoints, known: list[int],
+         ref: dict[str, str] | None) -> list[dict[str, Any]]:
+    """One problem's rows with `reference`, `best_known` (lowest of `known` and the
+    reference) and the ratio of each checkpoint's cost to it."""
+    if ref is not None:
+        known = [*known, int(ref["cost"])]
+    best = min(known) if known else None
+    for row in mine:
+        row["reference"] = int(ref["cost"]) if ref is not None else None
+        row["best_known"] = best
+        for t in checkpoints:
+            c = row[f"cost_{t:g}s"]
+            row[f"ratio_{t:g}s"] = round(c / best, 4) if c is not None and best else None
+    return mine
+
+
+def rescore(csv_path: Path, references: dict[str, dict[str, str]]
+            ) -> tuple[list[dict[str, Any]], tuple[float, ...]]:
+    """The rows of an earlier run's user_pddl.csv rated again with `references` (which
+    may have improved since): no planning. Returns the rows and the checkpoints."""
+    with open(csv_path, newline="", encoding="utf-8") as handle:
+        raw = list(csv.DictReader(handle))
+    if not raw or "sha256" not in raw[0]:
+        raise ConfigError(f"{csv_path}: not a user_pddl.csv of bench planner --user-pddl")
+    checkpoints = tuple(float(k[len("cost_"):-1]) for k in raw[0] if k.startswith("cost_"))
+    rows = []
+    for r in raw:
+        row: dict[str, Any] = {k: r[k] for k in ("problem", "sha256", "config", "status")}
+        row.update(objects=int(r["objects"]), seed=int(r["seed"]), valid=r["valid"] == "True",
+                   first_plan_s=float(r["first_plan_s"]) if r["first_plan_s"] else None)
+        for t in checkpoints:
+            row[f"cost_{t:g}s"] = int(r[f"cost_{t:g}s"]) if r[f"cost_{t:g}s"] else None
+        row["_known"] = int(r["best_known"]) if r["best_known"] else None
+        rows.append(row)
+    out = []
+    for key in dict.fromkeys(r["sha256"] for r in rows):
+        mine = [r for r in rows if r["sha256"] == key]
+        known = [r.pop("_known") for r in mine]
+        out += rate(mine, checkpoints, [k for k in known if k is not None],
+                    references.get(key))
+    return out, checkpoints
 
 
 def _spread(values: list[float]) -> str:

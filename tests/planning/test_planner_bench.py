@@ -45,6 +45,15 @@ def test_user_pddl_mode_compares_configs_on_plain_files(tmp_path, capsys):
     known = user.load_references(refs)
     assert [(r["seed"], int(r["cost"])) for r in known.values()] == [("2003", best)]
     assert user.problem_key(tmp_path / "problems" / "atwork-03-2003.pddl") in known
+    # a lower reference found later: --rescore rates the same rows against it, no planning
+    refs.write_text(refs.read_text().replace(f",{best},", f",{best - 2},"))
+    again = tmp_path / "again"
+    assert main(["bench", "planner", "--user-pddl", "--rescore", str(tmp_path / "user_pddl.csv"),
+                 "--references", str(refs), "--out", str(again)]) == 0
+    rescored = list(csv.DictReader((again / "user_pddl.csv").read_text().splitlines()))
+    assert [r["best_known"] for r in rescored] == [str(best - 2)] * 2
+    assert [r["cost_3s"] for r in rescored] == [r["cost_3s"] for r in rows]
+    assert float(rescored[0]["ratio_3s"]) == round(int(rows[0]["cost_3s"]) / (best - 2), 4)
 
 
 def test_references_keep_the_lower_cost_and_the_comments(tmp_path):
