@@ -20,9 +20,12 @@
   --problem`): `chain-compact` and `wastar3-compact` at once, one process per core;
   on the compact reformulation when the domain is the 2016 atwork model
   (planning.reformulate), else on the files. `chain-compact`: lama-first's greedy
-  phase, a plus-one greedy phase, then lazy w-A* w = 5, 3, 2, 1, each phase
-  unbounded (it finds its own plan; Fast Downward reports only cheaper ones), so
-  the chain ends by itself (1-3 s at 25 objects); then, on the same core,
+  phase, a plus-one greedy phase, then lazy w-A* w = 5, 3, 2 over the plus-one
+  heuristics, w = 3, 2 over the heuristics with the real costs (other plateaus:
+  on problems where every plus-one search sat on one plan, these found a cheaper
+  one within a second), and w = 1 plus-one, each phase unbounded (it finds its own
+  plan; Fast Downward reports only cheaper ones), so the chain ends by itself
+  (1-3 s at 25 objects when the machine is not shared); then, on the same core,
   `tail-compact` (lazy w-A* w = 1 repeated) bounded by the chain's best cost, for
   the time left (planning.portfolio). `wastar3-compact`: lazy w-A* w = 3
   unbounded, then w = 2, 1 bounded by the best cost so far, until the limit.
@@ -32,7 +35,8 @@
   its greedy plan in 0.03 s and then spent the whole rest in the bounded w = 5
   phase on 4 of 10 random 25-object problems (e.g. 172 for 10 s on seed 5025,
   where the unbounded chain reaches 134 in 2.4 s; 193 for 60 s on seed 13025).
-  Measured in docs/measurements.md ("Plan quality on user PDDL").
+  Measured in docs/measurements.md ("Plan quality on user PDDL"); the former
+  pair stays as `portfolio-v1` for comparisons.
 - A configuration may also be an external planner (`command`, from
   `plan --planner-cmd` or a YAML file named as `FILE.yaml:NAME`).
 - `bounded`: lama-first's greedy phase, a plus-one greedy phase, then lazy w-A* with
@@ -142,15 +146,19 @@ BOUND_SLOT = "bound=infinity"  # in a `then` config's search: replaced by bound=
 
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
                    repeat_last: bool = True, greedy: bool = True,
-                   pass_bound: bool = True, bound_slot: bool = False) -> tuple[str, ...]:
+                   pass_bound: bool = True, bound_slot: bool = False,
+                   normal: tuple[int, ...] = ()) -> tuple[str, ...]:
     """lama-first's greedy phase (unless not `greedy`), then lazy w-A* (plus-one heuristics)
     for each weight; `repeat_last` keeps searching with the last weight until the time
     limit. `pass_bound=False`: a plus-one greedy phase after the first, and no phase is
     bounded by the best cost so far (each finds a plan of its own and stops; Fast
     Downward still reports only plans cheaper than the best). `bound_slot`: the search
-    takes an initial bound (`with_bound`), for a `then` config."""
-    phases = ",".join(f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})"
-                      for w in weights)
+    takes an initial bound (`with_bound`), for a `then` config. `normal`: lazy w-A*
+    phases with these weights over the heuristics with their real (normal) costs,
+    before the last weight's phase."""
+    plus = [f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights]
+    real = [f"lazy_wastar([hff,hlm],preferred=[hff,hlm],w={w})" for w in normal]
+    phases = ",".join(plus[:-1] + real + plus[-1:])
     if not pass_bound:
         phases = "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false)," + phases
     bound = ("" if pass_bound else ",pass_bound=false") + ("," + BOUND_SLOT if bound_slot else "")
@@ -162,7 +170,9 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
         "let(hff1,eval_modify_costs(ff(),cost_type=one),"
         f"let(hlm2,eval_modify_costs({_LM},cost_type=plusone),"
         "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
-        f"iterated([{first}{phases}],repeat_last={str(repeat_last).lower()}{bound})))))",
+        + (f"let(hlm,{_LM},let(hff,ff()," if normal else "")
+        + f"iterated([{first}{phases}],repeat_last={str(repeat_last).lower()}{bound})))))"
+        + ("))" if normal else ""),
     )
 
 
@@ -204,10 +214,12 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime_search((3, 2, 1), greedy=False), anytime=True, variant="compact"),
         PlannerConfig("lama-2011-compact", "seq-sat-lama-2011 on the compact domain",
                       _lama("true"), anytime=True, variant="compact"),
-        PlannerConfig("chain-compact", "lama-first, plus-one greedy, then lazy w-A* w=5,3,2,1, "
-                      "each unbounded and once, on the compact domain; in a portfolio then "
+        PlannerConfig("chain-compact", "lama-first, plus-one greedy, lazy w-A* w=5,3,2 (plus-one "
+                      "heuristics), w=3,2 (real-cost heuristics), w=1 (plus-one), each "
+                      "unbounded and once, on the compact domain; in a portfolio then "
                       "tail-compact bounded by its best cost",
-                      anytime_search((5, 3, 2, 1), repeat_last=False, pass_bound=False),
+                      anytime_search((5, 3, 2, 1), repeat_last=False, pass_bound=False,
+                                     normal=(3, 2)),
                       anytime=True, variant="compact", then="tail-compact"),
         PlannerConfig("tail-compact", "lazy w-A* w=1 (plus-one heuristics) repeated, from an "
                       "initial bound (the best cost so far), on the compact domain",
@@ -229,6 +241,10 @@ CONFIGS["portfolio"] = PlannerConfig(
     "portfolio", "user PDDL default: chain-compact (then tail-compact) and wastar3-compact at "
     "once, one process per core, on the compact reformulation when the domain is the 2016 "
     "atwork model; best plan", anytime=True, members=("chain-compact", "wastar3-compact"))
+CONFIGS["portfolio-v1"] = PlannerConfig(
+    "portfolio-v1", "the user PDDL default until 15 Dec 2026 (for comparisons): "
+    "wastar3-compact and anytime-compact at once", anytime=True,
+    members=("wastar3-compact", "anytime-compact"))
 CONFIGS["fast"] = PlannerConfig("fast", "lama-first on the compact domain: one plan, low latency",
                                 LAMA_FIRST, variant="compact")
 
