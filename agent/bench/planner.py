@@ -13,6 +13,8 @@ examples:
   youbot-agent bench planner --quick
   youbot-agent bench planner --configs default lama-first 2016-c2-w5 --sizes 5 10 25 --runs 3
   youbot-agent bench planner --user-pddl --sizes 5 10 15 20 25 --runs 10   # plain PDDL files
+  youbot-agent bench planner --user-pddl --sizes 25 --first-run 20 --configs default lama
+  youbot-agent bench planner --user-pddl --rescore out/bench-planner/user_pddl.csv --out out/r
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ plans every problem once more with each of --reference-configs for S seconds, an
 the reference file (default `agent/bench/data/user_pddl_references.csv`, keyed by the
 SHA-256 of the problem text, so a changed generator never meets stale numbers) holds
 the best costs of earlier long runs; --write-references merges this run's best
-costs into it. --first-run K starts the seeds at 1000 K + n (held-out problems).
+costs into it; --rescore CSV rates an earlier run's rows against the file as it is
+now, without planning. --first-run K starts the seeds at 1000 K + n (held-out problems).
 Writes user_pddl.csv (one row per problem and configuration) and user_pddl_summary.csv.
 """
 
