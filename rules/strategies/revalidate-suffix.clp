@@ -1,7 +1,9 @@
 ;;; revalidate-suffix.clp -- after every failed action or belief mismatch of a dispatched
-;;; plan, simulate the remaining plan forward from the current beliefs over the PDDL model
-;;; in the fact base (Python function suffix-check, agent/kb/suffix.py: it reads the
-;;; domain-precondition / domain-effect facts, the wm-facts and the plan-action facts).
+;;; TRANSPORT plan (a SEARCH tour serves no task goal, so it has no suffix to keep valid;
+;;; search.clp ends it when the object is seen), simulate the remaining plan forward from
+;;; the current beliefs over the PDDL model in the fact base (Python function suffix-check,
+;;; agent/kb/suffix.py: it reads the domain-precondition / domain-effect facts, the
+;;; wm-facts and the plan-action facts).
 ;;; In this order, the first path whose simulated suffix is valid is taken:
 ;;;   CONTINUE    the remaining plan is still valid (a failed action is left out);
 ;;;   PERCEIVE    before a pick: forget that the location was perceived, perceive it again
@@ -9,8 +11,9 @@
 ;;;   RETRY       the failed action again, same arguments;
 ;;;   SUBSTITUTE  pick another instance of the same kind on the same table;
 ;;;   FETCH       go back for an object believed staged that was seen on a table;
-;;;   SKIP-LOST   leave out the actions of objects now LOST (their task goals are
-;;;               unassigned: the planner could not serve them either);
+;;;   SKIP-LOST   leave out the actions of objects now LOST, or GIVEN-UP after
+;;;               give-up-after failures (give-up-after-k.clp, loaded before this file;
+;;;               their task goals are unassigned: the planner could not serve them either);
 ;;;   REPLAN      none: the action fails (or, for a mismatch, the goal fails) and
 ;;;               replan-on-failure.clp (loaded before this file) replans.
 ;;; Every decision is a plan-repair fact (path, actions changed), counted per episode.
@@ -28,7 +31,8 @@
   (slot goal-id (type INTEGER))
   (slot action-id (type INTEGER) (default 0))
   (slot trigger (type SYMBOL) (allowed-symbols FAILURE MISMATCH))
-  (slot reason (type SYMBOL) (default NONE)))
+  (slot reason (type SYMBOL) (default NONE))
+  (slot ready (type SYMBOL) (allowed-symbols FALSE TRUE) (default FALSE)))
 
 ;;; ---- helpers ----
 
@@ -89,15 +93,31 @@
 
 ;; forget the perception, assume a missed object is still there, insert perceive_location
 ;; before the pick.
+;; The perception goes in now when the robot is at the pick's table (before the plan's next
+;; action: forgetting `perceived` there would break every pick at that table before ?pick),
+;; else just before ?pick.
+(deffunction rv-perceive-anchor
+  "The plan action a new perception of pick ?pick's table goes in before."
+  (?p ?pick)
+  (if (eq (robot-location) (rv-action-arg ?pick 2)) then (rv-first-pending ?p) else ?pick))
+
 (deffunction rv-perceive-edits
-  "suffix-check edits for perceiving again before pick ?pick."
-  (?pick)
+  "suffix-check edits for perceiving again before pick ?pick of plan ?p."
+  (?p ?pick)
   (bind ?o (rv-action-arg ?pick 1))
   (bind ?l (rv-action-arg ?pick 2))
   (bind ?edits (create$ (str-cat "!perceived " ?l)))
   (if (not (belief-holds on ?o ?l)) then (bind ?edits (create$ ?edits (str-cat "+on " ?o " " ?l))))
-  (create$ ?edits (str-cat "<" ?pick " perceive_location " ?l " " (robot-name) " "
-                           (gripper-name))))
+  (create$ ?edits (str-cat "<" (rv-perceive-anchor ?p ?pick) " perceive_location " ?l " "
+                           (robot-name) " " (gripper-name))))
+
+(deffunction rv-believed-elsewhere
+  "Is the object of pick ?pick believed on another location than the pick's?"
+  (?pick)
+  (bind ?o (rv-action-arg ?pick 1))
+  (bind ?l (rv-action-arg ?pick 2))
+  (any-factp ((?f wm-fact)) (and (eq ?f:predicate on) (eq (nth$ 1 ?f:args) ?o)
+                                 (neq (nth$ 2 ?f:args) ?l))))
 
 (deffunction rv-in-plan
   "Does a PENDING action of plan ?p name ?o?"
@@ -165,16 +185,22 @@
   (foreach ?a ?actions (bind ?out (create$ ?out (str-cat "<" ?anchor " " ?a))))
   ?out)
 
+;; A LOST object believed staged or held was seen again (its actions still serve); a GIVEN-UP
+;; one (give-up-after-k.clp) stays where it is, on the platform too, unless it is held.
 (deffunction rv-lost-actions
-  "Ids of the PENDING actions of plan ?p that name an object now LOST or GIVEN-UP and neither held nor staged."
+  "Ids of the PENDING actions of plan ?p that name an object now LOST (neither held nor staged) or GIVEN-UP (not held)."
   (?p)
   (bind ?out (create$))
   (do-for-all-facts ((?a plan-action)) (and (eq ?a:plan-id ?p) (eq ?a:state PENDING))
     (foreach ?v ?a:param-values
-      (if (and (any-factp ((?s object-status)) (eq ?s:name ?v))
+      (if (and (any-factp ((?s object-status))
+                          (and (eq ?s:name ?v)
+                               (or (eq ?s:status GIVEN-UP)
+                                   (not (any-factp ((?f wm-fact))
+                                                   (and (eq ?f:predicate stored)
+                                                        (member$ ?v ?f:args)))))))
                (not (any-factp ((?f wm-fact))
-                               (and (member$ ?f:predicate (create$ holding stored))
-                                    (member$ ?v ?f:args))))
+                               (and (eq ?f:predicate holding) (member$ ?v ?f:args))))
                (not (member$ ?a:id ?out)))
         then (bind ?out (create$ ?out ?a:id)))))
   ?out)
@@ -246,6 +272,7 @@
   ?pa <- (plan-action (id ?id) (plan-id ?p) (goal-id ?g) (state EXECUTION-FAILED)
                       (failure-reason ?why))
   (plan (id ?p) (incremental FALSE))
+  (goal (id ?g) (class TRANSPORT))
   =>
   (do-for-all-facts ((?r revalidation)) (eq ?r:plan-id ?p) (retract ?r))
   (modify ?pa (state PENDING))
@@ -258,7 +285,7 @@
   "An observation removed a belief while a plan is dispatched."
   (declare (salience ?*SALIENCE-RV-CLAIM*))
   ?m <- (belief-mismatch (handled FALSE) (goal-id ?g))
-  (goal (id ?g) (mode DISPATCHED))
+  (goal (id ?g) (mode DISPATCHED) (class TRANSPORT))
   (plan (id ?p) (goal-id ?g) (incremental FALSE))
   =>
   (modify ?m (handled TRUE))
@@ -270,7 +297,7 @@
   (declare (salience ?*SALIENCE-RV-FOUND*))
   (observation (kind objects-at) (objects $? ?o $?))
   (object-status (name ?o) (status LOST))
-  (goal (id ?g) (mode DISPATCHED))
+  (goal (id ?g) (mode DISPATCHED) (class TRANSPORT))
   (plan (id ?p) (goal-id ?g) (incremental FALSE))
   (not (revalidation (plan-id ?p)))
   =>
@@ -278,11 +305,24 @@
 
 ;;; ---- the decision, on the beliefs after the readings (no sensing-pending) ----
 
+;; The claims fire before the task-goal bookkeeping (release an unusable object's task goal,
+;; decide achievability), and a rule's test CEs are evaluated only when its patterns change:
+;; deciding on the claim itself would simulate the suffix against task goals that are about
+;; to change. rv-ready fires once everything above ?*SALIENCE-RV-READY* has settled; the
+;; decisions match the ready revalidation, so their tests see the settled fact base.
+(defrule rv-ready
+  "The beliefs and task goals have settled after a claim: the revalidation can be decided."
+  (declare (salience ?*SALIENCE-RV-READY*))
+  (not (sensing-pending))
+  ?rv <- (revalidation (ready FALSE))
+  =>
+  (modify ?rv (ready TRUE)))
+
 (defrule rv-nothing-left
   "A mismatch after the plan's last action: nothing to revalidate, the goal completes."
   (declare (salience ?*SALIENCE-RV-NOTHING-LEFT*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (trigger MISMATCH))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (trigger MISMATCH))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (not (plan-action (plan-id ?p) (state PENDING)))
   =>
@@ -292,7 +332,7 @@
   "The remaining plan (without the failed action) is still valid: carry on."
   (declare (salience ?*SALIENCE-RV-CONTINUE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-first-pending ?p) 0))
   (test (eq (suffix-check ?p (if (> ?a 0) then (str-cat "-" ?a) else (create$))) ""))
@@ -309,7 +349,7 @@
   ;; robot to pick whatever was misclassified.
   (declare (salience ?*SALIENCE-RV-KEEP-PLAN*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (trigger MISMATCH))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (trigger MISMATCH))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (belief-mismatch (kind MOVED) (predicate on) (args ?o ?old))
   (plan-action (plan-id ?p) (state PENDING) (action-name pick) (param-values ?o ?old $?))
@@ -323,16 +363,20 @@
   "Perceive the pick's table again first (the object may have been missed or moved a little), then pick."
   (declare (salience ?*SALIENCE-RV-PERCEIVE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a) (reason ~GRIPPER_NOT_FREE))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a) (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (< (rv-attempts (rv-pick-to-repair ?a ?p)) (param max-repairs 2)))
-  (test (eq (suffix-check ?p (rv-perceive-edits (rv-pick-to-repair ?a ?p))) ""))
+  ;; seen on another table (and, after rv-keep-plan-on-moved, not found here): no
+  ;; hypothesis that it is still here; the planner fetches it where it was seen
+  (test (not (rv-believed-elsewhere (rv-pick-to-repair ?a ?p))))
+  (test (eq (suffix-check ?p (rv-perceive-edits ?p (rv-pick-to-repair ?a ?p))) ""))
   =>
   (bind ?pick (rv-pick-to-repair ?a ?p))
   (bind ?l (rv-action-arg ?pick 2))
+  (bind ?anchor (rv-perceive-anchor ?p ?pick))
   (belief-remove perceived ?l)
-  (rv-splice ?pick (str-cat "perceive_location " ?l " " (robot-name) " " (gripper-name)))
+  (rv-splice ?anchor (str-cat "perceive_location " ?l " " (robot-name) " " (gripper-name)))
   (rv-bump ?pick)
   (rv-decide ?rv PERCEIVE 1 (str-cat "perceive " ?l " before " (rv-action-words ?pick))))
 
@@ -340,7 +384,7 @@
   "The failed action can run again with the same arguments and the plan stays valid."
   (declare (salience ?*SALIENCE-RV-RETRY*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE)
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a&:(> ?a 0)) (trigger FAILURE)
                        (reason ~GRIPPER_NOT_FREE))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (< (rv-attempts ?a) (param max-repairs 2)))
@@ -353,7 +397,7 @@
   "Pick another instance of the same kind from the same table instead."
   (declare (salience ?*SALIENCE-RV-SUBSTITUTE*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (action-id ?a))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (action-id ?a))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (rv-pick-to-repair ?a ?p) 0))
   (test (neq (rv-spare-instance ?p (rv-pick-to-repair ?a ?p)) nil))
@@ -374,7 +418,7 @@
   "An object the plan will unstage was seen on a table: go back for it, then carry on."
   (declare (salience ?*SALIENCE-RV-FETCH*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (length$ (rv-fetch-target ?p)) 0))
   (test (eq (suffix-check ?p (rv-before (rv-first-pending ?p)
@@ -393,7 +437,7 @@
   "Leave out the actions of objects now LOST."
   (declare (salience ?*SALIENCE-RV-SKIP-LOST*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   (test (> (length$ (rv-lost-actions ?p)) 0))
   (test (eq (suffix-check ?p (rv-skip-edits (rv-lost-actions ?p))) ""))
@@ -406,7 +450,7 @@
   "No local repair makes the remaining plan valid: fail it, replan-on-failure replans."
   (declare (salience ?*SALIENCE-RV-REPLAN*))
   (not (sensing-pending))
-  ?rv <- (revalidation (plan-id ?p) (goal-id ?g) (action-id ?a) (trigger ?t) (reason ?why))
+  ?rv <- (revalidation (ready TRUE) (plan-id ?p) (goal-id ?g) (action-id ?a) (trigger ?t) (reason ?why))
   (not (plan-action (plan-id ?p) (state WAITING|RUNNING|EXECUTION-SUCCEEDED|EFFECTS-APPLIED)))
   ?goal <- (goal (id ?g) (mode DISPATCHED))
   =>
