@@ -66,16 +66,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reference-configs", nargs="+", metavar="NAME",
                         help="with --reference-time: the configs of the long runs "
                              "(default: --configs)")
-    parser.add_argument("--references", type=Path, default=None, metavar="FILE",
+    parser.add_argument("--references", type=types.path, default=None, metavar="FILE",
                         help="with --user-pddl: known best costs per problem (default "
                              "agent/bench/data/user_pddl_references.csv); ratios use the "
                              "lower of it and this run's best")
     parser.add_argument("--write-references", action="store_true",
                         help="with --user-pddl: merge this run's best costs into --references")
-    parser.add_argument("--rescore", type=Path, default=None, metavar="CSV",
+    parser.add_argument("--rescore", type=types.path, default=None, metavar="CSV",
                         help="with --user-pddl: rate an earlier run's user_pddl.csv against "
                              "--references again (no planning); writes into --out")
-    parser.add_argument("--first-run", type=int, default=0, metavar="K",
+    parser.add_argument("--first-run", type=types.seed, default=0, metavar="K",
                         help="with --user-pddl: seeds 1000 (K + k) + n, k < --runs (held-out "
                              "problems; default 0)")
 

@@ -163,6 +163,8 @@ def rescore(csv_path: Path, references: dict[str, dict[str, str]]
             ) -> tuple[list[dict[str, Any]], tuple[float, ...]]:
     """The rows of an earlier run's user_pddl.csv rated again with `references` (which
     may have improved since): no planning. Returns the rows and the checkpoints."""
+    if not Path(csv_path).is_file():
+        raise ConfigError(f"{csv_path}: no such file (a user_pddl.csv to rescore)")
     with open(csv_path, newline="", encoding="utf-8") as handle:
         raw = list(csv.DictReader(handle))
     if not raw or "sha256" not in raw[0]:
