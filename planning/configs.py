@@ -25,7 +25,8 @@
   on problems where every plus-one search sat on one plan, these found a cheaper
   one within a second), and w = 1 plus-one, each phase unbounded (it finds its own
   plan; Fast Downward reports only cheaper ones), so the chain ends by itself
-  (1-3 s at 25 objects when the machine is not shared); then, on the same core,
+  (usually 1-3 s at 25 objects; on some problems its w = 1 phase takes the whole
+  limit, e.g. seed 11025 of the user-PDDL bench); then, on the same core,
   `tail-compact` (lazy w-A* w = 1 repeated) bounded by the chain's best cost, for
   the time left (planning.portfolio). `wastar3-compact`: lazy w-A* w = 3
   unbounded, then w = 2, 1 bounded by the best cost so far, until the limit.
