@@ -46,7 +46,9 @@ class Node:
         return "(" + " ".join(n.text() for n in self.value) + ")"
 
 
-_TOKEN = re.compile(r"\(|\)|[^\s()]+")
+# A variable's '?' starts a token even without a space before it, as in Fast Downward's
+# reader (which puts a space before every '?'): IPC domains write `(aircraft?a)`.
+_TOKEN = re.compile(r"\(|\)|\?[^\s()?]*|[^\s()?]+")
 MAX_DEPTH = 100  # list nesting (real domains: < 20); deeper would overflow the recursive walks
 
 

@@ -43,3 +43,16 @@ def test_bad_pddl_is_one_line_with_file_and_line(domain: str, problem: str, mess
                  "--time-limit", "5"]) == 1
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and re.search(message, err), err
+
+
+def test_a_variable_needs_no_space_before_its_question_mark() -> None:
+    """IPC's zenotravel writes `(aircraft?a)`; Fast Downward reads `(aircraft ?a)`."""
+    from planning.pddl_model import parse_domain
+    from planning.pddl_sexpr import read_sexpr
+
+    node = read_sexpr("(define (p?x?y) (q ?z))", "t.pddl")
+    assert node.items()[1].text() == "(p ?x ?y)"
+    domain = parse_domain("""(define (domain z) (:requirements :strips)
+      (:predicates (aircraft ?a) (done ?a))
+      (:action fly :parameters (?a) :precondition (aircraft?a) :effect (done?a)))""", "z.pddl")
+    assert list(domain.actions) == ["fly"]
