@@ -6,7 +6,6 @@ from __future__ import annotations
 import pytest
 from kb_scenarios import TASK_2016
 
-from agent.bench.kb import TASK_5
 from agent.kb.executive import Executive
 from agent.kb.snapshot import beliefs
 from domains.errors import RulesError, SkillError
@@ -48,9 +47,13 @@ def test_unsolvable_goal_is_rejected_with_the_reason() -> None:
 
 
 def test_timeout_fails_the_goal_without_replanning() -> None:
-    # 10 ms: less than the translator alone needs for five objects
-    ex = Executive("replan-on-failure", costs=load_cost_table(), time_limit_s=0.01)
-    ex.start(parse_task(TASK_5))
+    # 1 ms for 25 objects: the planner's deadline passes at its first 5 ms poll, long
+    # before any search can have written a plan. (Five objects with 10 ms found a plan
+    # once in CI on a quiet machine: the test depended on the machine's speed.)
+    from planning.randomtask import random_world
+
+    ex = Executive("replan-on-failure", costs=load_cost_table(), time_limit_s=0.001)
+    ex.start(random_world(25, seed=0))
     assert ex.step() == []
     (goal,) = ex.status().goals
     assert (goal.outcome, goal.message.split(":")[0]) == ("FAILED", "planner timeout")
