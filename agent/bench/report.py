@@ -695,10 +695,7 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
     ax.set_ylim(-5, 105)
     ax.set_title("Success rate against fault level (Wilson 95 % CI)")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    paths.append(out / PLOTS[0])
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / PLOTS[0]))
 
     width = 0.6 if single else 0.8 / max(1, len(strategies))
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
@@ -732,10 +729,7 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
         ax.text(0.01, 0.98, "never COMPLETED: " + ", ".join(never), transform=ax.transAxes,
                 va="top", fontsize=8)
     ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    paths.append(out / PLOTS[1])
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / PLOTS[1]))
 
     labels = [f"{c.strategy}\n{c.faults}" for c in cells]
     plan = [c.planning_share.value * 100 if c.planning_share.known else 0.0 for c in cells]
@@ -755,23 +749,27 @@ def plot_report(rows: Sequence[Row], out: Path, fault_order: Sequence[str],
     ax.set_ylim(0, 100)
     ax.set_title("Where the wall time goes (mean per episode)")
     _legend_below(ax, 3)
-    fig.tight_layout()
-    paths.append(out / PLOTS[2])
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / PLOTS[2]))
 
     fig, ax = plt.subplots(figsize=(max(7.5, 0.8 * len(faults) + 3), 4.6))
     _estimate_points(ax, at, strategies, faults, "score", 1.0, "{:.0f}")
     ax.set_ylabel("referee score, 2024 rules (points)")
     ax.set_title("RoboCup@Work score against faults (mean, t 95 % CI)")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    paths.append(out / PLOTS[3])
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / PLOTS[3]))
     paths.append(plot_paired(tests if tests is not None else paired_tests(rows, fault_order),
                              out / PLOTS[4], faults))
     return paths
+
+
+def _save(fig: Any, path: Path) -> Path:
+    """Lay out, write (110 dpi) and close one figure; its path."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def plot_paired(tests: Sequence[PairedTest], path: Path, faults: Sequence[str]) -> Path:
@@ -802,10 +800,7 @@ def plot_paired(tests: Sequence[PairedTest], path: Path, faults: Sequence[str]) 
     ax.set_xlabel(f"score difference against {ref} (points, paired bootstrap 95 % CI)")
     ax.set_title("Paired score differences (filled: Holm-significant)")
     ax.grid(axis="x", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def write_report(out: Path, rows: Sequence[Row], fault_order: Sequence[str],
