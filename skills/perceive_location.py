@@ -47,34 +47,43 @@ def same_object(a: Seen, b: Seen, catalogue=None, radius: float = MERGE_M) -> bo
 
 def merge(seen: list[Seen], new: list[Seen], radius: float = MERGE_M,
           catalogue=None) -> list[Seen]:
-    """`seen` plus the reports of `new` that are not the same object again."""
+    """`seen` (the earlier views' objects) plus one view's reports `new`: a report that is
+    the same object as an earlier one (`same_object`) replaces it when preferred, others are
+    added. Two masks of one view are two objects, so each earlier object takes at most one
+    report of the view, nearest pairs first (a crowded table: an unnamed neighbour does not
+    claim the named object's earlier report)."""
     out = list(seen)
-    for s in new:
-        same = [i for i, o in enumerate(out) if same_object(o, s, catalogue, radius)]
-        if not same:
-            out.append(s)
-        elif preference(out[same[0]]) < preference(s):
-            out[same[0]] = s
+    pairs = sorted((math.hypot(o.pose.x - s.pose.x, o.pose.y - s.pose.y), i, j)
+                   for j, s in enumerate(new) for i, o in enumerate(seen)
+                   if same_object(o, s, catalogue, radius))
+    taken: set[int] = set()
+    matched: set[int] = set()
+    for _, i, j in pairs:
+        if i in taken or j in matched:
+            continue
+        taken.add(i)
+        matched.add(j)
+        if preference(out[i]) < preference(new[j]):
+            out[i] = new[j]
+    out.extend(s for j, s in enumerate(new) if j not in matched)
     return out
 
 
-class PerceiveLocation(Skill):
-    """Recognise the objects on the table in front of the robot."""
+class LookAround(Skill):
+    """The three workspace views and their merge (`self.seen`): perceive_location's states,
+    shared with place (which looks at a table it has not perceived since arriving). After
+    the last view the skill goes to `AFTER_LOOKING`."""
 
-    action = "perceive_location"
-    arities = (3,)
-    budget_s = 20.0
-    START = "LOOK_AT_WORKSPACE"
-    STATES: ClassVar[dict[str, str]] = {
+    AFTER_LOOKING = "RECORD"
+    LOOK_STATES: ClassVar[dict[str, str]] = {
         "LOOK_AT_WORKSPACE": "_look",
         "LOOK_LEFT": "_look",
         "LOOK_RIGHT": "_look",
         "RECOGNISE": "_recognise",
-        "RECORD": "_record",
     }
 
-    def bind(self, args: tuple[str, ...]) -> None:
-        self.location = self.place(args[0])
+    def start_looking(self) -> None:
+        """Forget the views so far; the next state to go to is LOOK_AT_WORKSPACE."""
         self.view = 0
         self.seen: list[Seen] = []
 
@@ -93,14 +102,7 @@ class PerceiveLocation(Skill):
         self.seen = merge(self.seen, [s for s in reports if self._over_table(s)],
                           catalogue=self.world.catalogue)
         self.view += 1
-        self.goto(VIEWS[self.view][0] if self.view < len(VIEWS) else "RECORD")
-
-    def _record(self) -> None:
-        name = self.location.name.lower()
-        seen = tuple(sorted(self.seen, key=lambda s: (s.type, s.pose.x, s.pose.y)))
-        self.memory.record(name, seen)
-        self.report_seen(name, seen)
-        self.succeed()
+        self.goto(VIEWS[self.view][0] if self.view < len(VIEWS) else self.AFTER_LOOKING)
 
     def _over_table(self, s: Seen) -> bool:
         t = self.location.table
@@ -111,3 +113,24 @@ class PerceiveLocation(Skill):
         v = -si * (s.pose.x - t.x) + c * (s.pose.y - t.y)
         return (abs(u) <= t.size_x / 2 + TABLE_MARGIN_M and
                 abs(v) <= t.size_y / 2 + TABLE_MARGIN_M)
+
+
+class PerceiveLocation(LookAround):
+    """Recognise the objects on the table in front of the robot."""
+
+    action = "perceive_location"
+    arities = (3,)
+    budget_s = 20.0
+    START = "LOOK_AT_WORKSPACE"
+    STATES: ClassVar[dict[str, str]] = {**LookAround.LOOK_STATES, "RECORD": "_record"}
+
+    def bind(self, args: tuple[str, ...]) -> None:
+        self.location = self.place(args[0])
+        self.start_looking()
+
+    def _record(self) -> None:
+        name = self.location.name.lower()
+        seen = tuple(sorted(self.seen, key=lambda s: (s.type, s.pose.x, s.pose.y)))
+        self.memory.record(name, seen)
+        self.report_seen(name, seen)
+        self.succeed()

@@ -6,7 +6,12 @@ reachable release and pre-place pose wins) -> PRE_PLACE -> LOWER (guarded: stops
 the object meets the table) -> RELEASE -> SETTLE -> RETRACT -> VERIFY_PLACED (the object
 rests on the table of ?l, else PLACE_FAILED). Spots and orientations are drawn like the
 initial placements (`sim.placement.table_poses`, seeded by the world's seed and step).
-The placed object is added to the memory.
+The placed object is added to the memory. A table not perceived since the robot came
+(the memory holds only what this visit put there) is looked at first, with the held
+object in the gripper: LOOK_AT_WORKSPACE, LOOK_LEFT, LOOK_RIGHT and RECOGNISE as in
+perceive_location, then NOTE_TABLE (the memory keeps what was seen, with what this visit
+placed) and CHOOSE_SPOT again. Without the look, a spot could be drawn right beside an
+object the task put there that nobody had seen yet (the jaw then closed on both).
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from sim.placement import GAP, corners, table_poses
 from sim.robot import Pose
 from skills.manipulation import ManipulationSkill
 from skills.memory import Seen
+from skills.perceive_location import LookAround, merge
 
 SPOT_TRIES = 12
 
@@ -34,7 +40,7 @@ def footprint(world: Any, type_name: str) -> tuple[float, float]:
     return max(z[0] for z in sizes), max(z[1] for z in sizes)
 
 
-class Place(ManipulationSkill):
+class Place(ManipulationSkill, LookAround):
     """Put the held object down on the table in front of the robot."""
 
     action = "place"
@@ -50,7 +56,10 @@ class Place(ManipulationSkill):
         "SETTLE": "_settle",
         "RETRACT": "_move_arm",
         "VERIFY_PLACED": "_verify_placed",
+        **LookAround.LOOK_STATES,
+        "NOTE_TABLE": "_note_table",
     }
+    AFTER_LOOKING = "NOTE_TABLE"
     CARRYING = frozenset({"PRE_PLACE", "LOWER"})
 
     def bind_args(self, args: tuple[str, ...]) -> None:
@@ -60,6 +69,10 @@ class Place(ManipulationSkill):
             raise SkillError(f"place: location {args[1]!r} has no table to place on")
 
     def _choose_spot(self) -> None:
+        if not self.memory.perceived(self.location.name):
+            self.start_looking()
+            self.goto("LOOK_AT_WORKSPACE")
+            return
         w = self.world
         otype = w.catalogue[w.objects[self.held_name].type]
         table = self.location.table
@@ -85,6 +98,12 @@ class Place(ManipulationSkill):
                 return
         self.fail("IK_UNREACHABLE", f"no free spot on {self.location.name} within reach "
                   f"after {SPOT_TRIES} tries")
+
+    def _note_table(self) -> None:
+        name = self.location.name
+        placed = list(self.memory.at(name))
+        self.memory.record(name, merge(self.seen, placed, catalogue=self.world.catalogue))
+        self.goto("CHOOSE_SPOT")
 
     def _verify_placed(self) -> None:
         where = self.world.object_place(self.held_name)

@@ -110,6 +110,20 @@ def test_two_base_shuffles_at_one_table_do_not_trap_the_base(strategy: str) -> N
     assert summary.failed_actions == 0
 
 
+@pytest.mark.parametrize("strategy", ["learned-costs", "revalidate-learned"])
+def test_objects_placed_on_a_crowded_table_nobody_has_looked_at(strategy: str) -> None:
+    # Bench-5 task 5, seed 3, no faults: both F20s were placed on S1 before S1 was
+    # perceived, one 2.6 cm from the M20_100 the task put there; the camera then read the
+    # pair as one M20_100, the pick took the F20_20_G, and the M20_100 was never found
+    # again: PARTIAL 4 / 5. place now looks first; one view's masks stay apart.
+    spec = read_task_file("bench-5")[4].spec
+    summary = run_episode(EpisodeConfig(task=spec, strategy=strategy, seed=3,
+                                        mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == summary.goals_total == 5
+    assert summary.failed_actions == 0
+
+
 def test_two_goals_of_one_kind_at_one_place_each_keep_their_instance() -> None:
     # formats.txt: two R20 to S4. rules-only assigns each goal an instance; the first one
     # placed achieved the goal assigned to the other (still on the platform), whose goal

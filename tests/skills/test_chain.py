@@ -6,8 +6,11 @@ from __future__ import annotations
 import pytest
 from skillkit import GRIPPER, ROBOT, make_world
 
+from domains.catalogue import UNKNOWN, load_catalogue
 from sim.arm import configurations
-from skills.memory import memory_for
+from sim.robot import Pose
+from skills.memory import Seen, memory_for
+from skills.perceive_location import merge
 from skills.runner import run_skill
 
 
@@ -92,3 +95,17 @@ def test_same_seed_same_outcomes_and_state(worlds):
         runs.append(([(o.action, o.outcome, o.states, round(o.sim_s, 9)) for o in outs],
                      w.state_hash()))
     assert runs[0] == runs[1]
+
+
+def test_two_masks_of_one_view_stay_two_objects():
+    # A crowded S1: an F20_20_G the camera could not name (cut by its neighbour) stood
+    # 2.6 cm from an M20_100; merged within one view, the two were one M20_100.
+    earlier = [Seen("M20_100", Pose(0.0, 0.0, 0.0, 0.0), 120, 0.5)]
+    view = [Seen(UNKNOWN, Pose(0.013, -0.023, 0.0, 0.0), 260, 0.0),
+            Seen("M20_100", Pose(0.001, 0.0, 0.0, 0.0), 130, 0.5),
+            Seen("F20_20_B", Pose(0.05, 0.14, 0.0, 0.0), 170, 1.0)]
+    first = merge([], view[:2])
+    assert sorted(s.type for s in first) == ["M20_100", UNKNOWN]
+    both = merge(earlier, view, catalogue=load_catalogue())
+    assert sorted(s.type for s in both) == ["F20_20_B", "M20_100", UNKNOWN]
+    assert [s.pixels for s in both if s.type == "M20_100"] == [130]

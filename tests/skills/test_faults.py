@@ -10,6 +10,7 @@ import pytest
 from skillkit import GRIPPER, ROBOT, make_world
 
 from sim.faults import FaultProfile
+from sim.placement import GAP
 from skills.memory import Seen, memory_for
 from skills.runner import run_skill
 
@@ -225,3 +226,25 @@ def test_place_keeps_clear_of_a_sighting_perception_could_not_name(worlds):
     out = run_skill(w, "place", "r20-1", "s1", ROBOT, GRIPPER)
     assert out.succeeded, out
     assert w.object_place("r20-1") == "S1"
+
+
+@pytest.mark.parametrize("seed", range(4, 11))  # 4, 7, 8, 9 and 10 came too close before
+def test_place_on_a_table_not_perceived_since_arriving_keeps_clear_of_what_stands_there(
+        worlds, seed):
+    # Bench-5 task 5 seed 3: two objects were placed on S1 before anyone had looked at it;
+    # the second went 2.6 cm from the M20_100 the task put there, the pick of the M20_100
+    # closed on both (and took the other), and three views later the two read as one.
+    # place now looks at a table it has not perceived since the robot came.
+    w = make_world("S1", ["R20", "M20_100", "F20_20_G", "M20"], seed=seed)
+    worlds.append(w)
+    _picked(w)
+    memory_for(w).forget()  # as after a drive: nothing on S1 is known
+    out = run_skill(w, "place", "r20-1", "s1", ROBOT, GRIPPER)
+    assert out.succeeded, out
+    mine = w.object_pose("r20-1")
+    for name, obj in w.objects.items():
+        if name == "r20-1":
+            continue
+        other = w.object_pose(name)
+        need = (w.catalogue["R20"].size[1] + w.catalogue[obj.type].size[1]) / 2 + GAP / 2
+        assert math.hypot(mine.x - other.x, mine.y - other.y) >= need, (name, seed)
