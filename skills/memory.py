@@ -7,7 +7,10 @@ instance name). A move forgets everything (the PDDL effect: no location stays
 perceived after a move). Pick takes its object out of the memory; place and
 insert add what they put down, so a later place avoids it. The memory also
 keeps the grasp offset of the held object (TCP height above the object's
-centre), which place and insert need to set the object down gently.
+centre), which place and insert need to set the object down gently, and the type
+believed staged on each platform slot (stage writes what its action named, unstage
+clears it; a move does not forget it): unstage checks the slot against this belief
+and the platform monitor's occupancy, never against the true type.
 """
 
 from __future__ import annotations
@@ -46,6 +49,7 @@ class PerceptionMemory:
     def __init__(self) -> None:
         self._at: dict[str, _Location] = {}
         self.grasp_offset_z: float = 0.0
+        self.staged: dict[str, str] = {}  # platform slot -> type believed staged there
 
     def record(self, location: str, seen: list[Seen] | tuple[Seen, ...]) -> None:
         """Perception of `location` finished: replace what was known there."""

@@ -39,6 +39,7 @@ class Stage(ManipulationSkill):
 
     def bind_args(self, args: tuple[str, ...]) -> None:
         self.slot = slot_name(args[1]) if len(args) == 3 else None
+        self.believed_type = self.object_type(args[0])  # what the plan believes it holds
 
     def _check_slot(self) -> None:
         contents = self.world.platform.contents()
@@ -50,7 +51,7 @@ class Stage(ManipulationSkill):
             self.slot = free[0]
         if contents[self.slot] is not None:
             self.fail("SLOT_OCCUPIED", f"{self.slot} holds a "
-                      f"{self.world.objects[contents[self.slot]].type}")
+                      f"{self.memory.staged.get(self.slot, 'object staged by no one')}")
             return
         short = self.slot.removeprefix("platform-")
         self.configs.update(PRE_PLATFORM=f"pre_platform_{short}", LOWER=f"platform_{short}",
@@ -60,6 +61,7 @@ class Stage(ManipulationSkill):
     def _verify_staged(self) -> None:
         on_slot = self.world.platform.contents()[self.slot]
         if on_slot == self.held_name:
+            self.memory.staged[self.slot] = self.believed_type
             self.succeed()
         else:
             where = self.world.object_place(self.held_name)

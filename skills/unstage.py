@@ -1,7 +1,8 @@
 """unstage ?o ?rp ?g: take an object of ?o's type from a rear-platform slot into the gripper.
 
-States: CHECK_GRIPPER_FREE -> CHECK_SLOT (platform monitor: an object of the
-type on the slot, else SLOT_EMPTY) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
+States: CHECK_GRIPPER_FREE -> CHECK_SLOT (the platform monitor says the slot is
+occupied, and the memory does not believe another type staged there, else SLOT_EMPTY;
+the true type is never compared) -> OPEN_GRIPPER -> UNFOLD (to `hold` if the
 arm is folded) -> LOOK_AT_SLOT (`look_at_platform_<slot>`: the camera's axis on
 the slot) -> LOCATE_ON_SLOT (the arm camera finds the object on the slot: it may
 have rolled against a rim) -> PRE_PLATFORM (`pre_platform_<slot>`) -> GRASP_IK
@@ -64,16 +65,25 @@ class Unstage(ManipulationSkill):
         self.open_to = open_width(self.world.catalogue[self.obj_type].size[1])
         self.configs["UNFOLD"] = "hold"
 
+    def _believed(self) -> dict[str, str | None]:
+        """Slot -> the type believed there: the memory's staged type on an occupied slot
+        (the platform monitor tells occupancy), "unknown" for an occupied slot the memory
+        has no belief about, None for an empty slot."""
+        occupied = self.world.platform.contents()
+        return {s: None if occupied[s] is None else self.memory.staged.get(s, UNKNOWN)
+                for s in SLOTS}
+
     def _check_slot(self) -> None:
-        types = self.platform_types()
+        believed = self._believed()
         if self.slot is None:
-            slots = [s for s in SLOTS if types[s] == self.obj_type]
+            slots = ([s for s in SLOTS if believed[s] == self.obj_type]
+                     or [s for s in SLOTS if believed[s] == UNKNOWN])
             if not slots:
-                self.fail("SLOT_EMPTY", f"no {self.obj_type} on the platform ({types})")
+                self.fail("SLOT_EMPTY", f"no {self.obj_type} on the platform ({believed})")
                 return
             self.slot = slots[0]
-        if types[self.slot] != self.obj_type:
-            self.fail("SLOT_EMPTY", f"{self.slot} holds {types[self.slot] or 'nothing'}, "
+        if believed[self.slot] not in (self.obj_type, UNKNOWN):
+            self.fail("SLOT_EMPTY", f"{self.slot} holds {believed[self.slot] or 'nothing'}, "
                       f"not a {self.obj_type}")
             return
         short = self.slot.removeprefix("platform-")
@@ -81,6 +91,11 @@ class Unstage(ManipulationSkill):
                             PRE_PLATFORM=f"pre_platform_{short}", LIFT=f"pre_platform_{short}",
                             LIFT_TO_HOLD="hold")
         self.advance()
+
+    def _hold_done(self) -> None:
+        if not self.grasp_lost():
+            self.memory.staged.pop(self.slot, None)  # it left the slot
+        super()._hold_done()
 
     def _locate_on_slot(self) -> None:
         """Look at the slot (`look_at_platform_<slot>`: the camera's axis on the slot centre;

@@ -119,6 +119,20 @@
   =>
   (belief-add occupied ?slot))
 
+;;; plan-action is EXECUTION-FAILED only until the strategy's rules move it on, so a
+;;; perceived fact asserted by a later perception never meets it here again.
+(defrule monitor-grasp-missed
+  "A grasp closed on nothing where perception put the object: the sighting is stale."
+  ;; Perception's pose error (a fault profile's noise) was beyond the jaw's clearance. The
+  ;; location is no longer believed perceived, so the next plan looks again (a new
+  ;; sighting, a new estimate) instead of grasping the same remembered pose again.
+  (declare (salience ?*SALIENCE-MONITOR*))
+  (plan-action (state EXECUTION-FAILED) (action-name pick|pick_stage|pick_insert)
+               (failure-reason GRASP_FAILED) (param-values $? ?l $?))
+  (wm-fact (predicate perceived) (args ?l))
+  =>
+  (belief-remove perceived ?l))
+
 (defrule monitor-observation-done
   "Every monitor rule has seen the observation: retract it."
   (declare (salience ?*SALIENCE-MONITOR-DONE*))

@@ -124,6 +124,19 @@ def test_objects_placed_on_a_crowded_table_nobody_has_looked_at(strategy: str) -
     assert summary.failed_actions == 0
 
 
+def test_a_grasp_that_closes_on_nothing_looks_again_before_the_next() -> None:
+    # Bench-5 task 1, seed 1, perception-high: the R20's sighting on S1 was off by more
+    # than the jaw's clearance (the profile's pose noise), and every strategy grasped the
+    # same remembered pose until it gave up: FAILED 0 / 5 with 8 GRASP_FAILED. A missed
+    # grasp now makes the location unperceived (monitor-grasp-missed): the plan looks again.
+    spec = read_task_file("bench-5")[0].spec
+    summary = run_episode(EpisodeConfig(task=spec, strategy="replan-on-failure", seed=1,
+                                        faults="perception-high", mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == 5
+    assert summary.failed_actions <= 3
+
+
 def test_two_goals_of_one_kind_at_one_place_each_keep_their_instance() -> None:
     # formats.txt: two R20 to S4. rules-only assigns each goal an instance; the first one
     # placed achieved the goal assigned to the other (still on the platform), whose goal

@@ -248,3 +248,21 @@ def test_place_on_a_table_not_perceived_since_arriving_keeps_clear_of_what_stand
         other = w.object_pose(name)
         need = (w.catalogue["R20"].size[1] + w.catalogue[obj.type].size[1]) / 2 + GAP / 2
         assert math.hypot(mine.x - other.x, mine.y - other.y) >= need, (name, seed)
+
+
+def test_unstage_checks_the_slot_against_what_was_believed_staged_not_the_true_type(worlds):
+    # The platform check compared the true type on the slot with the action's: the agent
+    # acted on the simulator's truth. It now compares the type its stage believed it put
+    # there (a misclassified pick stages an R20 believed an M20), and the platform
+    # monitor's occupancy.
+    w = make_world("S1", ["R20"])
+    worlds.append(w)
+    _picked(w)
+    assert run_skill(w, "stage", "m20-1", "platform-left", GRIPPER).succeeded
+    assert memory_for(w).staged == {"platform-left": "M20"}
+    out = run_skill(w, "unstage", "r20-1", "platform-left", GRIPPER)
+    assert out.reason == "SLOT_EMPTY" and "holds M20, not a R20" in out.message
+    out = run_skill(w, "unstage", "m20-1", "platform-left", GRIPPER)
+    assert out.succeeded, out
+    assert out.observations.holding == "R20"  # the grasp monitor reads what it holds
+    assert memory_for(w).staged == {}
