@@ -187,10 +187,11 @@ def test_replan_records_plan_stability_for_replan_on_failure() -> None:
     ex, _ = run("replan-on-failure", "pick-fails-once")
     (first, second) = ex.expansion.calls
     assert first.changed is None  # a first plan changes nothing
-    # old remaining plan: the failed pick + 16 pending; the replan (s1 still believed
-    # perceived) is the same 17 actions
-    assert second.length == 17
-    assert second.changed == 0
+    # old remaining plan: the failed pick + 16 pending; the pick closed on nothing, so s1
+    # is no longer believed perceived (monitor-grasp-missed): the replan is the same 17
+    # actions with a perceive_location before the pick
+    assert second.length == 18
+    assert second.changed == 1
 
 
 # ---- experience ----

@@ -56,7 +56,10 @@ def test_pick_fails_once_replans(strategy: str) -> None:
     # first plan: move, perceive, the failed pick; the rest stayed PENDING
     first_plan = [h for h in action_histories(ex) if h[1] == ["PENDING"]]
     assert len(first_plan) == 16
-    assert len(skills.requests) == 20
+    # the pick closed on nothing: the replan perceives s1 again before it (monitor-grasp-missed)
+    assert len(skills.requests) == 21
+    assert [str(r).split(" ", 1)[1] for r in skills.requests[2:5]] == [
+        PICK, "(perceive_location s1 youbot gripper)", PICK]
     assert ex.status().state == "COMPLETED"
 
 
@@ -77,8 +80,9 @@ def test_rules_only_pick_fails_once_picks_again() -> None:
     ex, skills = run("rules-only", "pick-fails-once")
     assert goal_outcomes(ex) == [("COMPLETED", "")]
     assert unhappy(ex) == [(PICK, FAILED_ONCE)]
-    assert [r.action for r in skills.requests[2:4]] == ["pick", "pick"]
-    assert len(skills.requests) == 20
+    # the pick closed on nothing: s1 is looked at again before the next (monitor-grasp-missed)
+    assert [r.action for r in skills.requests[2:5]] == ["pick", "perceive_location", "pick"]
+    assert len(skills.requests) == 21
     assert ex.status().state == "COMPLETED"
 
 
