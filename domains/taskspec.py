@@ -15,9 +15,11 @@ count from the first character given):
     ORIENT    := N | E | S | W                         PAUSE := 1 | 2 | 3
 
 Checks: every PLACE exists in the arena (`load_arena()` unless one is given), every
-TYPE is known to the object catalogue, and in a BTT the object count per type is the
-same in the initial and the goal situation (BMT and PPT move the objects from SOURCE
-to DEST, so they balance by construction). `PPT<SOURCE,DEST>` names no objects: the
+TYPE is known to the object catalogue, and in a BTT the goal situation wants no more
+objects of a type than the initial situation has (more in the initial situation are
+extra instances, as referee strings list them: any instance serves a goal, the planner
+chooses which; BMT and PPT move the objects from SOURCE to DEST, so they balance by
+construction). `PPT<SOURCE,DEST>` names no objects: the
 task then has an empty object list (whatever is found at SOURCE goes into DEST).
 
 Object types: catalogue names (case-insensitive, canonicalised to upper case) and
@@ -299,10 +301,6 @@ def _check_balance(initial: tuple[Placement, ...], goal: tuple[Placement, ...],
         if want[t] > have[t]:
             raise TaskSpecError(f"goal wants {want[t]} {t} but the initial situation has "
                                 f"{have[t]}", None, spec)
-        if have[t] > want[t]:
-            raise TaskSpecError(f"initial situation has {have[t]} {t} but the goal places "
-                                f"{want[t]}", None, spec)
-
 
 def parse_task(spec: str, arena: Arena | None = None,
                catalogue: Catalogue | None = None) -> Task:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 import logging
 import shutil
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
@@ -31,11 +32,18 @@ from domains.world import WorldState
 from planning.compact import expand_compact_plan
 from planning.configs import PlannerConfig, get_config
 from planning.fd import PlanStatus, RunResult, run_planner
-from planning.pddl_model import Domain, Problem, load_domain, load_problem, parse_problem
+from planning.pddl_model import (
+    Domain,
+    Problem,
+    load_domain,
+    load_problem,
+    parse_domain,
+    parse_problem,
+)
 from planning.plan import GroundAction
 from planning.plan_cache import cached_run
 from planning.portfolio import Track, run_tracks
-from planning.problem import Costs, write_problem
+from planning.problem import DELIVER, Costs, choice_domain, pin_assignment, write_problem
 from planning.reformulate import compact_task
 from planning.tempdirs import planner_dir
 from planning.validate import replay
@@ -129,8 +137,12 @@ def world_costs(arena: Any = None) -> dict[tuple[str, str], int]:
 
 
 def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
-               expand=None, main: tuple[Domain, Problem] | None = None) -> PlanResult:
-    """Validate every plan of `run`; expand compact plans and validate them on `main` too."""
+               expand=None, main: tuple[Domain, Problem] | None = None,
+               choose=None) -> PlanResult:
+    """Validate every plan of `run`; expand compact plans and validate them on `main` too.
+    `choose` (choice problems): plan -> (plan without its deliver steps, the assignment
+    they chose, the main domain and problem with it pinned), validated there as well; the
+    result keeps the planner's metric (with the serve costs) to rank plans."""
     base = PlanResult(run.status, planning_time_s=run.planning_time_s, reason=run.reason,
                       log_path=run.log_path, config=config, exit_code=run.exit_code)
     if run.status is not PlanStatus.SOLVED:
@@ -138,10 +150,19 @@ def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
     anytime: list[tuple[float, int]] = []
     best: tuple[tuple[GroundAction, ...], int, int | None] | None = None
     rejected: list[str] = []
+    chosen: dict[int, dict[int, str]] = {}
     for index, found in enumerate(run.plans):
         verdict = replay(domain, problem, found.actions, found.reported_cost)
         actions = found.actions
-        if verdict and expand is not None and main is not None:
+        if verdict and choose is not None:
+            actions, chosen[index], pinned = choose(actions)
+            if expand is not None:
+                actions = expand(actions)
+            rank = verdict.cost
+            verdict = replay(*pinned, actions)
+            if verdict:
+                verdict = replace(verdict, cost=rank)
+        elif verdict and expand is not None and main is not None:
             actions = expand(found.actions)
             verdict = replay(main[0], main[1], actions, found.reported_cost)
         if not verdict:
@@ -154,34 +175,48 @@ def _validated(run: RunResult, domain: Domain, problem: Problem, config: str,
         assert verdict.cost is not None
         anytime.append((found.time_s, verdict.cost))
         if best is None or verdict.cost <= best[1]:
-            best = (actions, verdict.cost, verdict.metric)
+            best = (actions, verdict.cost, verdict.metric, chosen.get(index, {}))
     if best is None:  # no valid plan: never SOLVED
         return replace(base, status=PlanStatus.ERROR, reason="; ".join(rejected))
     return replace(base, plan=best[0], cost=best[1], metric=best[2], valid=True,
-                   anytime=tuple(anytime), reason="; ".join(rejected))
+                   anytime=tuple(anytime), reason="; ".join(rejected), assignment=best[3])
 
 
 def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = None,
                config: str | PlannerConfig = "default", time_limit_s: float = 10.0,
-               domain: Path | None = None, workdir: Path | None = None) -> PlanResult:
+               domain: Path | None = None, workdir: Path | None = None,
+               serve_costs: Mapping[tuple[str, str], int] | None = None) -> PlanResult:
     """Plan `world` with the named `config`; the plan is in executable domain.pddl actions.
 
     `costs` maps (place, place) -> integer cost for every ordered pair (default: the
     arena's navigation costs); `domain` overrides the config's domain file (the
-    problem is still written for the config's variant); `workdir` keeps the
-    problem file and the planner log there.
+    problem is still written for the config's variant, with every goal assigned up
+    front); without it a type with extra instances leaves the choice of instance to
+    the planner (planning.problem: the choice encoding), priced by `serve_costs`
+    ((instance, goal place) -> cost, default 0); `workdir` keeps the problem file and
+    the planner log there.
     """
     cfg: PlannerConfig = get_config(config)
     costs = world_costs(arena) if costs is None else costs
     domain_path = Path(domain) if domain is not None else default_domain(cfg.variant)
     if not domain_path.is_file():
         raise PlanningError(f"domain file not found: {domain_path}")
-    dom = _domain(domain_path)
-    written = write_problem(world, costs, variant=cfg.variant)
+    written = write_problem(world, costs, variant=cfg.variant, choice=domain is None,
+                            serve_costs=serve_costs)
     own_dir = workdir is None
     work = planner_dir("plan") if own_dir else Path(workdir)
     work.mkdir(parents=True, exist_ok=True)
     try:
+        choose = None
+        if written.slots:
+            domain_text, dom = _choice(domain_path)
+            domain_path = work / f"choice-{domain_path.name}"
+            domain_path.write_text(domain_text, encoding="utf-8")
+
+            def choose(plan: tuple[GroundAction, ...]):
+                return _chosen(plan, world, costs, written.slots)
+        else:
+            domain_text, dom = _domain_text(domain_path), _domain(domain_path)
         problem_path = work / "problem.pddl"
         problem_path.write_text(written.text, encoding="utf-8")
         problem = parse_problem(written.text, str(problem_path))
@@ -189,10 +224,13 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
             return run_planner(domain_path, problem_path, cfg, time_limit_s=time_limit_s,
                                log_dir=None if own_dir else work)
         # A caller's workdir asks for the planner's own log: no cache then.
-        run = cached_run(_domain_text(domain_path), written.text, cfg, plan) if own_dir \
+        run = cached_run(domain_text, written.text, cfg, plan) if own_dir \
             else plan()
         expand = main = None
-        if cfg.variant == "compact" and domain is None:
+        if cfg.variant == "compact" and domain is None and choose is not None:
+            def expand(plan: tuple[GroundAction, ...]) -> tuple[GroundAction, ...]:
+                return expand_compact_plan(plan, world)
+        elif cfg.variant == "compact" and domain is None:
             main_text = write_problem(world, costs, variant="main").text
             if not own_dir:
                 (work / "problem-main.pddl").write_text(main_text, encoding="utf-8")
@@ -200,12 +238,35 @@ def plan_world(world: WorldState, *, arena: Any = None, costs: Costs | None = No
 
             def expand(plan: tuple[GroundAction, ...]) -> tuple[GroundAction, ...]:
                 return expand_compact_plan(plan, world)
-        result = _validated(run, dom, problem, cfg.name, expand, main)
-        return replace(result, assignment=dict(written.assignment),
+        result = _validated(run, dom, problem, cfg.name, expand, main, choose)
+        return replace(result, assignment={**written.assignment, **result.assignment},
                        problem_path=None if own_dir else problem_path)
     finally:
         if own_dir:
             shutil.rmtree(work, ignore_errors=True)
+
+
+@cache
+def _choice_at(path: str, mtime: float) -> tuple[str, Domain]:
+    text = choice_domain(_domain_text_at(path, mtime))
+    return text, parse_domain(text, f"{path} (choice extension)")
+
+
+def _choice(base: Path) -> tuple[str, Domain]:
+    """`base` with the choice extension (planning.problem.choice_domain): text and parse,
+    made once per version of the file."""
+    return _choice_at(str(Path(base).resolve()), Path(base).stat().st_mtime)
+
+
+def _chosen(plan: tuple[GroundAction, ...], world: WorldState, costs: Costs,
+            slots: Mapping[str, int]):
+    """A choice plan -> (its steps without `deliver`, the assignment the delivers chose,
+    the main domain and a main problem with that assignment pinned) for validation."""
+    delivers = [a.args for a in plan if a.name == DELIVER]
+    pinned, chosen = pin_assignment(world, slots, delivers)
+    text = write_problem(pinned, costs, variant="main").text
+    main = (_domain(default_domain("main")), parse_problem(text, "problem-main-pinned"))
+    return tuple(a for a in plan if a.name != DELIVER), chosen, main
 
 
 USER_DEFAULT = "portfolio"  # what `default` means for a user's own domain/problem files

@@ -7,29 +7,39 @@ free-slot counter (compact domain), the objects; `:init` holds the belief atoms,
 (Fast Downward silently drops a move whose cost is missing), `(= (total-cost) 0)`;
 the metric is `(:metric minimize (total-cost))`.
 
-Goals by type -> instance goals (`assign_goals`). Choice: an up-front assignment,
-not a choice encoded for the planner. A STRIPS encoding of "any R20 on S4" needs
-one goal per instance or a counter with per-type bookkeeping actions, which
-multiplies the search space the planner already struggles with at 25 objects.
-The assignment is made in this order:
-1. goals that pin an instance (`GoalSpec.obj`) get it;
-2. a goal an instance already satisfies keeps that instance there (nothing moves);
-3. the rest are matched greedily by the cheapest pair (navigation cost from the
-   instance's current location - the robot's for a held or staged object - to the
-   goal place), ties broken by goal order then instance name, so it is
-   deterministic. Every object has to be fetched from its source anyway, so the
-   source-to-goal leg is the part of the travel the assignment can change; when
-   object counts per type balance (the task parser enforces it) only the pairing of
-   equal-type objects with their goal places is chosen, and the cheapest-pair greedy
-   keeps each object's delivery leg short. Inserted (heavy) instances are never
-   chosen to move.
-The mapping goal index -> instance is returned with the problem text.
+Goals by type -> instance goals. Two ways, per object type:
+1. goals that pin an instance (`GoalSpec.obj`) get it; a goal an instance already
+   satisfies keeps that instance there (nothing moves);
+2. **choice** (`choice=True`, the default): a type with more free instances than open
+   goals (a task that lists extra instances, as referee strings do) and only plain
+   goals (no `into`) leaves the choice to the planner. Each such goal becomes a
+   `goal-slot` object `goal-K` (K = the goal's index), with `(slot-at goal-K place)`
+   and `(may-serve o goal-K)` for every free instance of its type; the goal is
+   `(served goal-K)`. `choice_domain` adds one bookkeeping action to the domain,
+   `deliver ?o ?s ?l`: an object on the slot's place serves it, costs
+   `(serve-cost ?o ?s)` (the expected manipulation overhead of using that instance,
+   `manipulation_costs`; 0 without experience) and becomes `heavy`, the domain's own
+   mark for an object that never moves again (pick needs `(not (heavy ?o))`), so one
+   object serves one slot and stays there. `planning.pipeline` strips the `deliver`
+   steps from the plan, reads the assignment off them and validates the executable
+   plan again on the plain domain with that assignment pinned (`pin_assignment`);
+3. every other goal (balanced types, insertion goals, or `choice=False`) is assigned
+   up front, greedily by the cheapest pair (navigation cost from the instance's
+   current location - the robot's for a held or staged object - to the goal place),
+   ties broken by goal order then instance name, so it is deterministic. When the
+   counts balance, every instance has to be fetched from its source anyway and only
+   the pairing of equal-type objects with their goal places is chosen; the
+   cheapest-pair greedy keeps each delivery leg short. Inserted (heavy) instances are
+   never chosen to move.
+The mapping goal index -> instance (up-front part) and the choice slots are returned
+with the problem text.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 from domains.errors import PlanningError
 from domains.world import GRIPPER, ROBOT, GoalSpec, WorldState
@@ -45,6 +55,7 @@ class ProblemText:
     assignment: dict[int, str]  # goal index in world.goals -> object instance
     containers: dict[int, str]  # goal index -> container instance (goals with `into`)
     locations: tuple[str, ...]
+    slots: dict[str, int] = field(default_factory=dict)  # choice: goal-slot name -> goal index
 
 
 def pddl_name(name: str) -> str:
@@ -90,8 +101,33 @@ def _container_for(world: WorldState, goal: GoalSpec, taken: set[str]) -> str | 
     return (at_place or candidates)[0]
 
 
-def assign_goals(world: WorldState, costs: Costs) -> tuple[dict[int, str], dict[int, str]]:
-    """Goal index -> object instance and goal index -> container (see module docstring)."""
+def _free(world: WorldState, obj: str, used: set[str]) -> bool:
+    """Whether `obj` may be moved to serve a goal: not used, not inserted, no container."""
+    return obj not in used and obj not in world.inserted and obj not in world.containers
+
+
+def choice_goals(world: WorldState, assignment: Mapping[int, str]) -> dict[int, list[str]]:
+    """Goal index -> candidate instances, for the open goals the planner chooses for:
+    those of a type with more free instances than open goals, all of them plain."""
+    used = set(assignment.values())
+    open_by_type: dict[str, list[int]] = {}
+    for index, goal in enumerate(world.goals):
+        if index not in assignment:
+            open_by_type.setdefault(goal.object_type, []).append(index)
+    out: dict[int, list[str]] = {}
+    for typ, indexes in open_by_type.items():
+        if any(world.goals[i].into is not None for i in indexes):
+            continue
+        free = sorted(o for o, t in world.objects.items() if t == typ and _free(world, o, used))
+        if len(free) > len(indexes):
+            out.update({i: free for i in indexes})
+    return out
+
+
+def assign_goals(world: WorldState, costs: Costs, choice: bool = False
+                 ) -> tuple[dict[int, str], dict[int, str]]:
+    """Goal index -> object instance and goal index -> container (see module docstring);
+    with `choice`, the goals `choice_goals` names stay unassigned (the planner's)."""
     costs = normalise_costs(costs)
     containers: dict[int, str] = {}
     for index, goal in enumerate(world.goals):
@@ -116,14 +152,15 @@ def assign_goals(world: WorldState, costs: Costs) -> tuple[dict[int, str], dict[
         if keep:
             assignment[index] = keep[0]
             used.add(keep[0])
-    open_goals = [i for i in range(len(world.goals)) if i not in assignment]
+    chosen_later = choice_goals(world, assignment) if choice else {}
+    open_goals = [i for i in range(len(world.goals))
+                  if i not in assignment and i not in chosen_later]
     pairs: list[tuple[int, int, str]] = []
     for index in open_goals:
         goal = world.goals[index]
         place = pddl_name(goal.place)
         for obj, typ in world.objects.items():
-            if typ != goal.object_type or obj in used or obj in world.inserted \
-                    or obj in world.containers:
+            if typ != goal.object_type or not _free(world, obj, used):
                 continue
             src = _object_place(world, obj)
             leg = 0 if src == place else costs.get((src, place), 10**9)
@@ -134,7 +171,8 @@ def assign_goals(world: WorldState, costs: Costs) -> tuple[dict[int, str], dict[
             continue
         assignment[index] = obj
         used.add(obj)
-    missing = [i for i in range(len(world.goals)) if i not in assignment]
+    missing = [i for i in range(len(world.goals)) if i not in assignment
+               and i not in chosen_later]
     if missing:
         goal = world.goals[missing[0]]
         raise PlanningError(f"no free object of type {goal.object_type!r} for goal {missing[0]} "
@@ -220,9 +258,14 @@ def _slot_decls(world: WorldState, variant: str) -> list[str]:
 
 
 def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
-                  name: str = "atwork-task", prune_locations: bool = True) -> ProblemText:
+                  name: str = "atwork-task", prune_locations: bool = True,
+                  choice: bool = False,
+                  serve_costs: Mapping[tuple[str, str], int] | None = None) -> ProblemText:
     """The PDDL problem for `world` (see the module docstring); `prune_locations` keeps
-    only the places the task touches (see `_locations`)."""
+    only the places the task touches (see `_locations`); `choice` lets the planner choose
+    instances where a type has extra ones (the problem is then for `choice_domain`);
+    `serve_costs` maps (instance, goal place) -> the `serve-cost` of that pair (default 0,
+    see `serve_costs`)."""
     norm = normalise_costs(costs)
     locations = _locations(world, norm, prune_locations)
     missing = [(a, b) for a in locations for b in locations if (a, b) not in norm]
@@ -230,17 +273,29 @@ def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
         a, b = missing[0]
         raise PlanningError(f"no navigation cost for {a}->{b} ({len(missing)} pairs missing): "
                             "every ordered pair, self pairs included, needs one")
-    assignment, containers = assign_goals(world, norm)
+    assignment, containers = assign_goals(world, norm, choice)
+    chosen = choice_goals(world, assignment) if choice else {}
+    slots = {f"goal-{index}": index for index in sorted(chosen)}
     slot_decls = _slot_decls(world, variant)
     objs = sorted(world.objects)
     decls = [f"{loc} - location" for loc in locations]
     decls += [f"{ROBOT} - robot", f"{GRIPPER} - gripper", *slot_decls]
     decls += [f"{o} - object" for o in objs]
+    decls += [f"{slot} - goal-slot" for slot in slots]
     init = _init_atoms(world, variant)
     init += [f"(= (path-length {a} {b}) {norm[(a, b)]})" for a in locations for b in locations]
+    for slot, index in slots.items():
+        place = pddl_name(world.goals[index].place)
+        init.append(f"(slot-at {slot} {place})")
+        for obj in chosen[index]:
+            init.append(f"(may-serve {obj} {slot})")
+            value = (serve_costs or {}).get((obj, place), 0)
+            init.append(f"(= (serve-cost {obj} {slot}) {value})")
     init.append("(= (total-cost) 0)")
-    goals: list[str] = []
+    goals: list[str] = [f"(served {slot})" for slot in slots]
     for index, goal in enumerate(world.goals):
+        if index in chosen:
+            continue
         obj = assignment[index]
         goals.append(f"(on {obj} {pddl_name(goal.place)})")
         if index in containers:
@@ -260,7 +315,51 @@ def write_problem(world: WorldState, costs: Costs, *, variant: str = "main",
         "  (:metric minimize (total-cost))",
         ")",
     ])
-    return ProblemText(body + "\n", assignment, containers, locations)
+    return ProblemText(body + "\n", assignment, containers, locations, slots)
+
+
+# ---- the choice extension of a domain (see the module docstring) ----
+DELIVER = "deliver"
+_CHOICE_PREDICATES = ("(served ?s - goal-slot) (slot-at ?s - goal-slot ?l - location)\n"
+                      "    (may-serve ?o - object ?s - goal-slot)")
+_CHOICE_ACTION = f"""
+  ; choice extension (planning/problem.py): object ?o on the slot's place serves goal slot ?s
+  ; and never moves again (heavy: no pick takes it); the plan's deliver steps are bookkeeping
+  (:action {DELIVER}
+    :parameters (?o - object ?s - goal-slot ?l - location)
+    :precondition (and (may-serve ?o ?s) (slot-at ?s ?l) (on ?o ?l) (not (served ?s))
+                       (not (heavy ?o)))
+    :effect (and (served ?s) (heavy ?o) (increase (total-cost) (serve-cost ?o ?s))))
+"""
+
+
+def choice_domain(text: str) -> str:
+    """An atwork domain's text with the choice extension: type `goal-slot`, predicates
+    `served`, `slot-at`, `may-serve`, function `serve-cost`, action `deliver`."""
+    out, n_types = re.subn(r"\(:types([^)]*)\)", r"(:types\1 goal-slot)", text, count=1)
+    out, n_pred = re.subn(r"\(:predicates", "(:predicates\n    " + _CHOICE_PREDICATES, out,
+                          count=1)
+    out, n_fun = re.subn(r"\(:functions", "(:functions\n    (serve-cost ?o - object "
+                         "?s - goal-slot)", out, count=1)
+    body = out.rstrip()
+    if not (n_types and n_pred and n_fun and body.endswith(")")) or "(heavy" not in out:
+        raise PlanningError("choice_domain: the domain needs :types, :predicates, "
+                            ":functions and a heavy predicate")
+    return body[:-1].rstrip() + "\n" + _CHOICE_ACTION + ")\n"
+
+
+def pin_assignment(world: WorldState, slots: Mapping[str, int],
+                   delivers: list[tuple[str, ...]]) -> tuple[WorldState, dict[int, str]]:
+    """`world` with every choice goal pinned to the instance the plan's `deliver` steps
+    (args: object, slot, place) chose, and that assignment (goal index -> instance)."""
+    chosen: dict[int, str] = {}
+    for args in delivers:
+        if args[1] not in slots:
+            raise PlanningError(f"deliver {' '.join(args)}: no such goal slot")
+        chosen[slots[args[1]]] = args[0]
+    goals = tuple(replace(g, obj=chosen[i]) if i in chosen else g
+                  for i, g in enumerate(world.goals))
+    return replace(world, goals=goals), chosen
 
 
 # ---- failure-aware costs ----
@@ -295,9 +394,8 @@ def expected_costs(costs: Costs, counts: Mapping[tuple[str, str, str], tuple[int
     A place without counts has p = p0 and keeps its cost exactly, so the planner only
     changes its plans where experience says a place fails more (or less) than the
     prior expects. Self moves keep their cost.
-    Only moves carry a function cost in the domain, so only they can be priced; the
-    assignment of instances to goals is unchanged (in a balanced BTT every instance is
-    needed anyway)."""
+    Manipulation is priced where there is a choice: `serve_costs` (the choice
+    encoding's `serve-cost` of using one instance for a goal)."""
     norm = normalise_costs(costs)
     p0 = failure_rate(0, 0, prior)
     pooled: dict[str, tuple[int, int]] = {}
@@ -312,6 +410,74 @@ def expected_costs(costs: Costs, counts: Mapping[tuple[str, str, str], tuple[int
             out[(a, b)] = cost
             continue
         p = failure_rate(*pooled.get(b, (0, 0)), prior=prior)
-        value = cost * (1 - p0) / (1 - p) + failure_cost * (p / (1 - p) - p0 / (1 - p0))
-        out[(a, b)] = max(int(value + 0.5), 0)
+        out[(a, b)] = max(int(_expected(cost, p, p0, failure_cost) + 0.5), 0)
+    return out
+
+
+def _expected(cost: float, p: float, p0: float, failure_cost: float) -> float:
+    """An action of plain cost `cost` that fails with p, retried until it succeeds, scaled
+    so that p = p0 (the prior mean, which the plain costs stand for) keeps `cost`."""
+    return cost * (1 - p0) / (1 - p) + failure_cost * (p / (1 - p) - p0 / (1 - p0))
+
+
+# Manipulation around one delivery: taking the object from its source table, putting it
+# down at the goal (the plan's primitive actions, as the fact base counts them).
+TAKE_ACTIONS = ("pick", "stage")
+PUT_ACTIONS = ("unstage", "place")
+
+
+def manipulation_costs(counts: Mapping[tuple[str, str, str], tuple[int, int]],
+                       actions: tuple[str, ...], failure_cost: float = FAILURE_COST,
+                       prior: tuple[float, float] = (PRIOR_FAILURES, PRIOR_SUCCESSES),
+                       kinds: tuple[str, ...] = ()) -> dict[tuple[str, str], float]:
+    """(place, kind) -> the expected overhead of running `actions` (each of plain cost 1)
+    on an object of `kind` at `place`, beyond their plain cost: per action the posterior
+    failure rate p of its (action, place, kind) counts (pooled over kinds at the place
+    when the kind has none there), priced as moves are (`expected_costs`): 0 at p = p0,
+    negative below. Keys: every counted place (lower case) with every counted kind and
+    every kind in `kinds`."""
+    p0 = failure_rate(0, 0, prior)
+    exact: dict[tuple[str, str, str], tuple[int, int]] = {}
+    pooled: dict[tuple[str, str], tuple[int, int]] = {}
+    for (action, place, kind), (attempts, failures) in counts.items():
+        if action not in actions or kind == "-":
+            continue
+        key = (action, pddl_name(place), str(kind))
+        n, f = exact.get(key, (0, 0))
+        exact[key] = (n + int(attempts), f + int(failures))
+        n, f = pooled.get(key[:2], (0, 0))
+        pooled[key[:2]] = (n + int(attempts), f + int(failures))
+    out: dict[tuple[str, str], float] = {}
+    all_kinds = sorted({k for _a, _p, k in exact} | set(kinds))
+    for place, kind in sorted({(p, k) for _a, p in pooled for k in all_kinds}):
+        total = 0.0
+        for action in actions:
+            n, f = exact.get((action, place, kind), (0, 0))
+            if n == 0:
+                n, f = pooled.get((action, place), (0, 0))
+            total += _expected(1, failure_rate(n, f, prior), p0, failure_cost) - 1
+        out[(place, kind)] = total
+    return out
+
+
+def serve_costs(world: WorldState, counts: Mapping[tuple[str, str, str], tuple[int, int]],
+                failure_cost: float = FAILURE_COST,
+                prior: tuple[float, float] = (PRIOR_FAILURES, PRIOR_SUCCESSES),
+                ) -> dict[tuple[str, str], int]:
+    """(instance, goal place) -> `serve-cost` for the choice encoding: the expected
+    overhead of taking the instance from its table (`TAKE_ACTIONS` at its place and kind;
+    nothing for a held or staged one) plus putting it down at the goal place
+    (`PUT_ACTIONS`), rounded, at least 0. Empty counts give 0 everywhere."""
+    kinds = tuple(sorted(set(world.objects.values())))
+    take = manipulation_costs(counts, TAKE_ACTIONS, failure_cost, prior, kinds)
+    put = manipulation_costs(counts, PUT_ACTIONS, failure_cost, prior, kinds)
+    places = sorted({pddl_name(g.place) for g in world.goals})
+    out: dict[tuple[str, str], int] = {}
+    for obj, kind in sorted(world.objects.items()):
+        src = world.on.get(obj)
+        cost_take = take.get((pddl_name(src), kind), 0.0) if src is not None else 0.0
+        for place in places:
+            value = cost_take + put.get((place, kind), 0.0)
+            if value:
+                out[(obj, place)] = max(int(value + 0.5), 0)
     return out

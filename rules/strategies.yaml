@@ -32,15 +32,16 @@ revalidate-suffix:
   files: [strategies/replan-on-failure.clp, strategies/give-up-after-k.clp, strategies/revalidate-suffix.clp]
   params: {max-goals: 10, max-repairs: 2, give-up-after: 3}
 learned-costs:
-  description: replan on failure, planning with expected navigation costs learned from the experience counts (failure rate per place, Beta prior)
+  description: replan on failure, planning with expected costs learned from the experience counts (moves per place, manipulation per place and type, Beta prior); the planner chooses instances
   expansion: planner
   files: [strategies/replan-on-failure.clp, strategies/learned-costs.clp]
   params: {max-goals: 10, cost-model: expected, failure-cost: 10, planner-config: cost-aware,
-           replan-config: cost-aware}
+           replan-config: cost-aware, large-config: bounded, large-objects: 10}
 revalidate-learned:
   description: hybrid; revalidate-suffix's local repairs for cheap recoveries, the planner with learned expected costs only when no repair works
   expansion: planner
   files: [strategies/replan-on-failure.clp, strategies/give-up-after-k.clp, strategies/revalidate-suffix.clp,
           strategies/learned-costs.clp]
   params: {max-goals: 10, max-repairs: 2, give-up-after: 3, cost-model: expected, failure-cost: 10,
-           planner-config: cost-aware, replan-config: cost-aware}
+           planner-config: cost-aware, replan-config: cost-aware, large-config: bounded,
+           large-objects: 10}

@@ -330,7 +330,8 @@ class FaultInjector:
         """A grasp was made: draw whether (and after how much travel) it slips."""
         self._drops.pop(name, None)
         self._drop_left.pop(name, None)
-        travel = self.sampler.grasp_slip(name, self.world.object_place(name))
+        # The gripper already holds it: the place is the table under it (None: a slot).
+        travel = self.sampler.grasp_slip(name, self.world.table_of(name))
         self._slip = None
         if travel is not None:
             self._slip = (name, travel, self.world.arm.tcp_world(), 0.0)

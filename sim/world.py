@@ -294,12 +294,19 @@ class World:
         slot = self.platform.slot_of(name)
         if slot is not None:
             return slot
+        table = self.table_of(name)
+        if table is not None:
+            return table
+        return "floor" if self.object_pose(name).z < 0.10 else None
+
+    def table_of(self, name: str) -> str | None:
+        """The place whose table an object stands on (by its pose alone), or None."""
         pose = self.object_pose(name)
         for place_name, table in self.arena.tables().items():
             if (self._over_table(table, pose.x, pose.y)
                     and table.height - 0.01 <= pose.z <= table.height + 0.15):
                 return place_name
-        return "floor" if pose.z < 0.10 else None
+        return None
 
     def base_in_collision(self) -> bool:
         """Whether the base footprint touches a wall, a table or an obstacle."""

@@ -122,8 +122,13 @@ class Executive:
     def _strategy_configs(self, params: Mapping[str, Any]) -> None:
         """A strategy's own planner configurations (params `planner-config`, first plans,
         and `replan-config`, replans) win over the caller's: learned costs mean nothing to
-        a unit-cost search, so `learned-costs` names a cost-aware one for both."""
-        for key, attr in (("planner-config", "config"), ("replan-config", "replan_config")):
+        a unit-cost search, so `learned-costs` names a cost-aware one for both. Param
+        `large-config` (with `large-objects`, default 10) replaces both on tasks with more
+        objects than that (cost-aware's exhaustive w = 1 phase took 13-45 s at 25)."""
+        if "large-objects" in params:
+            self.expansion.large_objects = int(params["large-objects"])
+        for key, attr in (("planner-config", "config"), ("replan-config", "replan_config"),
+                          ("large-config", "large_config")):
             if key not in params:
                 continue
             name = str(params[key])

@@ -72,6 +72,11 @@ class PlannerExpansion:
     domain: Path | None = None
     cost_model: str = "plain"  # "expected": navigation costs from the experience facts
     failure_cost: float = 10.0
+    # Above `large_objects` objects every call plans with `large_config` (None: never):
+    # a strategy's exhaustive config (cost-aware's w = 1 phase) may not finish in the
+    # episode's limit on large tasks; the switch depends on the task alone, not on time.
+    large_config: str | None = None
+    large_objects: int = 10
     calls: list[PlanCall] = field(default_factory=list)
 
     def __call__(self, goal_id: Any) -> list[Any]:
@@ -94,8 +99,11 @@ class PlannerExpansion:
         goal = self.gateway.find("goal", id=goal_id)
         replan = bool(goal) and goal[0]["replans"] != "nil"
         config = self.replan_config if replan and self.replan_config else self.config
+        if self.large_config and len(world.objects) > self.large_objects:
+            config = self.large_config
         result = plan_world(world, arena=self.arena, costs=self._costs(), config=config,
-                            time_limit_s=self.time_limit_s, domain=self.domain)
+                            time_limit_s=self.time_limit_s, domain=self.domain,
+                            serve_costs=self._serve_costs(world))
         status = getattr(result.status, "value", str(result.status)).lower()
         wall = time.perf_counter() - start
         if status == "solved" and result.valid:
@@ -120,6 +128,15 @@ class PlannerExpansion:
         from planning.problem import expected_costs
 
         return expected_costs(self.costs, experience_counts(self.gateway), self.failure_cost)
+
+    def _serve_costs(self, world: Any) -> dict[tuple[str, str], int] | None:
+        """Cost model `expected`: the choice encoding's price of using each instance for a
+        goal place, from the manipulation counts (planning.problem.serve_costs)."""
+        if self.cost_model != "expected":
+            return None
+        from planning.problem import serve_costs
+
+        return serve_costs(world, experience_counts(self.gateway), self.failure_cost)
 
     def _failed_parent_suffix(self, parent: Any) -> list[tuple[str, ...]] | None:
         """The actions of the plans of the goal this one replans (`parent`) that never

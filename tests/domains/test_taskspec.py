@@ -184,14 +184,20 @@ def test_malformed_strings_name_the_column(spec: str, message: str, column: int)
 @pytest.mark.parametrize(("spec", "message"), [
     ("BTT<initialsituation(<S1,R20>);goalsituation(<S5,(R20,V20)>)>",
      "goal wants 2 R20 but the initial situation has 1"),
-    ("BTT<initialsituation(<S1,(R20,M20)>);goalsituation(<S5,R20>)>",
-     "initial situation has 1 M20 but the goal places 0"),
     ("BTT<initialsituation(<S1,o1>);goalsituation(<S5,o2>)>",
      "goal wants 1 o2 but the initial situation has 0"),
 ])
 def test_inconsistent_counts_are_rejected(spec: str, message: str) -> None:
     with pytest.raises(TaskSpecError, match=f"^{message}$"):
         parse_task(spec)
+
+
+def test_extra_instances_in_the_initial_situation_are_accepted() -> None:
+    # Referee strings list extra objects; any instance of a type serves its goal.
+    task = parse_task("BTT<initialsituation(<S1,(R20,M20)><S3,R20>);goalsituation(<S5,R20>)>")
+    world = task_world(task)
+    assert sorted(world.objects) == ["m20-1", "r20-1", "r20-2"]
+    assert [(g.object_type, g.place) for g in world.goals] == [("R20", "s5")]
 
 
 def test_unknown_place_on_a_smaller_arena(tmp_path) -> None:

@@ -57,6 +57,25 @@ def test_grasp_slip_gives_grasp_lost(worlds, mode, seed):
     assert w.object_place("r20-1") not in ("gripper", "platform-left")
 
 
+def test_a_place_dependent_slip_fires_where_the_object_is_grasped(worlds):
+    # The rate is looked up at the table the object stands on when the gripper closes
+    # (it was looked up after the grasp, at "gripper", so `places:` rates never fired).
+    slip_s1 = FaultProfile("slip-s1", places=(("S1", (("grasp_slip", 1.0),)),))
+    w = make_world("S1", ["R20"], faults=slip_s1)
+    worlds.append(w)
+    assert run_skill(w, "perceive_location", "s1", ROBOT, GRIPPER).succeeded
+    outs = [run_skill(w, "pick", "r20-1", "s1", ROBOT, GRIPPER)]
+    if outs[0].succeeded:
+        outs.append(run_skill(w, "stage", "r20-1", "platform-left", GRIPPER))
+    assert outs[-1].reason == "GRASP_LOST", outs
+    assert [e.kind for e in w.events] == ["grasp_slip"]
+    elsewhere = make_world("S1", ["R20"], faults=FaultProfile(
+        "slip-s2", places=(("S2", (("grasp_slip", 1.0),)),)))
+    worlds.append(elsewhere)
+    _picked(elsewhere)
+    assert [e.kind for e in elsewhere.events] == []
+
+
 @pytest.mark.parametrize("mode", ["kinematic", "dynamic"])
 def test_blocked_path_gives_nav_blocked(worlds, mode):
     w = make_world("S1", ["R20"], mode=mode, faults=BLOCK, at="START")
