@@ -9,9 +9,12 @@ from kb_scenarios import TASK_2016
 from scripted_skills import ScriptedSkills, drive
 
 from agent.kb.executive import Executive
+from agent.kb.snapshot import assert_world
 from agent.kb.strategies import get_strategy, load_strategies
-from domains.errors import ConfigError, RulesError
+from domains.errors import AgentError, ConfigError, RulesError
 from domains.taskspec import parse_task
+from domains.world import WorldState
+from planning.randomtask import random_world
 from planning.reference import load_cost_table
 
 
@@ -98,3 +101,26 @@ def test_a_strategy_may_name_its_own_planner_configurations(tmp_path: Path) -> N
     with pytest.raises(RulesError, match=r"strategy x: param planner-config: 'anytime' runs "
                                          r"until its time limit"):
         Executive("x", strategies_path=path)
+
+
+def test_learned_costs_plans_large_tasks_with_its_large_config(monkeypatch) -> None:
+    # cost-aware's exhaustive w = 1 phase took 13-45 s at 25 objects: above `large-objects`
+    # (10) learned-costs plans with `bounded`, decided by the task's size alone.
+    import planning.pipeline
+
+    ex = Executive("learned-costs", costs=load_cost_table())
+    assert (ex.expansion.large_config, ex.expansion.large_objects) == ("bounded", 10)
+    calls: list[tuple[int, str]] = []
+
+    def record(world: WorldState, **kw: object) -> None:
+        calls.append((len(world.objects), str(kw["config"])))
+        raise AgentError("recorded")
+
+    monkeypatch.setattr(planning.pipeline, "plan_world", record)
+    for n in (10, 11):
+        ex.gateway.reset()
+        assert_world(ex.gateway, random_world(n, seed=1, places=("s1", "s2", "s3")),
+                     load_cost_table())
+        ex.gateway.assert_fact("goal", id=1)
+        ex.expansion(1)
+    assert calls == [(10, "cost-aware"), (11, "bounded")]
