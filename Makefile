@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 OUT ?= out/default
 
-.PHONY: install run test lint browser screenshot bench clean
+.PHONY: install run test lint browser screenshot arena-tables bench clean
 
 $(BIN)/youbot-agent: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +31,13 @@ browser:
 screenshot: install browser
 	YOUBOT_AGENT_SCREENSHOT=$(CURDIR)/docs/viewer.png $(BIN)/python -m pytest -q \
 	  tests/agent/test_view_browser.py
+
+# Renews the path-length tables shipped beside the arena files (domains/navgraph.py);
+# tests/domains/test_navgraph_table.py fails when one no longer matches its arena.
+arena-tables: install
+	$(BIN)/python -c "import glob; from domains.arena import load_arena; \
+	from domains.navgraph import write_table; \
+	[print(write_table(load_arena(f))) for f in sorted(glob.glob('domains/*/arena-*.yaml'))]"
 
 test: install lint browser
 	$(BIN)/python -m pytest -q

@@ -191,6 +191,26 @@ def load_task(spec: str, arena: Any) -> Task:
     return parse_task(first_task_spec(spec), arena)
 
 
+# What the loop would otherwise import on first use: the skills, the planning pipeline
+# (Fast Downward's driver, the plan cache, the validator) and scipy's graph and image code
+# (navigation costs, the base's clearance map) and Fast Downward's translator, which
+# translates our own problems in this process. Imported while the episode is set up, so an
+# episode's wall time is the episode's own work, not the process's start-up
+# (tests/agent/test_loop_imports.py keeps the list complete).
+LOOP_MODULES = ("skills.registry", "skills.runner", "planning.pipeline", "planning.navcost",
+                "planning.plan_cache", "planning.portfolio", "planning.validate",
+                "fast_downward.translate.main", "fast_downward.translate.normalize",
+                "fast_downward.translate.pddl_parser", "fast_downward.translate.greedy_join",
+                "fast_downward.translate.split_rules", "scipy.ndimage")
+
+
+def _preload_loop_modules() -> None:
+    import importlib
+
+    for name in LOOP_MODULES:
+        importlib.import_module(name)
+
+
 class Episode:
     """Builds the world, the executive and the trace for one config; `run()` plays it."""
 
@@ -220,6 +240,7 @@ class Episode:
         if self.task.into_cavities and self.task.goal:
             self.world.populate({self.task.goal[0].place: [self.world.catalogue.cavity_plate()]})
         interrupts.raise_pending()
+        _preload_loop_modules()
         self.executive = Executive(config.strategy, arena=self.arena,
                                    planner_config=config.planner_config,
                                    time_limit_s=config.planner_time_limit_s,

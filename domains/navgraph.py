@@ -20,7 +20,11 @@ planner (`grid_path`):
 `path_lengths(arena)` is cached in-process and on disk (under the user cache dir,
 `$YOUBOT_AGENT_CACHE_DIR` or `$XDG_CACHE_HOME/youbot-agent` or `~/.cache/youbot-agent`,
 keyed by the arena file's hash, the inflation and this module's algorithm version;
-`YOUBOT_AGENT_NO_CACHE=1` turns the disk cache off).
+`YOUBOT_AGENT_NO_CACHE=1` turns the disk cache off). An arena file may also come with
+its table, `<arena>.lengths.json` beside it (`write_table`; `make arena-tables` renews
+the shipped arena's): it is used only while the arena file's hash, the inflation and
+the algorithm version it names all match, so a map ships its distance table the way a
+map server ships its costmap, and an edited arena falls back to computing (about 0.3 s).
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from domains.arena import Arena, OccupancyGrid
 from domains.errors import ConfigError
+from domains.files import read_capped
 from domains.paths import cache_dir
 
 log = logging.getLogger(__name__)
@@ -175,19 +180,53 @@ def _cell_path(graph: NavGraph, predecessors: np.ndarray, source: int, target: i
     return path
 
 
+PULL_BATCH = 16  # candidate segments from one anchor checked in one vectorised call
+
+
+def _segments_free(graph: NavGraph, a: Point, ends: list[Point]) -> np.ndarray:
+    """`segment_free(a, b)` for every b of `ends` at once (the same samples, bit for bit)."""
+    res = graph.grid.resolution
+    counts = np.array([max(2, math.ceil(math.dist(a, b) / (res * 0.5)) + 1) for b in ends])
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    k = np.arange(int(counts.sum())) - np.repeat(starts, counts)
+    n = np.repeat(counts, counts)
+    t = k * (1.0 / (n - 1))  # what np.linspace(0, 1, n) computes ...
+    t[k == n - 1] = 1.0  # ... with its last sample exactly at the end point
+    bx = np.repeat([b[0] for b in ends], counts)
+    by = np.repeat([b[1] for b in ends], counts)
+    cols = np.floor((a[0] + (bx - a[0]) * t - graph.grid.origin[0]) / res).astype(int)
+    rows = np.floor((a[1] + (by - a[1]) * t - graph.grid.origin[1]) / res).astype(int)
+    rmax, cmax = graph.index.shape
+    inside = (rows >= 0) & (cols >= 0) & (rows < rmax) & (cols < cmax)
+    ok = inside.copy()
+    ok[inside] = graph.index[rows[inside], cols[inside]] >= 0
+    return np.logical_and.reduceat(ok, starts)
+
+
 def _pull(graph: NavGraph, points: list[Point]) -> list[Point]:
-    """String pulling: keep a point only where the straight segment would leave free space."""
+    """String pulling: keep a point only where the straight segment would leave free space.
+
+    From each anchor the path's next points are tried in order until a segment leaves
+    free space; the last point that could be reached straight becomes the next anchor.
+    The candidates are checked `PULL_BATCH` at a time (`_segments_free`).
+    """
     if len(points) <= 2:
         return list(points)
     out = [points[0]]
-    anchor, last_ok = 0, 1
-    for j in range(2, len(points)):
-        if graph.segment_free(points[anchor], points[j]):
-            last_ok = j
-        else:
-            out.append(points[last_ok])
-            anchor = last_ok
-            last_ok = j
+    anchor, last_ok, j = 0, 1, 2
+    while j < len(points):
+        batch = points[j:j + PULL_BATCH]
+        free = _segments_free(graph, points[anchor], batch)
+        blocked = np.flatnonzero(~free)
+        if len(blocked) == 0:
+            last_ok = j + len(batch) - 1
+            j += len(batch)
+            continue
+        first = j + int(blocked[0])
+        if first > j:
+            last_ok = first - 1
+        out.append(points[last_ok])
+        anchor, last_ok, j = last_ok, first, first + 1
     out.append(points[-1])
     return out
 
@@ -281,6 +320,51 @@ def _write_cache(path: Path | None, lengths: dict[tuple[str, str], float]) -> No
         log.debug("cannot write navigation-cost cache %s: %s", path, exc)
 
 
+TABLE_SUFFIX = ".lengths.json"
+MAX_TABLE_BYTES = 8 << 20
+
+
+def table_file(arena: Arena) -> Path | None:
+    """Where the arena file's own path-length table would be (None for an arena built
+    in code)."""
+    if arena.source is None:
+        return None
+    source = Path(arena.source)
+    return source.with_name(source.stem + TABLE_SUFFIX)
+
+
+def _table_header(arena: Arena, inflate: float) -> dict[str, object]:
+    return {"arena_sha256": arena.source_hash, "inflate_m": inflate,
+            "algorithm": ALGORITHM_VERSION}
+
+
+def _read_table(arena: Arena, inflate: float) -> dict[tuple[str, str], float] | None:
+    path = table_file(arena)
+    if path is None or not arena.source_hash or not path.is_file():
+        return None
+    try:
+        doc = json.loads(read_capped(path, MAX_TABLE_BYTES).decode("utf-8"))
+        if any(doc.get(k) != v for k, v in _table_header(arena, inflate).items()):
+            return None  # made for another arena file, inflation or algorithm
+        return {(str(a), str(b)): float(v) for a, b, v in doc["lengths"]}
+    except (OSError, ValueError, TypeError, KeyError, AttributeError) as exc:
+        log.debug("ignoring unreadable path-length table %s: %s", path, exc)
+        return None
+
+
+def write_table(arena: Arena, inflate_m: float | None = None) -> Path:
+    """Compute the arena's path lengths and write them beside its file (`table_file`)."""
+    path = table_file(arena)
+    if path is None or not arena.source_hash:
+        raise ConfigError(f"{_where(arena)}: only an arena read from a file has a table")
+    inflate = _inflation(arena, inflate_m)
+    lengths = _compute_lengths(arena, inflate)
+    head = json.dumps(_table_header(arena, inflate))[:-1]  # one pair per line below
+    rows = ",\n".join(json.dumps([a, b, v]) for (a, b), v in sorted(lengths.items()))
+    path.write_text(f'{head}, "lengths": [\n{rows}\n]}}\n', encoding="utf-8")
+    return path
+
+
 def path_lengths(arena: Arena, inflate_m: float | None = None,
                  use_disk_cache: bool = True) -> dict[tuple[str, str], float]:
     """Metres of the shortest path between every ordered pair of places (self pairs 0.0).
@@ -292,11 +376,14 @@ def path_lengths(arena: Arena, inflate_m: float | None = None,
     key = (_arena_key(arena), inflate)
     if key in _LENGTHS:
         return dict(_LENGTHS[key])
-    cache_file = _cache_file(arena, inflate) if use_disk_cache else None
-    lengths = _read_cache(cache_file)
-    if lengths is None or set(lengths) != {(a, b) for a in arena.places for b in arena.places}:
-        lengths = _compute_lengths(arena, inflate)
-        _write_cache(cache_file, lengths)
+    pairs = {(a, b) for a in arena.places for b in arena.places}
+    lengths = _read_table(arena, inflate) if use_disk_cache else None
+    if lengths is None or set(lengths) != pairs:
+        cache_file = _cache_file(arena, inflate) if use_disk_cache else None
+        lengths = _read_cache(cache_file)
+        if lengths is None or set(lengths) != pairs:
+            lengths = _compute_lengths(arena, inflate)
+            _write_cache(cache_file, lengths)
     # One order whatever the source (computed or read from the sorted disk cache): the fact
     # base asserts path-length facts in this order, so traces must not depend on the cache.
     lengths = {(a, b): lengths[(a, b)] for a in arena.places for b in arena.places}

@@ -1,0 +1,106 @@
+"""Tests of the path-length tables shipped beside arena files and of the batched string
+pulling: the shipped table is what the arena computes today, a stale table is never
+used, and pulling candidates in batches gives the one-at-a-time answer."""
+
+from __future__ import annotations
+
+import glob
+import json
+import random
+import shutil
+from pathlib import Path
+
+import pytest
+
+from domains import navgraph
+from domains.arena import load_arena
+from domains.paths import domains_dir
+
+
+def _shipped_arenas() -> list[str]:
+    return sorted(glob.glob(str(domains_dir() / "*" / "arena-*.yaml")))
+
+
+@pytest.mark.parametrize("arena_file", _shipped_arenas())
+def test_shipped_table_matches_what_the_arena_computes(arena_file: str) -> None:
+    arena = load_arena(arena_file)
+    table = navgraph.table_file(arena)
+    assert table is not None and table.is_file(), f"run `make arena-tables` ({table} missing)"
+    inflate = navgraph._inflation(arena, None)
+    shipped = navgraph._read_table(arena, inflate)
+    assert shipped is not None, f"{table} does not match {arena_file}: run `make arena-tables`"
+    assert shipped == navgraph._compute_lengths(arena, inflate)
+
+
+def _copy_arena(tmp_path: Path, edit: str = "") -> Path:
+    source = Path(_shipped_arenas()[0])
+    target = tmp_path / source.name
+    target.write_text(source.read_text(encoding="utf-8") + edit, encoding="utf-8")
+    shutil.copy(source.with_name(source.stem + navgraph.TABLE_SUFFIX),
+                tmp_path / (source.stem + navgraph.TABLE_SUFFIX))
+    return target
+
+
+def test_a_table_is_read_without_computing(tmp_path, monkeypatch) -> None:
+    arena = load_arena(str(_copy_arena(tmp_path)))
+    navgraph._LENGTHS.clear()
+
+    def no_compute(*_args):
+        raise AssertionError("computed although the table matches")
+
+    monkeypatch.setattr(navgraph, "_compute_lengths", no_compute)
+    lengths = navgraph.path_lengths(arena)
+    assert len(lengths) == len(arena.places) ** 2
+
+
+@pytest.mark.parametrize("spoil", ["arena", "inflation", "algorithm", "garbage"])
+def test_a_stale_or_broken_table_is_ignored(tmp_path, monkeypatch, spoil: str) -> None:
+    arena_file = _copy_arena(tmp_path, edit="\n# edited\n" if spoil == "arena" else "")
+    table = arena_file.with_name(arena_file.stem + navgraph.TABLE_SUFFIX)
+    if spoil == "garbage":
+        table.write_text("{not json", encoding="utf-8")
+    elif spoil != "arena":
+        doc = json.loads(table.read_text(encoding="utf-8"))
+        doc["inflate_m" if spoil == "inflation" else "algorithm"] += 1
+        doc["lengths"][1][2] = 999.0  # a wrong value that must not come through
+        table.write_text(json.dumps(doc), encoding="utf-8")
+    monkeypatch.setenv("YOUBOT_AGENT_NO_CACHE", "1")
+    navgraph._LENGTHS.clear()
+    arena = load_arena(str(arena_file))
+    computed = navgraph._compute_lengths(arena, navgraph._inflation(arena, None))
+    assert navgraph.path_lengths(arena) == computed
+
+
+def _pull_one_at_a_time(graph: navgraph.NavGraph, points: list) -> list:
+    """The string pulling as first written: one segment test per path point."""
+    if len(points) <= 2:
+        return list(points)
+    out = [points[0]]
+    anchor, last_ok = 0, 1
+    for j in range(2, len(points)):
+        if graph.segment_free(points[anchor], points[j]):
+            last_ok = j
+        else:
+            out.append(points[last_ok])
+            anchor = last_ok
+            last_ok = j
+    out.append(points[-1])
+    return out
+
+
+def test_batched_pulling_equals_one_segment_at_a_time() -> None:
+    arena = load_arena()
+    x0, y0, x1, y1 = arena.bounds
+    rng = random.Random(7)
+    compared = 0
+    for inflate in (None, 0.3):
+        graph = navgraph.nav_graph(arena, inflate)
+        for _ in range(150):
+            start = (rng.uniform(x0, x1), rng.uniform(y0, y1))
+            goal = (rng.uniform(x0, x1), rng.uniform(y0, y1))
+            raw = navgraph.grid_path(arena, start, goal, inflate, smooth=False)
+            if len(raw) < 3:
+                continue
+            compared += 1
+            assert navgraph._pull(graph, raw) == _pull_one_at_a_time(graph, raw)
+    assert compared > 100
