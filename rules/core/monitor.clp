@@ -119,6 +119,20 @@
   =>
   (belief-add occupied ?slot))
 
+(defrule monitor-pick-failed-perception-stale
+  "A pick lost its object or did not find it: what perception saw on that table is stale."
+  ;; The object slipped back onto the table (or off it) somewhere else than perceived, or was
+  ;; not where the last perception put it: a pick there needs a fresh perception (the planner
+  ;; plans one; revalidate-suffix's PERCEIVE repair splices one in). Without this, every
+  ;; replan picked again from the stale sighting, failed OBJECT_NOT_PERCEIVED at once and
+  ;; replanned the same plan until max-goals ended the task.
+  (declare (salience ?*SALIENCE-MONITOR*))
+  (plan-action (state EXECUTION-FAILED) (action-name pick)
+               (failure-reason GRASP_LOST|OBJECT_NOT_PERCEIVED) (param-values ? ?l $?))
+  ?p <- (wm-fact (predicate perceived) (args ?l))
+  =>
+  (retract ?p))
+
 (defrule monitor-observation-done
   "Every monitor rule has seen the observation: retract it."
   (declare (salience ?*SALIENCE-MONITOR-DONE*))

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from scripted_skills import ScriptedSkills, drive
+from kb_scenarios import TASK_2016
+from scripted_skills import Script, ScriptedSkills, drive
 
 from agent.episode import EpisodeConfig, run_episode
 from agent.kb.executive import Executive
@@ -54,3 +55,18 @@ def test_an_episode_with_extra_instances_completes(tmp_path: Path) -> None:
     assert summary.status == "COMPLETED"
     assert (summary.goals_achieved, summary.goals_total) == (5, 5)
     assert summary.failed_actions == 0
+
+
+def test_a_pick_that_lost_its_object_perceives_the_table_again() -> None:
+    # The object slipped during the lift: the sighting at s1 is stale. The replan perceives
+    # s1 again before the next pick there (it used to pick from the stale sighting, fail
+    # OBJECT_NOT_PERCEIVED at once and replan the same plan until max-goals).
+    for reason in ("GRASP_LOST", "OBJECT_NOT_PERCEIVED"):
+        ex = Executive("replan-on-failure", costs=load_cost_table())
+        ex.start(parse_task(TASK_2016))
+        drive(ex, ScriptedSkills([Script("pick", [reason], arg="o1-1")]))
+        assert ex.status().state == "COMPLETED"
+        done = ex.executed_actions()
+        again = done.index("(pick o1-1 s1 youbot gripper)")
+        assert done[again - 1] == "(perceive_location s1 youbot gripper)"
+        assert done.count("(perceive_location s1 youbot gripper)") == 2
