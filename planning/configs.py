@@ -88,6 +88,7 @@ class PlannerConfig:
     command: tuple[str, ...] = ()  # an external planner: argv with {domain} {problem} {plan}
     members: tuple[str, ...] = ()  # a portfolio: configurations run at once, best plan wins
     then: str | None = None  # portfolio members: config run next on the same core (bounded)
+    native: str = ""  # an in-process search of this project instead of Fast Downward: "routing"
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
@@ -95,6 +96,8 @@ class PlannerConfig:
             return "command: " + shlex.join(self.command)
         if self.members:
             return "portfolio: " + " + ".join(self.members)
+        if self.native:
+            return f"in-process search: {self.native} (planning.{self.native})"
         line = f"--alias {self.alias}" if self.alias else " ".join(self.search)
         return f"{line}; then {self.then} (bound: best cost)" if self.then else line
 
@@ -239,6 +242,10 @@ def _registry() -> dict[str, PlannerConfig]:
                       anytime_search((5, 3, 2, 1), repeat_last=False, pass_bound=False,
                                      normal=(3, 2)),
                       anytime=True, variant="compact", then="tail-compact"),
+        PlannerConfig("routing-compact", "pickup-and-delivery routing search (cheapest "
+                      "insertion, then large-neighbourhood search) on the compact reformulation "
+                      "of a 2016 atwork transport problem; in-process, user PDDL only",
+                      anytime=True, variant="compact", native="routing"),
         PlannerConfig("tail-compact", "lazy w-A* w=1 (plus-one heuristics) repeated, from an "
                       "initial bound (the best cost so far), on the compact domain",
                       anytime_search((1,), greedy=False, bound_slot=True), anytime=True,
@@ -263,7 +270,12 @@ CONFIGS["cost-aware"] = PlannerConfig(
 CONFIGS["portfolio"] = PlannerConfig(
     "portfolio", "user PDDL default: chain-compact (then tail-compact) and wastar3-compact at "
     "once, one process per core, on the compact reformulation when the domain is the 2016 "
-    "atwork model; best plan", anytime=True, members=("chain-compact", "wastar3-compact"))
+    "atwork model, there also routing-compact (in this process); best plan", anytime=True,
+    members=("chain-compact", "wastar3-compact", "routing-compact"))
+CONFIGS["portfolio-v2"] = PlannerConfig(
+    "portfolio-v2", "the user PDDL default of 15 Dec 2026 before routing-compact (for "
+    "comparisons): chain-compact (then tail-compact) and wastar3-compact", anytime=True,
+    members=("chain-compact", "wastar3-compact"))
 CONFIGS["portfolio-v1"] = PlannerConfig(
     "portfolio-v1", "the user PDDL default until 15 Dec 2026 (for comparisons): "
     "wastar3-compact and anytime-compact at once", anytime=True,

@@ -20,7 +20,11 @@ wrote plans is SOLVED whatever its code (the anytime `lama` exits 23).
 
 User PDDL (`isolate=True`) is translated inside the limited child process too
 (`planning.fd_child`: translate, then exec the search), so a huge or hostile
-input cannot exhaust this process.
+input cannot exhaust this process. A portfolio translates once for all its
+searches (`translate_isolated`, a limited child that only translates) and hands
+each search the SAS file (`run_planner(..., sas=PATH)`): two translators at once
+on two loaded cores took twice the wall time of one (an IPC folding task: 4.8 s
+of translation alone, 8 s for each of two at once).
 
 The planner log is copied into `log_dir` when given (`RunResult.log_path`);
 otherwise an unsolved run quotes the log's last lines in its reason. The private
@@ -230,13 +234,48 @@ def _fast_cmd(planner: Planner, config: PlannerConfig, workdir: Path) -> list[st
     return [str(planner.downward), *config.search, "--internal-plan-file", str(workdir / "plan")]
 
 
+@dataclass(frozen=True)
+class Translation:
+    """The outcome of translating a task in a limited child (`translate_isolated`)."""
+
+    sas: Path | None  # the SAS file, None when translation failed
+    result: RunResult  # SOLVED-less: status/reason of a failure, else the time it took
+
+
+def translate_isolated(domain: Path, problem: Path, workdir: Path, *, time_limit_s: float,
+                       memory_limit_mb: int = 2048, log_dir: Path | None = None) -> Translation:
+    """Translate `domain`/`problem` into `workdir`/output.sas in a limited child process
+    (the same limits as a search); `result.planning_time_s` is the wall time it took.
+    A failure (input error, time, memory) is a `Translation` without `sas`."""
+    start = time.perf_counter()
+    sas = workdir / "output.sas"
+    log_file = workdir / "translate.log"
+    dom, prob = str(Path(domain).resolve()), str(Path(problem).resolve())
+    cmd = [sys.executable, "-m", "planning.fd_child", dom, prob, str(sas)]
+    with open(log_file, "w") as log:
+        exit_code, killed, _ = _watch(cmd, workdir, log, subprocess.DEVNULL, time_limit_s,
+                                      max(1, int(time_limit_s + 1)), memory_limit_mb, start)
+    elapsed = time.perf_counter() - start
+    log_path = _keep_log(log_file, log_dir, "translate-")
+    if exit_code == 0 and not killed and sas.is_file():
+        return Translation(sas, RunResult(PlanStatus.SOLVED, (), 0, elapsed, "", log_path,
+                                          elapsed, "isolated"))
+    status, reason = _status(exit_code, killed, ())
+    if killed:
+        reason = "wall-clock limit reached while translating"
+    return Translation(None, RunResult(status, (), exit_code, elapsed,
+                                       f"{reason}; translator log ends: {log_tail(log_file)}",
+                                       log_path, elapsed, "isolated"))
+
+
 def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limit_s: float = 10.0,
                 memory_limit_mb: int = 2048, log_dir: Path | None = None,
-                mode: str = "fast", isolate: bool = False) -> RunResult:
+                mode: str = "fast", isolate: bool = False, sas: Path | None = None) -> RunResult:
     """Plan `problem` with `config`; every outcome but misuse is a `RunResult` value.
 
     `isolate` (user PDDL): the translator runs inside the limited child process
-    together with the search (`planning.fd_child`), not in this process."""
+    together with the search (`planning.fd_child`), not in this process. `sas`: the
+    task is translated already (`translate_isolated`), only the search runs."""
     if mode not in ("fast", "driver"):
         raise PlanningError(f"unknown planner mode {mode!r} (fast, driver)")
     if config.members:
@@ -245,6 +284,9 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
     if config.then:
         raise PlanningError(f"planner config {config.name} goes on with {config.then}: it runs "
                             "through planning.pipeline.plan_files (plan --domain/--problem)")
+    if config.native:
+        raise PlanningError(f"planner config {config.name} is an in-process search: it plans "
+                            "PDDL files (plan --domain/--problem, planning.pipeline.plan_files)")
     if config.command and config.alias:
         raise PlanningError(f"planner config {config.name}: command and alias exclude each other")
     if time_limit_s <= 0:
@@ -272,6 +314,12 @@ def run_planner(domain: Path, problem: Path, config: PlannerConfig, *, time_limi
                        *(_fill(arg, values) for arg in config.command[1:])]
                 exit_code, killed, seen = _watch(cmd, workdir, log, subprocess.DEVNULL,
                                                  time_limit_s, cpu, memory_limit_mb, start)
+            elif mode == "fast" and sas is not None:
+                mode = "shared-sas"
+                with open(sas) as stdin:
+                    exit_code, killed, seen = _watch(_fast_cmd(planner, config, workdir),
+                                                     workdir, log, stdin, time_limit_s,
+                                                     cpu, memory_limit_mb, start)
             elif mode == "fast" and isolate:
                 mode = "isolated"
                 cmd = [sys.executable, "-m", "planning.fd_child", dom, prob,
@@ -366,13 +414,13 @@ def _status(exit_code: int | None, killed: bool, plans: tuple[FoundPlan, ...]
     return status, f"{reason} (exit code {exit_code})"
 
 
-def _keep_log(log_file: Path, log_dir: Path | None) -> Path | None:
+def _keep_log(log_file: Path, log_dir: Path | None, prefix: str = "planner-") -> Path | None:
     """Copy the log into `log_dir` when given; otherwise it goes with the temporary folder."""
     if log_dir is None:
         return None
     log_dir = Path(log_dir)
     log_dir.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix="planner-", suffix=".log", dir=log_dir)
+    fd, name = tempfile.mkstemp(prefix=prefix, suffix=".log", dir=log_dir)
     os.close(fd)
     shutil.copyfile(log_file, name)
     return Path(name)

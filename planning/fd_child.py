@@ -3,6 +3,8 @@
 `python -m planning.fd_child DOMAIN PROBLEM SAS DOWNWARD [SEARCH ARGS...]` runs Fast
 Downward's translator (its own modules, output to this process's stdout = the
 planner log), then `execv`s the `downward` binary with the SAS file as stdin.
+Without DOWNWARD it only translates (a portfolio translates once for all its
+searches, planning.portfolio).
 The CPU-time and address-space limits `planning.fd` sets on this process before
 it starts therefore cover the translator and the search together, and a
 wall-clock kill of the process group stops either. Exit codes are the driver's:
@@ -39,15 +41,17 @@ def translate(domain: str, problem: str, sas_file: str) -> int:
 
 
 def main(argv: list[str]) -> int:
-    """Translate, then exec the search; returns only when translation failed."""
-    if len(argv) < 4:
-        print("usage: python -m planning.fd_child DOMAIN PROBLEM SAS DOWNWARD [ARGS...]")
+    """Translate, then exec the search; returns only when translation failed or when
+    no search was given."""
+    if len(argv) < 3:
+        print("usage: python -m planning.fd_child DOMAIN PROBLEM SAS [DOWNWARD [ARGS...]]")
         return 36
-    domain, problem, sas, downward, *search = argv
+    domain, problem, sas, *rest = argv
     code = translate(domain, problem, sas)
     sys.stdout.flush()
-    if code:
+    if code or not rest:
         return code
+    downward, *search = rest
     fd = os.open(sas, os.O_RDONLY)
     os.dup2(fd, 0)
     os.close(fd)

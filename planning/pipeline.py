@@ -37,6 +37,7 @@ from planning.plan_cache import cached_run
 from planning.portfolio import Track, run_tracks
 from planning.problem import Costs, write_problem
 from planning.reformulate import compact_task
+from planning.routing import requests_of
 from planning.tempdirs import planner_dir
 from planning.validate import replay
 
@@ -226,7 +227,11 @@ def plan_files(domain: Path, problem: Path, *, config: str | PlannerConfig = "de
     members = [get_config(m) for m in cfg.members] or [cfg]
     work = planner_dir("user")
     try:
-        tracks = [_track(m, Path(domain), Path(problem), dom, prob, work) for m in members]
+        tracks = [t for m in members
+                  if (t := _track(m, Path(domain), Path(problem), dom, prob, work)) is not None]
+        if not tracks:
+            raise PlanningError(f"planner config {cfg.name} plans only 2016 atwork transport "
+                                f"tasks; {problem} is none")
         runs = run_tracks(tracks, time_limit_s=time_limit_s, log_dir=log_dir)
         results = [_validated(run, t.domain, t.problem, t.label, t.expand, t.user)
                    for t, run in zip(tracks, runs, strict=True)]
@@ -237,9 +242,10 @@ def plan_files(domain: Path, problem: Path, *, config: str | PlannerConfig = "de
 
 
 def _track(cfg: PlannerConfig, domain: Path, problem: Path, dom: Domain, prob: Problem,
-           work: Path) -> Track:
+           work: Path) -> Track | None:
     """A portfolio member; a compact-variant member plans the compact reformulation of an
-    atwork problem (planning.reformulate), any other member the user's files."""
+    atwork problem (planning.reformulate), any other member the user's files. A native
+    member (planning.routing) that does not fit the task is None (left out)."""
     if cfg.variant == "compact":
         task = compact_task(dom, prob)
         if task is not None:
@@ -250,8 +256,12 @@ def _track(cfg: PlannerConfig, domain: Path, problem: Path, dom: Domain, prob: P
 
             def expand(plan: tuple[GroundAction, ...]) -> tuple[GroundAction, ...]:
                 return expand_compact_plan(plan, task.world)
+            if cfg.native and requests_of(cprob) is None:
+                return None
             return Track(cfg, task.domain, path, cdom, cprob, expand, (dom, prob),
                          f"{cfg.name} (compact reformulation)")
+    if cfg.native:
+        return None
     return Track(cfg, domain, problem, dom, prob, label=cfg.name)
 
 

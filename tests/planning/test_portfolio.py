@@ -81,8 +81,9 @@ def test_a_member_that_stops_early_goes_on_bounded_by_its_best_cost(tmp_path):
     logs = tmp_path / "logs"
     result = plan_files(domain, problem, config="chain-compact", time_limit_s=20, log_dir=logs)
     assert result.status is PlanStatus.SOLVED and result.valid, result.reason
-    texts = sorted((p.read_text() for p in logs.glob("*.log")), key=len)
+    texts = sorted((p.read_text() for p in logs.glob("planner-*.log")), key=len)
     assert len(texts) == 2  # the chain, then tail-compact in a second process
+    assert len(list(logs.glob("translate-*.log"))) == 1  # one translation for both
     chain = next(t for t in texts if "pass_bound=false" in t or "bound = 2147483647" in t)
     tail = next(t for t in texts if t is not chain)
     first = min(int(c) for c in re.findall(r"Plan cost: (\d+)", chain))
@@ -95,3 +96,34 @@ def test_with_bound_fills_the_slot_and_refuses_configs_without_one():
     assert "bound=57" in tail.search[-1] and "bound=infinity" not in tail.search[-1]
     with pytest.raises(PlanningError, match="takes no bound"):
         with_bound(get_config("lama-first"), 57)
+
+
+def test_members_on_the_same_files_share_one_translation(tmp_path):
+    logs = tmp_path / "logs"
+    result = plan_files(DATA / "briefcase-domain.pddl", DATA / "briefcase-problem.pddl",
+                        time_limit_s=4, log_dir=logs)
+    assert result.status is PlanStatus.SOLVED and result.valid, result.reason
+    translated = list(logs.glob("translate-*.log"))
+    assert len(translated) == 1 and "Translating task" in translated[0].read_text()
+    searches = [p.read_text() for p in logs.glob("planner-*.log")]
+    assert len(searches) >= 2 and not any("Translating task" in t for t in searches)
+
+
+def test_a_translation_that_fails_fails_every_member_that_shares_it(tmp_path):
+    from planning.portfolio import Track, run_tracks
+
+    domain, problem = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    domain.write_text("(define (domain blowup) (:predicates (p ?a ?b ?c ?d ?e) (g))"
+                      " (:action a :parameters (?a ?b ?c ?d ?e) :precondition (and)"
+                      " :effect (and (p ?a ?b ?c ?d ?e) (g))))")
+    objs = " ".join(f"o{i}" for i in range(40))
+    problem.write_text(f"(define (problem b) (:domain blowup) (:objects {objs}) (:init) "
+                       "(:goal (and (g) (p o1 o2 o3 o4 o5))))")
+    dom = load_domain(domain)
+    prob = load_problem(problem, dom)
+    tracks = [Track(get_config(name), domain, problem, dom, prob, label=name)
+              for name in ("lama-first", "2016-c2-w3")]
+    runs = run_tracks(tracks, time_limit_s=8, memory_limit_mb=300)
+    assert [r.status for r in runs][0] in (PlanStatus.MEMOUT, PlanStatus.TIMEOUT)
+    assert runs[0].status is runs[1].status and runs[0].reason == runs[1].reason
+    assert "translat" in runs[0].reason
