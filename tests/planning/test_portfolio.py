@@ -124,6 +124,6 @@ def test_a_translation_that_fails_fails_every_member_that_shares_it(tmp_path):
     tracks = [Track(get_config(name), domain, problem, dom, prob, label=name)
               for name in ("lama-first", "2016-c2-w3")]
     runs = run_tracks(tracks, time_limit_s=8, memory_limit_mb=300)
-    assert [r.status for r in runs][0] in (PlanStatus.MEMOUT, PlanStatus.TIMEOUT)
+    assert runs[0].status in (PlanStatus.MEMOUT, PlanStatus.TIMEOUT)
     assert runs[0].status is runs[1].status and runs[0].reason == runs[1].reason
     assert "translat" in runs[0].reason
