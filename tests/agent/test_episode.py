@@ -128,7 +128,8 @@ def test_a_grasp_that_closes_on_nothing_looks_again_before_the_next() -> None:
     # Bench-5 task 1, seed 1, perception-high: the R20's sighting on S1 was off by more
     # than the jaw's clearance (the profile's pose noise), and every strategy grasped the
     # same remembered pose until it gave up: FAILED 0 / 5 with 8 GRASP_FAILED. A missed
-    # grasp now makes the location unperceived (monitor-grasp-missed): the plan looks again.
+    # grasp now makes the location unperceived (monitor-pick-failed-perception-stale):
+    # the plan looks again.
     spec = read_task_file("bench-5")[0].spec
     summary = run_episode(EpisodeConfig(task=spec, strategy="replan-on-failure", seed=1,
                                         faults="perception-high", mode="kinematic"))
