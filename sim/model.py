@@ -12,7 +12,10 @@ from dataclasses import dataclass
 
 # --- base -------------------------------------------------------------------------
 BASE_FOOTPRINT = (0.58, 0.38)  # visual box x, y
-BASE_VISUAL_HEIGHT = 0.14
+# The body's visual box ends under the rear plate's top (0.136 m): at 0.14 m tall it reached
+# 0.154 m, and its top face hid everything on the platform lower than 1.8 cm from the arm
+# camera (an M20 on any slot was never seen, a rod showed 2 mm of its top).
+BASE_VISUAL_HEIGHT = 0.10
 BASE_COLLISION = (0.570, 0.360, 0.100)  # centred on base_link
 BASE_LINK_Z = 0.084  # base_link above the floor (box spans 0.034 .. 0.134)
 BASE_MASS = 21.0

@@ -49,7 +49,9 @@ def _floats(text: str) -> tuple[float, ...]:
 def test_base_box_and_collision(urdf):
     base = next(link for link in urdf.iter("link") if link.get("name") == "base_link")
     visual_sizes = [_floats(b.get("size")) for b in base.iter("box")]
-    assert (0.58, 0.38, 0.14) in visual_sizes
+    assert (0.58, 0.38, 0.10) in visual_sizes
+    # the body's visual top stays under the rear plate's top (else it hides the platform)
+    assert m.slot_height() > m.BASE_LINK_Z + m.BASE_VISUAL_HEIGHT / 2
     collision = [_floats(c.find("geometry/box").get("size")) for c in base.iter("collision")]
     assert collision == [(0.570, 0.360, 0.100)]
     yaw = _joint(urdf, "base_yaw_joint")

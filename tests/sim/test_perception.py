@@ -127,3 +127,20 @@ def test_fault_profile_misclassification_comes_on_top():
         (r,) = w.perception.perceive()
         assert r.type not in ("S40_40_G", UNKNOWN)
         assert [e.kind for e in w.events] == ["misclassification"]
+
+
+@pytest.mark.parametrize("slot", ["platform-left", "platform-middle", "platform-right"])
+def test_the_slot_views_see_what_lies_on_each_slot(slot):
+    # The base body's visual box reached 1.8 cm above the rear plate: its top face hid an
+    # M20 on any slot from the arm camera, and left 2 mm of a rod's top ("unknown").
+    with World(mode="kinematic", seed=2) as w:
+        names = w.populate({"S1": ["M20"], "S2": ["R20"]})
+        w.robot.set_base_pose(*w.arena.places["S1"].pose)
+        w.robot.set_arm_q(configurations()[f"look_at_platform_{slot.removeprefix('platform-')}"])
+        for name in names:
+            w.put_on_slot(name, slot)
+            (r,) = [r for r in w.perception.perceive() if r.truth == name]
+            assert r.type == w.objects[name].type, (name, r)
+            true = w.object_pose(name)
+            assert math.hypot(r.pose.x - true.x, r.pose.y - true.y) < 0.005
+            w.move_object(name, 40.0, 40.0, 0.05, 0.0)
