@@ -575,8 +575,9 @@ class BaseController:
         A precomputed track has nothing unmapped to see (`_trackable`): no check."""
         if self._virtual is not None:
             return False
-        self._tick += 1
-        if remaining < 0.5 or self._tick % LASER_PERIOD:
+        before = self._tick
+        self._tick += max(1, round(dt / self.world.dt))  # steps: one law step may cover 4
+        if remaining < 0.5 or self._tick // LASER_PERIOD == before // LASER_PERIOD:
             if self._blocked_for > 0:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
@@ -588,7 +589,7 @@ class BaseController:
                 self.robot.set_base_pose(*self._sensed)
         seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
-            self._blocked_for += dt * LASER_PERIOD
+            self._blocked_for += self.world.dt * LASER_PERIOD
             want[:] = _ZERO
         else:
             self._blocked_for = 0.0
@@ -827,8 +828,8 @@ class BaseController:
 
     def run_ahead(self, limit: int, drop_at: float | None = None) -> int:
         """Kinematic mode, the law stepped: step it now, up to `limit` steps, exactly as
-        `update(dt)` once per step would, and stop after the step whose status is no
-        longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
+        one `advance()` per law update (`_law_steps`) would, and stop after the update whose
+        status is no longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
         steps returned only takes the result (the World moves the rest over them then).
         The pose stays in Python: pybullet sees it at every laser check, at every step the
         arena could touch the footprint (`Clearance`), and at the end."""
@@ -844,8 +845,9 @@ class BaseController:
         dt, steps = self.world.dt, 0
         try:
             while steps < limit:
-                self.update(dt)
-                steps += 1
+                k = min(self._law_steps(self.world.steps + steps), limit - steps)
+                self.update(k * dt)
+                steps += k
                 if self.status.state != RUNNING or (
                         drop_at is not None and self.distance_m >= drop_at):
                     break
@@ -897,13 +899,23 @@ class BaseController:
         reach = self._clearance.reach + OBSTACLE_REACH
         return all(math.hypot(x - ox, y - oy) > reach for ox, oy in self._near)
 
+    def _law_steps(self, at: int) -> int:
+        """Kinematic mode, the law stepped: how many 1/240 s steps its next update covers
+        from world step `at`. A drive to a goal steps its law at 60 Hz, as a track does,
+        on every TRACK_STEPS-th world step (the 10 Hz platform checks fall on those);
+        a shift and a velocity move step it every step."""
+        if self._shift is not None or self._vel_cmd is not None:
+            return 1
+        return TRACK_STEPS - at % TRACK_STEPS
+
     def steps_left(self) -> int | None:
         """Kinematic mode: steps until the running command may change its status (a track's
-        end; 1 when the law is stepped); None when nothing runs."""
+        end; the law's next update when it is stepped: `_law_steps`); None when nothing
+        runs."""
         if self.status.state != RUNNING:
             return None
         if self._track is None:
-            return 1
+            return self._law_steps(self.world.steps)
         return max(1, len(self._track) * TRACK_STEPS - self._track_steps)
 
     def steps_to_distance(self, distance_m: float) -> int | None:

@@ -112,13 +112,15 @@ def test_near_an_obstacle_the_track_hands_over_to_the_stepped_law():
         last = track[-1]
         assert math.hypot(last[0] - mx, last[1] - my) >= bc.NEAR_UNMAPPED_M - 0.05
         w.advance(10**6)
-        assert w.base._track is None and w.base.status.running and w.base.steps_left() == 1
+        assert w.base._track is None and w.base.status.running
+        # the stepped law's next update: on the next 60 Hz step of the world
+        assert w.base.steps_left() == bc.TRACK_STEPS - w.steps % bc.TRACK_STEPS
         assert w.base._phase == last[5][2] and w.base._idx == last[5][1]
 
 
 def _stepped_run(monkeypatch, one_step: bool, setup) -> tuple:
     """Drive with the law stepped (no track): run ahead (the default) or, with `one_step`,
-    one advance() per step with every pybullet test (the way before run-ahead)."""
+    one advance() per law update with every pybullet test (the way before run-ahead)."""
     with monkeypatch.context() as mp:
         mp.setattr(bc.BaseController, "_trackable", lambda self: False)
         if one_step:
@@ -132,7 +134,7 @@ def _stepped_run(monkeypatch, one_step: bool, setup) -> tuple:
 @pytest.mark.parametrize("case", ["free", "blocked", "collision"])
 def test_running_ahead_is_stepping_one_step_at_a_time(monkeypatch, case):
     """The stepped law run ahead gives bit for bit the states, times, distance and status
-    that one step per advance() gives: on a free route, against an obstacle on the path
+    that one advance() per law update gives: on a free route, against an obstacle on the path
     (the laser stops it: BLOCKED) and a velocity move into a table (each colliding step
     is undone, the move ends DONE where the table stopped it)."""
     from sim import scene
@@ -156,7 +158,34 @@ def test_running_ahead_is_stepping_one_step_at_a_time(monkeypatch, case):
         assert ahead[3].reason == "BLOCKED"
     if case == "collision":
         assert ahead[2] < 0.4 * 30.0 - 5.0  # the table stopped it
-    assert ahead[4] * 10 < steps[4]
+    assert ahead[4] * 5 < steps[4]
+
+
+@pytest.mark.parametrize("case", ["free", "blocked"])
+def test_the_60_hz_stepped_law_ends_where_the_240_hz_law_ends(monkeypatch, case):
+    """Kinematic mode steps the law of a drive at 60 Hz where it has no track: the same end
+    (status, goal pose within the controller's tolerances, sim time and distance within
+    3 %) as the law updated on every 1/240 s step (`World.step`)."""
+    from sim import scene
+
+    monkeypatch.setattr(bc.BaseController, "_trackable", lambda self: False)
+    ends = []
+    for jump in (True, False):
+        with World(mode="kinematic", seed=2) as w:
+            if case == "blocked":
+                w.base.command_place("S3")
+                mx, my = w.base.path[len(w.base.path) // 2]
+                w.base.stop()
+                w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+            w.base.command_place("S3")
+            _ticks_until_idle(w, jump=jump, cap=20_000)
+            ends.append((w.robot.base_pose(), w.time, w.base.distance_m, w.base.status))
+    (pose_a, time_a, dist_a, st_a), (pose_b, time_b, dist_b, st_b) = ends
+    assert (st_a.state, st_a.reason) == (st_b.state, st_b.reason) == (
+        ("FAILED", "BLOCKED") if case == "blocked" else ("DONE", ""))
+    assert math.dist(pose_a[:2], pose_b[:2]) < (2 * bc.POS_TOL if case == "free" else 0.03)
+    assert abs(time_a - time_b) / time_b < 0.03
+    assert abs(dist_a - dist_b) / dist_b < 0.03
 
 
 @pytest.mark.parametrize("n", [1, 50])
