@@ -57,7 +57,7 @@ ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off a
 ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
 ESCAPE_DIRECTIONS = 16  # directions tried, straight back first, then alternating either side
 ESCAPE_TRIES = 60  # free back-off points tried (a grid path and a heading schedule each)
-TRACK_STEPS = 4  # kinematic tracks: the control law runs every 4th step (60 Hz)
+TRACK_STEPS = 12  # kinematic mode: a drive's control law runs every 12th step (20 Hz)
 TRACK_CHECK_M = 0.02  # kinematic tracks: the footprint is tested this often along the way ...
 TRACK_CHECK_RAD = 0.05  # ... and this often while turning
 # Tracks hand over to the stepped law (laser on) this close to an obstacle or a floor object:
@@ -711,7 +711,7 @@ class BaseController:
         return out
 
     def _run_law(self) -> tuple[list[tuple], list[float]]:
-        """Run this command's control law ahead at 60 Hz on a virtual pose (the same law,
+        """Run this command's control law ahead at 20 Hz on a virtual pose (the same law,
         no pybullet) until it ends: per row (x, y, th, status, law state) and the distance
         it added (the distances are summed from the odometer of each command)."""
         saved_vel, d0 = self._vel, self.distance_m
@@ -901,7 +901,7 @@ class BaseController:
 
     def _law_steps(self, at: int) -> int:
         """Kinematic mode, the law stepped: how many 1/240 s steps its next update covers
-        from world step `at`. A drive to a goal steps its law at 60 Hz, as a track does,
+        from world step `at`. A drive to a goal steps its law at 20 Hz, as a track does,
         on every TRACK_STEPS-th world step (the 10 Hz platform checks fall on those);
         a shift and a velocity move step it every step."""
         if self._shift is not None or self._vel_cmd is not None:

@@ -83,13 +83,18 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         return out
 
     # Per candidate j: (k, turn cost, sweep-free column as a list) for every neighbour k;
-    # the costs are the same floats the search always added (computed once here).
-    turns: list[list[tuple[int, float, list[bool]]]] = []
-    for j in range(n_c):
-        near = [k for k in range(n_c) if k != j and
-                (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
-        turns.append([(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
-                       (sweep_column(j, k) & settle_column(j, k)).tolist()) for k in near])
+    # the costs are the same floats the search always added (computed when the search
+    # first leaves a state at heading j: many headings it never reaches).
+    turns_of: dict[int, list[tuple[int, float, list[bool]]]] = {}
+
+    def turns(j: int) -> list[tuple[int, float, list[bool]]]:
+        if j not in turns_of:
+            near = [k for k in range(n_c) if k != j and
+                    (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
+            turns_of[j] = [(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
+                            (sweep_column(j, k) & settle_column(j, k)).tolist()) for k in near]
+        return turns_of[j]
+
     free_rows = free_c.tolist()
     dist = {(0, 0): 0.0}
     prev: dict[tuple[int, int], tuple[int, int]] = {}
@@ -104,7 +109,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         if i + 1 < n and free_rows[i + 1][j]:
             steps.append((i + 1, j, 0.0))
         row = free_rows[i]
-        for k, cost, swept in turns[j]:
+        for k, cost, swept in turns(j):
             if row[k] and swept[i]:
                 steps.append((i, k, cost))
         for ni, nk, cost in steps:

@@ -11,7 +11,7 @@ update), then the faults (`sim.faults.FaultInjector` applies them). Kinematic
 episodes use `World.advance()` instead: it jumps to the next moment anything can
 happen (a controller ends its motion, a platform drop is due by the injector's
 `next_drop_distance`, an obstacle goes), moving every controller in one update
-(the base along a track its control law computed ahead at 60 Hz); time stays a
+(the base along a track its control law computed ahead at 20 Hz); time stays a
 whole number of 1/240 s steps. The arena is a `domains.arena.Arena` the caller
 loaded (the episode loads it once for the fact base, the planner and the world).
 Same inputs and seed give the same states

@@ -47,7 +47,7 @@ def test_gripper_jump_finishes_a_close_in_one_update():
 
 
 def test_base_track_matches_the_stepped_law(monkeypatch):
-    """The precomputed 60 Hz track against the 240 Hz stepped controller: same goal pose
+    """The precomputed 20 Hz track against the 240 Hz stepped controller: same goal pose
     (within the controller's tolerances), sim time and distance within 3 %."""
     results = {}
     for tracked in (True, False):
@@ -113,7 +113,7 @@ def test_near_an_obstacle_the_track_hands_over_to_the_stepped_law():
         assert math.hypot(last[0] - mx, last[1] - my) >= bc.NEAR_UNMAPPED_M - 0.05
         w.advance(10**6)
         assert w.base._track is None and w.base.status.running
-        # the stepped law's next update: on the next 60 Hz step of the world
+        # the stepped law's next update: on the next 20 Hz step of the world
         assert w.base.steps_left() == bc.TRACK_STEPS - w.steps % bc.TRACK_STEPS
         assert w.base._phase == last[5][2] and w.base._idx == last[5][1]
 
@@ -158,12 +158,14 @@ def test_running_ahead_is_stepping_one_step_at_a_time(monkeypatch, case):
         assert ahead[3].reason == "BLOCKED"
     if case == "collision":
         assert ahead[2] < 0.4 * 30.0 - 5.0  # the table stopped it
-    assert ahead[4] * 5 < steps[4]
+    # running ahead reaches each 10 Hz platform check in one advance(): a drive's law is
+    # updated twice per check (20 Hz), a velocity move's on every step
+    assert ahead[4] * (10 if case == "collision" else 1.5) < steps[4]
 
 
 @pytest.mark.parametrize("case", ["free", "blocked"])
-def test_the_60_hz_stepped_law_ends_where_the_240_hz_law_ends(monkeypatch, case):
-    """Kinematic mode steps the law of a drive at 60 Hz where it has no track: the same end
+def test_the_20_hz_stepped_law_ends_where_the_240_hz_law_ends(monkeypatch, case):
+    """Kinematic mode steps the law of a drive at 20 Hz where it has no track: the same end
     (status, goal pose within the controller's tolerances, sim time and distance within
     3 %) as the law updated on every 1/240 s step (`World.step`)."""
     from sim import scene
