@@ -14,6 +14,7 @@ every joint limit (Bullet's own IK ignores them).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import cache
 
@@ -168,6 +169,14 @@ def _pitches(pitch: float | None, backwards: bool) -> list[float]:
     return [-p for p in forward_pitches] if backwards else forward_pitches
 
 
+SOLVE_MEMO = 4096  # answers of `solve` kept per process
+
+
+def _bits(v: float | None) -> str | None:
+    """A float's exact value, -0.0 told from 0.0 (atan2 tells them apart)."""
+    return None if v is None else float(v).hex()
+
+
 def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = None,
           min_z: float = 0.0, jaw: float | None = None) -> IKResult:
     """Joint angles putting the TCP at (x, y, z) (base frame), jaw closing along yaw + pi/2.
@@ -176,7 +185,29 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     targets the arm must reach over its back, backwards). `min_z` is the support
     surface (the floor or a table top): no joint may go below it and the open
     fingertips (opened to `jaw` m, default fully) stay TIP_MARGIN above it.
+
+    The answer is a pure function of the arguments: the last SOLVE_MEMO are kept per
+    process, keyed by the arguments' exact bits (an unstage raises the same grasp
+    points in the same 1 mm steps on every episode that staged the object alike).
     """
+    key = tuple(map(_bits, (x, y, z, yaw, pitch, min_z, jaw)))
+    hit = _SOLVED.get(key)
+    if hit is None:
+        hit = _solve(x, y, z, yaw, pitch, min_z, jaw)
+        _SOLVED[key] = hit
+        if len(_SOLVED) > SOLVE_MEMO:
+            _SOLVED.popitem(last=False)
+    else:
+        _SOLVED.move_to_end(key)
+    return hit
+
+
+_SOLVED: OrderedDict[tuple, IKResult] = OrderedDict()
+
+
+def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z: float,
+           jaw: float | None) -> IKResult:
+    """`solve` without the memo."""
     j1x, j1y = m.ARM_J1[0], m.ARM_J1[1]
     heading = math.atan2(y - j1y, x - j1x)
     dist = math.hypot(x - j1x, y - j1y)

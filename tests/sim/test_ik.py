@@ -111,3 +111,20 @@ def test_named_configurations_within_limits():
         pos, _ = ik.forward(configs[f"platform_{short}"])
         assert pos[:2] == pytest.approx((sx, sy), abs=1e-6)
         assert pos[2] < ik.forward(configs[f"pre_platform_{short}"])[0][2]
+
+
+def test_solve_memo_is_keyed_by_the_exact_arguments():
+    """A kept answer is the one a fresh solve gives, for the very same bits only: one ulp
+    away, -0.0 for 0.0 or another argument is solved again."""
+    rng = np.random.default_rng(11)
+    ik._SOLVED.clear()
+    for x, y, z, yaw in rng.uniform((-0.3, -0.3, 0.0, -3.0), (0.5, 0.3, 0.4, 3.0), (200, 4)):
+        args = (float(x), float(y), float(z), float(yaw), None, 0.05, 0.04)
+        first = ik.solve(*args)
+        assert ik.solve(*args) is first and first == ik._solve(*args)
+        near = ik.solve(math.nextafter(args[0], 1.0), *args[1:])
+        assert near is not first and near == ik._solve(math.nextafter(args[0], 1.0), *args[1:])
+    zero = ik.solve(0.3, 0.0, 0.1, 0.0)
+    assert ik.solve(0.3, 0.0, 0.1, -0.0) is not zero
+    assert ik.solve(0.3, 0.0, 0.1, 0.0, None, 0.0, 0.03) is not zero
+    assert len(ik._SOLVED) <= ik.SOLVE_MEMO
