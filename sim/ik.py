@@ -191,15 +191,13 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     points in the same 1 mm steps on every episode that staged the object alike).
     """
     key = tuple(map(_bits, (x, y, z, yaw, pitch, min_z, jaw)))
-    hit = _SOLVED.get(key)
-    if hit is None:
-        hit = _solve(x, y, z, yaw, pitch, min_z, jaw)
-        _SOLVED[key] = hit
-        if len(_SOLVED) > SOLVE_MEMO:
-            _SOLVED.popitem(last=False)
-    else:
+    if key in _SOLVED:
         _SOLVED.move_to_end(key)
-    return hit
+        return _SOLVED[key]
+    _SOLVED[key] = answer = _solve(x, y, z, yaw, pitch, min_z, jaw)
+    if len(_SOLVED) > SOLVE_MEMO:
+        _SOLVED.popitem(last=False)
+    return answer
 
 
 _SOLVED: OrderedDict[tuple, IKResult] = OrderedDict()

@@ -131,24 +131,29 @@ def _stepped_run(monkeypatch, one_step: bool, setup) -> tuple:
             return (w.state_hash(), w.steps, w.base.distance_m, w.base.status, ticks)
 
 
+def _drive_to_s3(w: World, blocked: bool) -> None:
+    """Command a drive to S3; `blocked`: with an obstacle half way along its path."""
+    from sim import scene
+
+    if blocked:
+        w.base.command_place("S3")
+        mx, my = w.base.path[len(w.base.path) // 2]
+        w.base.stop()
+        w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+    w.base.command_place("S3")
+
+
 @pytest.mark.parametrize("case", ["free", "blocked", "collision"])
 def test_running_ahead_is_stepping_one_step_at_a_time(monkeypatch, case):
     """The stepped law run ahead gives bit for bit the states, times, distance and status
     that one advance() per law update gives: on a free route, against an obstacle on the path
     (the laser stops it: BLOCKED) and a velocity move into a table (each colliding step
     is undone, the move ends DONE where the table stopped it)."""
-    from sim import scene
-
     def setup(w: World) -> None:
         if case == "collision":
             w.base.command_velocity(0.4, 0.0, 0.0, 30.0)
-            return
-        if case == "blocked":
-            w.base.command_place("S3")
-            mx, my = w.base.path[len(w.base.path) // 2]
-            w.base.stop()
-            w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
-        w.base.command_place("S3")
+        else:
+            _drive_to_s3(w, case == "blocked")
 
     ahead = _stepped_run(monkeypatch, False, setup)
     steps = _stepped_run(monkeypatch, True, setup)
@@ -168,18 +173,11 @@ def test_the_20_hz_stepped_law_ends_where_the_240_hz_law_ends(monkeypatch, case)
     """Kinematic mode steps the law of a drive at 20 Hz where it has no track: the same end
     (status, goal pose within the controller's tolerances, sim time and distance within
     3 %) as the law updated on every 1/240 s step (`World.step`)."""
-    from sim import scene
-
     monkeypatch.setattr(bc.BaseController, "_trackable", lambda self: False)
     ends = []
     for jump in (True, False):
         with World(mode="kinematic", seed=2) as w:
-            if case == "blocked":
-                w.base.command_place("S3")
-                mx, my = w.base.path[len(w.base.path) // 2]
-                w.base.stop()
-                w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
-            w.base.command_place("S3")
+            _drive_to_s3(w, case == "blocked")
             _ticks_until_idle(w, jump=jump, cap=20_000)
             ends.append((w.robot.base_pose(), w.time, w.base.distance_m, w.base.status))
     (pose_a, time_a, dist_a, st_a), (pose_b, time_b, dist_b, st_b) = ends
