@@ -174,8 +174,38 @@ def paired_bootstrap(diffs: Sequence[float], key: str, resamples: int = 10_000,
     le = (int(np.sum(means <= 0.0)) + 1) / (resamples + 1)
     ge = (int(np.sum(means >= 0.0)) + 1) / (resamples + 1)
     p = min(1.0, 2.0 * min(le, ge))
-    check = float(stats.wilcoxon(d).pvalue) if np.any(d != 0) else 1.0
+    check = wilcoxon_p(d) if np.any(d != 0) else 1.0
     return PairedResult("bootstrap", n, mean, float(low), float(high), p, check_p=check)
+
+
+PERMUTATION_MAX_N = 13  # scipy's wilcoxon (method "auto") runs an exact sign-flip test up to this
+
+
+def wilcoxon_p(d: np.ndarray) -> float:
+    """The two-sided p-value of `scipy.stats.wilcoxon(d)` (method "auto"). Where scipy
+    would run its exact permutation test (ties or zeros among at most 13 differences:
+    all 2^n sign flips, the signed-rank statistic of each computed one flip at a time),
+    the same null distribution is enumerated in one array and compared the way
+    `scipy.stats.permutation_test` compares it, giving the same value."""
+    from scipy import stats
+
+    nonzero = d[d != 0]
+    magnitudes = np.abs(nonzero)
+    ties = len(np.unique(magnitudes)) < len(magnitudes)
+    if len(d) > PERMUTATION_MAX_N or not (ties or len(nonzero) < len(d)):
+        return float(stats.wilcoxon(d).pvalue)
+    ranks = stats.rankdata(magnitudes, method="average")
+    observed = float(ranks[nonzero > 0].sum())
+    # every sign pattern of the nonzero differences (a zero flipped is still zero: each
+    # pattern stands for 2^zeros flips, which divides out of the shares)
+    k = len(nonzero)
+    signs = (np.arange(1 << k)[:, None] >> np.arange(k)[None, :]) & 1
+    null = signs @ ranks
+    gamma = abs(np.finfo(float).eps * 100 * observed)
+    total = float(1 << k)
+    less = np.count_nonzero(null <= observed + gamma) / total
+    greater = np.count_nonzero(null >= observed - gamma) / total
+    return float(np.clip(min(less, greater) * 2, 0.0, 1.0))
 
 
 def holm(pvalues: Sequence[float]) -> list[float]:

@@ -125,3 +125,28 @@ def test_holm_runs_over_the_strategy_pairs_of_a_profile():
     assert len(tests) == 3  # a-b, a-c, b-c
     raw = [report.decision_p(t.result) for t in tests]
     assert [t.p_holm for t in tests] == pytest.approx(holm(raw))
+
+
+def test_wilcoxon_p_is_scipys_value_without_its_slow_permutation_test(monkeypatch):
+    """Small samples with ties or zeros (scipy's exact sign-flip test) and others (scipy
+    itself): the same p-value as scipy.stats.wilcoxon; the enumeration never calls it."""
+    from scipy import stats as sp
+
+    from agent.bench import stats as bench_stats
+
+    samples = [np.array(d, dtype=float) for d in (
+        [1, 1, 2, -3, 0, 2.5, -1, 4, 4], [0.5, -0.5, 0.5, 1, 0, 0], [3, 3, 3, -1],
+        [-2, -2, -1, -7, 0, -1, -3, -3, -4, -4, -5, -6, 0.25],
+        [1.25, -0.5, 2.0, 3.5, -4.0],  # no ties, no zeros: scipy's exact test
+        list(range(1, 16)),  # longer than 13: scipy's own
+    )]
+    expected = [float(sp.wilcoxon(d).pvalue) for d in samples]
+    real = sp.wilcoxon
+
+    def no_permutations(d, *args, **kwargs):
+        zeros_or_ties = np.any(d == 0) or len(np.unique(np.abs(d))) < len(d)
+        assert not (len(d) <= 13 and zeros_or_ties), "enumerated, not scipy's test"
+        return real(d, *args, **kwargs)
+
+    monkeypatch.setattr(sp, "wilcoxon", no_permutations)
+    assert [bench_stats.wilcoxon_p(d) for d in samples] == expected
