@@ -152,7 +152,6 @@ def paired_bootstrap(diffs: Sequence[float], key: str, resamples: int = 10_000,
     resampled with replacement, `resamples` times, Generator seeded from `key`) and the
     two-sided bootstrap p-value 2 min(P*(mean <= 0), P*(mean >= 0)), each share counted
     as (k + 1) / (resamples + 1)."""
-    from scipy import stats
 
     d = np.asarray(diffs, dtype=float)
     n = len(d)
