@@ -55,6 +55,20 @@
   =>
   (modify ?t (state ACHIEVED) (achieved-by ?o)))
 
+(defrule task-goal-undone
+  "The object that achieved a task goal is believed elsewhere now: the goal is OPEN again."
+  ;; The agent took it away (the planner was free to use it for another goal of its type:
+  ;; an R20 the task put on S7 carried to S5 while an R20 to S7 was wanted), or saw it
+  ;; elsewhere. Not when it is only unseen (LOST): that is the search's business.
+  (declare (salience ?*SALIENCE-TASK-PROGRESS*))
+  ?t <- (task-goal (state ACHIEVED) (place ?l) (achieved-by ?o&~nil))
+  (not (wm-fact (predicate on) (args ?o ?l)))
+  (or (wm-fact (predicate on) (args ?o ?))
+      (wm-fact (predicate stored) (args ?o ?))
+      (wm-fact (predicate holding) (args ? ?o)))
+  =>
+  (modify ?t (state OPEN) (achieved-by nil) (assigned nil)))
+
 (defrule task-goal-unassign-unusable
   "A task goal assigned to a LOST or GIVEN-UP object is free for another instance."
   (declare (salience ?*SALIENCE-TASK-GOAL-RELEASE*))

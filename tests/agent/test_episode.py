@@ -138,6 +138,19 @@ def test_a_grasp_that_closes_on_nothing_looks_again_before_the_next() -> None:
     assert summary.failed_actions <= 3
 
 
+@pytest.mark.parametrize("strategy", ["replan-on-failure", "rules-only"])
+def test_an_object_the_task_put_on_its_goal_table_stays_there(strategy: str) -> None:
+    # A random task: an R20 on S2 and one on S7, goals an R20 on S5 and one on S7. The S7
+    # goal was achieved at the start by the R20 already there; the plan then carried that
+    # R20 to S5 and the S7 goal stayed believed achieved: PARTIAL 5 / 6 for every strategy.
+    spec = ("BTT<initialsituation(<S2,R20><S3,(S40_40_G,S40_40_B)><S4,M30><S5,M30><S7,R20>);"
+            "goalsituation(<S1,M30><S4,S40_40_G><S5,R20><S6,S40_40_B><S7,(R20,M30)>)>")
+    summary = run_episode(EpisodeConfig(task=spec, strategy=strategy, seed=0,
+                                        mode="kinematic"))
+    assert summary.status == "COMPLETED", summary.message
+    assert summary.goals_achieved == summary.goals_total == 6
+
+
 def test_two_goals_of_one_kind_at_one_place_each_keep_their_instance() -> None:
     # formats.txt: two R20 to S4. rules-only assigns each goal an instance; the first one
     # placed achieved the goal assigned to the other (still on the platform), whose goal
