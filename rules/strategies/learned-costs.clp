@@ -4,8 +4,12 @@
 ;;; cost-model expected (strategies.yaml), the planner expansion (agent/kb/expansion.py)
 ;;; hands those counts to the problem generator (planning/problem.py: expected_costs),
 ;;; which prices a move into a place by its posterior failure rate (Beta prior):
-;;; path / (1 - p) scaled to the prior, plus failure-cost per expected failure. The
-;;; planner then avoids visiting failure-prone places more often than it must. Failures
+;;; path / (1 - p) scaled to the prior, plus failure-cost per expected failure, and the
+;;; use of an instance for a goal by the failure rates of picking it at its table and
+;;; putting it down at the goal (planning/problem.py: serve_costs; they count where a type
+;;; has extra instances, so the planner chooses which serves). The planner then avoids
+;;; visiting failure-prone places more often than it must, and grasping at tables whose
+;;; grasps fail when another instance stands elsewhere. Failures
 ;;; are handled by the file loaded before this one (replan-on-failure.clp, or
 ;;; revalidate-suffix.clp in the hybrid). This file only records, for the trace, what
 ;;; experience each plan is made with.
