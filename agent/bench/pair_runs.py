@@ -33,8 +33,11 @@ def _rows(spec: str) -> tuple[str, dict[tuple[str, str, str], Row]]:
     file = Path(path)
     if file.is_dir():
         file = file / "results.csv"
-    with file.open(encoding="utf-8", newline="") as fh:
-        rows = [r for r in csv.DictReader(fh) if not strategy or r["strategy"] == strategy]
+    try:
+        with file.open(encoding="utf-8", newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if not strategy or r["strategy"] == strategy]
+    except OSError as exc:
+        raise SystemExit(f"{file}: {exc.strerror}") from None
     if not rows:
         raise SystemExit(f"{spec}: no rows")
     names = sorted({r["strategy"] for r in rows})
