@@ -122,8 +122,7 @@
 ;;; plan-action is EXECUTION-FAILED only until the strategy's rules move it on, so a
 ;;; perceived fact asserted by a later perception never meets it here again.
 (defrule monitor-pick-failed-perception-stale
-  "A pick lost its object, did not find it or closed on nothing: what perception saw on
-  that table is stale."
+  "A pick lost its object, did not find it or closed on nothing: the table's sighting is stale."
   ;; The object slipped back onto the table (or off it) somewhere else than perceived, or was
   ;; not where the last perception put it: a pick there needs a fresh perception (the planner
   ;; plans one; revalidate-suffix's PERCEIVE repair splices one in). Without this, every
