@@ -96,33 +96,43 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
         return turns_of[j]
 
     free_rows = free_c.tolist()
-    dist = {(0, 0): 0.0}
-    prev: dict[tuple[int, int], tuple[int, int]] = {}
-    heap = [(0.0, 0, 0)]
+    # Dijkstra over the states s = i * n_c + j (point i, candidate j): the heap's (d, s)
+    # order is its (d, i, j) order.
+    goal_state = (n - 1) * n_c + 1
+    dist = [math.inf] * (n * n_c)
+    dist[0] = 0.0
+    prev = [-1] * (n * n_c)
+    heap = [(0.0, 0)]
+    pop, push = heapq.heappop, heapq.heappush
     while heap:
-        d, i, j = heapq.heappop(heap)
-        if d > dist.get((i, j), math.inf):
+        d, state = pop(heap)
+        if d > dist[state]:
             continue
-        if i == n - 1 and j == 1:
+        if state == goal_state:
             break
-        steps = []
+        i, j = divmod(state, n_c)
         if i + 1 < n and free_rows[i + 1][j]:
-            steps.append((i + 1, j, 0.0))
+            nxt = state + n_c
+            if d < dist[nxt] - 1e-12:
+                dist[nxt] = d
+                prev[nxt] = state
+                push(heap, (d, nxt))
         row = free_rows[i]
+        base = state - j
         for k, cost, swept in turns(j):
             if row[k] and swept[i]:
-                steps.append((i, k, cost))
-        for ni, nk, cost in steps:
-            nd = d + cost
-            if nd < dist.get((ni, nk), math.inf) - 1e-12:
-                dist[(ni, nk)] = nd
-                prev[(ni, nk)] = (i, j)
-                heapq.heappush(heap, (nd, ni, nk))
-    if (n - 1, 1) not in dist:
+                nd = d + cost
+                nxt = base + k
+                if nd < dist[nxt] - 1e-12:
+                    dist[nxt] = nd
+                    prev[nxt] = state
+                    push(heap, (nd, nxt))
+    if dist[goal_state] == math.inf:
         return None
-    chain = [(n - 1, 1)]
-    while chain[-1] in prev:
+    chain = [goal_state]
+    while prev[chain[-1]] >= 0:
         chain.append(prev[chain[-1]])
+    chain = [divmod(state, n_c) for state in chain]
     result = [cand[0]] * n
     for i, j in reversed(chain):
         result[i] = cand[j]

@@ -42,15 +42,16 @@ class PlatformMonitor:
     def __init__(self, world) -> None:
         self.world = world
 
-    def slot_of(self, name: str) -> str | None:
-        """The slot an object rests on, or None."""
+    def slot_of(self, name: str, base: tuple[float, float, float] | None = None) -> str | None:
+        """The slot an object rests on, or None (`base`: the base pose, when the caller
+        has it)."""
         if name == self.world.gripper.holding:
             return None
         pos = self.world.body_position(self.world.objects[name].body)
-        bx, by, _ = self.world.robot.world_to_base(pos[0], pos[1])
         top = m.slot_height()
         if not top - 0.01 < pos[2] < top + 0.08:
             return None
+        bx, by, _ = self.world.robot.world_to_base(pos[0], pos[1], pose=base)
         for slot in SLOTS:
             sx, sy = m.SLOT_XY[slot]
             if abs(bx - sx) <= m.SLOT_HALF[0] and abs(by - sy) <= m.SLOT_HALF[1]:
@@ -60,8 +61,9 @@ class PlatformMonitor:
     def contents(self) -> dict[str, str | None]:
         """Slot -> name of the object resting on it (None if free)."""
         out: dict[str, str | None] = dict.fromkeys(SLOTS)
+        base = self.world.robot.base_pose()
         for name in sorted(self.world.objects):
-            slot = self.slot_of(name)
+            slot = self.slot_of(name, base)
             if slot is not None and out[slot] is None:
                 out[slot] = name
         return out

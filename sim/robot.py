@@ -111,9 +111,10 @@ class Robot:
         c, s = math.cos(th), math.sin(th)
         return (x + c * bx - s * by, y + s * bx + c * by, bz)
 
-    def world_to_base(self, wx: float, wy: float, wz: float = 0.0) -> tuple[float, float, float]:
-        """A world point in the base frame."""
-        x, y, th = self.base_pose()
+    def world_to_base(self, wx: float, wy: float, wz: float = 0.0,
+                      pose: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
+        """A world point in the base frame (`pose`: the base pose, when the caller has it)."""
+        x, y, th = self.base_pose() if pose is None else pose
         c, s = math.cos(th), math.sin(th)
         dx, dy = wx - x, wy - y
         return (c * dx + s * dy, -s * dx + c * dy, wz)
