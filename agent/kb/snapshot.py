@@ -89,12 +89,8 @@ def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
     taken = {s for o, s in stored.items() if o in given_up}
     taken |= {s for (s,) in by_pred.get("occupied", []) if s not in stored.values()}
     keep = {o for o in stored if o not in given_up} | ({holding} if holding else set())
-    # An object that achieved a task goal stays where it is: the planner does not get it
-    # (it took an R20 the task had put on its goal table for another R20 goal; core
-    # task.clp's task-goal-undone reopens a goal whose object was moved all the same).
-    done = {str(f["achieved-by"]) for f in gw.facts("task-goal") if f["state"] == "ACHIEVED"}
     objects = {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
-               if f["type"] == "object" and (str(f["name"]) not in unusable | done
+               if f["type"] == "object" and (str(f["name"]) not in unusable
                                               or str(f["name"]) in keep)}
     robot_at = next(loc for r, loc in by_pred.get("at", []) if r == ROBOT)
     goals: list[GoalSpec] = []
