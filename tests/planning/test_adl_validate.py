@@ -236,3 +236,24 @@ def test_a_quantifier_variable_shadows_an_outer_one():
                             " (:init (link a c) (q b) (link c b)) (:goal (r c)))", "s.pddl",
                             domain)
     assert replay(domain, problem, ()).valid
+
+
+def test_all_features_in_one_pair_solve_with_cost_the_sum_and_metric_beside_it(capsys):
+    from agent.cli.main import main
+    domain_path, problem_path = _files("combo")
+    assert main(["plan", "--domain", str(domain_path), "--problem", str(problem_path),
+                 "--time-limit", "8", "--json"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["status"] == "SOLVED" and out["valid"] and "Traceback" not in captured.err
+    dom = load_domain(domain_path)
+    prob = load_problem(problem_path, dom)
+    fixed = {"load": 1, "unload-all": 2, "open-gate": 5}
+    steps = [s.strip("()").split() for s in out["plan"]]
+    total = sum(fixed.get(name) or prob.fluents[("dist", *args[1:])] for name, *args in steps)
+    assert out["cost"] == total and out["metric"] == total + 10
+    plan = tuple(GroundAction(name, tuple(args)) for name, *args in steps)
+    assert replay(dom, prob, plan).cost == total
+    gates = [i for i, s in enumerate(plan) if s.name == "open-gate"]
+    broken = replay(dom, prob, plan[:gates[0]] + plan[gates[0] + 1:])
+    assert not broken.valid and "reachable" in broken.reason
