@@ -29,7 +29,6 @@ from planning.pddl_formula import Atom, conjuncts
 from planning.pddl_model import Problem
 from planning.plan import GroundAction
 
-CAPACITY_PRED = "free-slots"
 _ALLOWED_INIT = {"at", "gripper-is-free", "on", "free-slots", "succ"}
 
 
