@@ -17,9 +17,19 @@
 - `default`: `anytime` on the compact domain, `fast`: lama-first on the compact
   domain (one plan, lowest latency, for replanning inside the knowledge base).
 - `portfolio` (what `default` means for a user's own PDDL files, `plan --domain
-  --problem`): `chain-compact` and `wastar3-compact` at once, one process per core;
-  on the compact reformulation when the domain is the 2016 atwork model
-  (planning.reformulate), else on the files. `chain-compact`: lama-first's greedy
+  --problem`): `chain-compact`, `wastar3-compact` and `routing-compact` at once,
+  the Fast Downward searches one process per core, on one shared translation; on
+  the compact reformulation when the domain is the 2016 atwork model
+  (planning.reformulate), else on the files. `routing-compact` (planning.routing,
+  in this process) is a pickup-and-delivery local search that applies to compact
+  transport tasks with `on` goals only; elsewhere it is left out. On other domains
+  `chain-compact` runs as its `generic` stand-in `chain-explore` (fdss-2018-01's
+  type-based exploration first, then LAMA's bounded w-A* phases): at 6 s of CPU
+  it solved 4 first IPC problems lama-first did not (maintenance-sat14,
+  parking-sat14, recharging-robots-sat23, floortile-sat11) and lost none of the
+  ones lama-first solved (docs/measurements.md, session 4); `wastar3-compact`
+  solves the floortile ones that both greedy searches miss. The former pair
+  (without routing) stays as `portfolio-v2`. `chain-compact`: lama-first's greedy
   phase, a plus-one greedy phase, then lazy w-A* w = 5, 3, 2 over the plus-one
   heuristics, w = 3, 2 over the heuristics with the real costs (other plateaus:
   on problems where every plus-one search sat on one plan, these found a cheaper
@@ -89,6 +99,7 @@ class PlannerConfig:
     members: tuple[str, ...] = ()  # a portfolio: configurations run at once, best plan wins
     then: str | None = None  # portfolio members: config run next on the same core (bounded)
     native: str = ""  # an in-process search of this project instead of Fast Downward: "routing"
+    generic: str | None = None  # portfolio members: what runs instead on files not reformulated
 
     def search_string(self) -> str:
         """The search arguments as one line (for reports)."""
@@ -147,11 +158,18 @@ def wastar_2016(cost_type: str, w: int) -> tuple[str, ...]:
 
 BOUND_SLOT = "bound=infinity"  # in a `then` config's search: replaced by bound=COST
 
+# The first component of seq-sat-fdss-2018/2023 (fdss-2018-01): lama-first's heuristics in a
+# lazy search that alternates them with type-based exploration (a plateau escape).
+EXPLORE = ("lazy(alt([single(hff1),single(hff1,pref_only=true),single(hlm1),"
+           "single(hlm1,pref_only=true),type_based([hff1,g()])],boost=1000),"
+           "preferred=[hff1,hlm1],cost_type=one,reopen_closed=false,randomize_successors=true,"
+           "preferred_successors_first=false),")
+
 
 def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
                    repeat_last: bool = True, greedy: bool = True,
                    pass_bound: bool = True, bound_slot: bool = False,
-                   normal: tuple[int, ...] = ()) -> tuple[str, ...]:
+                   normal: tuple[int, ...] = (), explore: bool = False) -> tuple[str, ...]:
     """lama-first's greedy phase (unless not `greedy`), then lazy w-A* (plus-one heuristics)
     for each weight; `repeat_last` keeps searching with the last weight until the time
     limit. `pass_bound=False`: a plus-one greedy phase after the first, and no phase is
@@ -159,7 +177,8 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
     Downward still reports only plans cheaper than the best). `bound_slot`: the search
     takes an initial bound (`with_bound`), for a `then` config. `normal`: lazy w-A*
     phases with these weights over the heuristics with their real (normal) costs,
-    before the last weight's phase."""
+    before the last weight's phase. `explore`: the first phase is `EXPLORE` (fdss-2018-01)
+    instead of lama-first's greedy search."""
     plus = [f"lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w={w})" for w in weights]
     real = [f"lazy_wastar([hff,hlm],preferred=[hff,hlm],w={w})" for w in normal]
     phases = ",".join(plus[:-1] + real + plus[-1:])
@@ -168,6 +187,7 @@ def anytime_search(weights: tuple[int, ...] = (5, 4, 3, 2, 1),
     bound = ("" if pass_bound else ",pass_bound=false") + ("," + BOUND_SLOT if bound_slot else "")
     first = ("lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,"
              "reopen_closed=false)," if greedy else "")
+    first = EXPLORE if explore else first
     return (
         "--search",
         f"let(hlm1,eval_modify_costs({_LM},cost_type=one),"
@@ -241,7 +261,13 @@ def _registry() -> dict[str, PlannerConfig]:
                       "tail-compact bounded by its best cost",
                       anytime_search((5, 3, 2, 1), repeat_last=False, pass_bound=False,
                                      normal=(3, 2)),
-                      anytime=True, variant="compact", then="tail-compact"),
+                      anytime=True, variant="compact", then="tail-compact",
+                      generic="chain-explore"),
+        PlannerConfig("chain-explore", "fdss-2018-01 (lama-first's heuristics alternating with "
+                      "type-based exploration), then lazy w-A* w=5,3,2,1 (plus-one heuristics) "
+                      "bounded by the best cost, the last repeated: chain-compact's stand-in "
+                      "on files that are not the atwork domain",
+                      anytime_search((5, 3, 2, 1), explore=True), anytime=True),
         PlannerConfig("routing-compact", "pickup-and-delivery routing search (cheapest "
                       "insertion, then large-neighbourhood search) on the compact reformulation "
                       "of a 2016 atwork transport problem; in-process, user PDDL only",

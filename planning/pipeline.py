@@ -305,7 +305,8 @@ def plan_files(domain: Path, problem: Path, *, config: str | PlannerConfig = "de
 def _track(cfg: PlannerConfig, domain: Path, problem: Path, dom: Domain, prob: Problem,
            work: Path) -> Track | None:
     """A portfolio member; a compact-variant member plans the compact reformulation of an
-    atwork problem (planning.reformulate), any other member the user's files. A native
+    atwork problem (planning.reformulate), any other member the user's files (as its
+    `generic` stand-in when it names one). A native
     member (planning.routing) that does not fit the task is None (left out)."""
     if cfg.variant == "compact":
         task = compact_task(dom, prob)
@@ -323,6 +324,8 @@ def _track(cfg: PlannerConfig, domain: Path, problem: Path, dom: Domain, prob: P
                          f"{cfg.name} (compact reformulation)")
     if cfg.native:
         return None
+    if cfg.generic:
+        cfg = get_config(cfg.generic)
     return Track(cfg, domain, problem, dom, prob, label=cfg.name)
 
 

@@ -73,7 +73,7 @@ def test_default_on_other_domains_runs_both_members_on_the_users_files():
     result = plan_files(DATA / "briefcase-domain.pddl", DATA / "briefcase-problem.pddl",
                         time_limit_s=4)
     assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 7
-    assert result.config in ("portfolio: chain-compact", "portfolio: wastar3-compact")
+    assert result.config in ("portfolio: chain-explore", "portfolio: wastar3-compact")
 
 
 def test_a_member_that_stops_early_goes_on_bounded_by_its_best_cost(tmp_path):
