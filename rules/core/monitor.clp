@@ -119,6 +119,26 @@
   =>
   (belief-add occupied ?slot))
 
+;;; plan-action is EXECUTION-FAILED only until the strategy's rules move it on, so a
+;;; perceived fact asserted by a later perception never meets it here again.
+(defrule monitor-pick-failed-perception-stale
+  "A pick lost its object, did not find it or closed on nothing: the table's sighting is stale."
+  ;; The object slipped back onto the table (or off it) somewhere else than perceived, or was
+  ;; not where the last perception put it: a pick there needs a fresh perception (the planner
+  ;; plans one; revalidate-suffix's PERCEIVE repair splices one in). Without this, every
+  ;; replan picked again from the stale sighting, failed OBJECT_NOT_PERCEIVED at once and
+  ;; replanned the same plan until max-goals ended the task. GRASP_FAILED: perception's
+  ;; pose error (a fault profile's noise) was beyond the jaw's clearance; every strategy
+  ;; grasped the same remembered pose again (bench-5 task 1 seed 1, perception-high: 8
+  ;; GRASP_FAILED, FAILED 0 / 5); a new sighting draws a new estimate.
+  (declare (salience ?*SALIENCE-MONITOR*))
+  (plan-action (state EXECUTION-FAILED) (action-name pick|pick_stage|pick_insert)
+               (failure-reason GRASP_LOST|OBJECT_NOT_PERCEIVED|GRASP_FAILED)
+               (param-values $? ?l $?))
+  ?p <- (wm-fact (predicate perceived) (args ?l))
+  =>
+  (retract ?p))
+
 (defrule monitor-observation-done
   "Every monitor rule has seen the observation: retract it."
   (declare (salience ?*SALIENCE-MONITOR-DONE*))
