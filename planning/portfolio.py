@@ -179,6 +179,9 @@ def _run_native(track: Track, deadline: float) -> RunResult:
     counts = [f"n{k}" for k in range(req.capacity + 1)]
     found = solve(req, counts, deadline)
     plans = tuple(FoundPlan(actions, cost, t) for t, cost, actions in found)
+    if not plans and time.perf_counter() >= deadline:
+        return RunResult(PlanStatus.TIMEOUT, (), None, time.perf_counter() - start,
+                         "wall-clock limit reached before a first route", None, mode="native")
     status = PlanStatus.SOLVED if plans else PlanStatus.UNSOLVABLE
     return RunResult(status, plans, 0 if plans else 12, time.perf_counter() - start,
                      "" if plans else "no route fits the platform", None, mode="native")

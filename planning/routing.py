@@ -301,8 +301,8 @@ def solve(req: Requests, counts: list[str], deadline: float, seed: int = 0,
     found: list[tuple[float, int, tuple[GroundAction, ...]]] = []
     route = _Route(req)
     for r in rng.sample(range(len(req.moves)), len(req.moves)):
-        if not route.insert(r, rng):
-            return found
+        if not route.insert(r, rng) or time.perf_counter() > deadline:
+            return found  # no first route (a huge task at a short limit): no plan
     current, cost = route, route.cost()
     best, best_cost = route.copy(), cost
 

@@ -97,3 +97,11 @@ def test_the_default_portfolio_uses_the_route_on_user_atwork_files(tmp_path):
     alone = plan_files(MAIN, problem, config="routing-compact", time_limit_s=4)
     assert alone.valid and result.cost is not None and alone.cost is not None
     assert result.cost <= alone.cost
+
+
+def test_a_deadline_before_the_first_route_gives_no_plan_not_a_late_one(tmp_path):
+    problem = _files(tmp_path, random_world(12, seed=3))
+    *_, cprob = _compact(problem)
+    req = requests_of(cprob)
+    assert req is not None
+    assert solve(req, [f"n{k}" for k in range(4)], time.perf_counter() - 1) == []
