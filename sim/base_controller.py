@@ -8,7 +8,8 @@ direction of travel and turning to the goal heading on the last stretch; at the
 end a proportional fine alignment. Velocities and accelerations are bounded.
 Dynamic mode drives the virtual x / y / yaw joints with velocity motors of
 bounded force; kinematic mode integrates the pose, resets the joints and checks
-the footprint against walls, tables and obstacles every step.
+the footprint against walls, tables and obstacles at every update of the law: a
+drive's law at 20 Hz (`TRACK_STEPS`), shifts and velocity moves every step.
 A drive that starts too close to the arena backs off before it turns;
 `command_shift` moves the base a short straight offset exactly (pick's shuffles).
 """
