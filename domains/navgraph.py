@@ -93,17 +93,7 @@ class NavGraph:
 
     def segment_free(self, a: Point, b: Point) -> bool:
         """Whether the straight segment a-b stays in free cells (sampled at res/2)."""
-        res = self.grid.resolution
-        n = max(2, math.ceil(math.dist(a, b) / (res * 0.5)) + 1)
-        t = np.linspace(0.0, 1.0, n)
-        xs = a[0] + (b[0] - a[0]) * t
-        ys = a[1] + (b[1] - a[1]) * t
-        cols = np.floor((xs - self.grid.origin[0]) / res).astype(int)
-        rows = np.floor((ys - self.grid.origin[1]) / res).astype(int)
-        rmax, cmax = self.index.shape
-        if rows.min() < 0 or cols.min() < 0 or rows.max() >= rmax or cols.max() >= cmax:
-            return False
-        return bool(np.all(self.index[rows, cols] >= 0))
+        return bool(_segments_free(self, a, [b])[0])
 
 
 _GRAPHS: dict[tuple[str, float], NavGraph] = {}
@@ -184,7 +174,8 @@ PULL_BATCH = 16  # candidate segments from one anchor checked in one vectorised 
 
 
 def _segments_free(graph: NavGraph, a: Point, ends: list[Point]) -> np.ndarray:
-    """`segment_free(a, b)` for every b of `ends` at once (the same samples, bit for bit)."""
+    """For every b of `ends`: whether the segment a-b stays in free cells, sampled at res/2
+    (the samples `np.linspace` gives, bit for bit; a sample off the grid is not free)."""
     res = graph.grid.resolution
     counts = np.array([max(2, math.ceil(math.dist(a, b) / (res * 0.5)) + 1) for b in ends])
     starts = np.concatenate(([0], np.cumsum(counts)[:-1]))

@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import glob
 import json
+import math
 import random
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from domains import navgraph
@@ -71,6 +73,19 @@ def test_a_stale_or_broken_table_is_ignored(tmp_path, monkeypatch, spoil: str) -
     assert navgraph.path_lengths(arena) == computed
 
 
+def _segment_free_linspace(graph: navgraph.NavGraph, a, b) -> bool:
+    """The segment test as first written: np.linspace samples, one segment per call."""
+    res = graph.grid.resolution
+    n = max(2, math.ceil(math.dist(a, b) / (res * 0.5)) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    cols = np.floor((a[0] + (b[0] - a[0]) * t - graph.grid.origin[0]) / res).astype(int)
+    rows = np.floor((a[1] + (b[1] - a[1]) * t - graph.grid.origin[1]) / res).astype(int)
+    rmax, cmax = graph.index.shape
+    if rows.min() < 0 or cols.min() < 0 or rows.max() >= rmax or cols.max() >= cmax:
+        return False
+    return bool(np.all(graph.index[rows, cols] >= 0))
+
+
 def _pull_one_at_a_time(graph: navgraph.NavGraph, points: list) -> list:
     """The string pulling as first written: one segment test per path point."""
     if len(points) <= 2:
@@ -78,7 +93,7 @@ def _pull_one_at_a_time(graph: navgraph.NavGraph, points: list) -> list:
     out = [points[0]]
     anchor, last_ok = 0, 1
     for j in range(2, len(points)):
-        if graph.segment_free(points[anchor], points[j]):
+        if _segment_free_linspace(graph, points[anchor], points[j]):
             last_ok = j
         else:
             out.append(points[last_ok])
@@ -104,3 +119,20 @@ def test_batched_pulling_equals_one_segment_at_a_time() -> None:
             compared += 1
             assert navgraph._pull(graph, raw) == _pull_one_at_a_time(graph, raw)
     assert compared > 100
+
+
+def test_segment_test_equals_the_linspace_samples() -> None:
+    arena = load_arena()
+    graph = navgraph.nav_graph(arena)
+    x0, y0, x1, y1 = arena.bounds
+    rng = random.Random(3)
+    verdicts = set()
+    for _ in range(2000):  # some segments leave the grid: not free
+        a = (rng.uniform(x0 - 1, x1 + 1), rng.uniform(y0 - 1, y1 + 1))
+        b = (rng.uniform(x0 - 1, x1 + 1), rng.uniform(y0 - 1, y1 + 1))
+        if rng.random() < 0.5:  # short segments are mostly free
+            b = (a[0] + (b[0] - a[0]) * 0.05, a[1] + (b[1] - a[1]) * 0.05)
+        expected = _segment_free_linspace(graph, a, b)
+        assert graph.segment_free(a, b) == expected
+        verdicts.add(expected)
+    assert verdicts == {True, False}
