@@ -110,6 +110,17 @@ def install(hold: bool = False) -> None:
         _fork_hooks = True
 
 
+def settle() -> None:
+    """The command has returned and its outcome stands: from here on SIGINT and SIGTERM
+    are ignored (main thread only). SIG_IGN is what Python's shutdown leaves in place; a
+    Python handler it replaces by the default action, so a signal while the interpreter
+    shuts down would end the process by the signal instead of with the command's code."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    for signum in SIGNALS:
+        signal.signal(signum, signal.SIG_IGN)
+
+
 def pending() -> int | None:
     """The first signal recorded but not raised yet, or None."""
     return _pending[0] if _pending else None

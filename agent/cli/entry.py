@@ -26,4 +26,7 @@ def main() -> int:
     interrupts.install(hold=True)
     from agent.cli.main import main as cli_main
 
-    return cli_main()
+    try:
+        return cli_main()
+    finally:
+        interrupts.settle()  # the outcome stands, through Python's shutdown too

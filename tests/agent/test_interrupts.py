@@ -202,3 +202,26 @@ def test_sigint_to_bench_strategies_keeps_finished_episodes(tmp_path: Path) -> N
     assert "INCOMPLETE: interrupted after" in summary
     rows = (out / "results.csv").read_text(encoding="utf-8").strip().splitlines()
     assert 2 <= len(rows) <= 4  # the header and the finished episodes, not all four
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_after_the_command_returned_leaves_its_exit_code(signum: int) -> None:
+    """The console script's main has returned (the command's outcome stands): a signal
+    then, even late in Python's shutdown (after it disabled its signal handling, when
+    module globals are torn down), changes neither the exit code nor stderr."""
+    script = ("import os, sys\n"
+              "from agent.cli.entry import main\n"
+              "class LateSignal:\n"
+              "    def __del__(self):\n"
+              f"        os.kill(os.getpid(), {int(signum)})\n"
+              "late = LateSignal()  # deleted while the interpreter finalises its modules\n"
+              "sys.argv = ['youbot-agent', 'parse-task', 'BTT<initialsituation(<S1,M20>);"
+              "goalsituation(<S2,M20>)>']\n"
+              "code = main()\n"
+              f"os.kill(os.getpid(), {int(signum)})  # and one while still running\n"
+              "sys.exit(code)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    assert "M20" in done.stdout
