@@ -39,7 +39,7 @@ from agent.fault_record import FaultRecord
 from agent.kb.executive import Executive, task_done
 from agent.kb.gateway import RuleRuntimeError
 from agent.kb.observe import gripper_observation, location_observation, platform_observation
-from agent.kb.snapshot import planning_world
+from agent.kb.snapshot import lost_objects, read_rows, world_of
 from agent.referee import Referee, btt_level
 from agent.run_folder import RunFolder
 from agent.trace import TraceWriter
@@ -364,31 +364,25 @@ class Episode:
     # ---- sense ----
     def _sense(self, outcome: Any) -> list[Observation]:
         """The skill's readings as observations, mapped onto the beliefs after its effects."""
-        beliefs, _ = planning_world(self.executive.gateway)
+        rows = read_rows(self.executive.gateway)
+        beliefs, _ = world_of(rows)
         obs = outcome.observations
         observations: list[Observation] = []
         lost: dict[str, str] | None = None
         if obs.objects_at is not None and obs.location is not None:
-            lost = self._lost()
+            lost = lost_objects(rows)
             observations.append(location_observation(
                 beliefs, obs.location, [seen.type for seen in obs.objects_at], lost))
         if beliefs.stored or any(obs.platform.values()):
             observations.append(platform_observation(beliefs, obs.platform))
         if beliefs.holding is not None or obs.holding is not None:
             if lost is None and obs.holding is not None:
-                lost = self._lost()
+                lost = lost_objects(rows)
             observations.append(gripper_observation(beliefs, obs.holding, obs.location, lost))
         for observation in observations:
             self._emit("observation", obs_kind=observation.kind, location=observation.location,
                        objects=list(observation.objects))
         return observations
-
-    def _lost(self) -> dict[str, str]:
-        """The LOST instances and their types (they have no location in the beliefs)."""
-        gw = self.executive.gateway
-        names = {str(f["name"]) for f in gw.facts("object-status") if str(f["status"]) == "LOST"}
-        return {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
-                if str(f["name"]) in names}
 
     # ---- ground truth ----
     def goals_achieved(self) -> tuple[int, int]:

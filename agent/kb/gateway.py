@@ -53,6 +53,13 @@ PYTHON_FUNCTIONS: dict[str, str] = {
                     "domain-* facts; \"\" if valid, else why not (agent/kb/suffix.py)",
 }
 
+# name -> what it reads: CLIPS deffunctions the Python side defines itself (each from the
+# module that reads its answer, on first use, once the templates are loaded; `Gateway.query`).
+# Reserved like PYTHON_FUNCTIONS, so no rule file may define them.
+QUERY_FUNCTIONS: dict[str, str] = {
+    "kb-belief-rows": "agent/kb/snapshot.py: the facts planning_world reads, as one string",
+}
+
 _ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")
 _CAPTURED = ("stdout", "stderr", "stdwrn")
 _WATCH_PREFIXES = ("==> f-", "<== f-", "FIRE ")
@@ -178,9 +185,13 @@ class Gateway:
         self._t0 = time.monotonic()
         self.loaded: list[Path] = []
         self.constructs = ConstructIndex()
+        self._queries: dict[str, clips.Function] = {}
         for name in PYTHON_FUNCTIONS:
             self.constructs.add_reserved("deffunction", name, "agent/kb/gateway.py "
                                          "(a Python function)")
+        for name in QUERY_FUNCTIONS:
+            self.constructs.add_reserved("deffunction", name, "agent/kb/gateway.py "
+                                         "(a query the Python side defines)")
         defaults: dict[str, Callable[..., Any]] = {
             "next-id": self.next_id,
             "log-info": lambda *parts: logging.getLogger("agent.rules").info(
@@ -319,6 +330,28 @@ class Gateway:
         want = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
         want = {k: tuple(v) if isinstance(v, list) else v for k, v in want.items()}
         return [f for f in self.facts(template) if all(f[k] == v for k, v in want.items())]
+
+    def query(self, name: str, source: str) -> Any:
+        """Call the query deffunction `name` (declared in `QUERY_FUNCTIONS`) without
+        arguments and return its value; `source` is its `(deffunction ...)` text, built
+        the first time. One call crosses into CLIPS once, however many facts it reads
+        (a slot read through clipspy costs a crossing and a Python object each)."""
+        function = self._queries.get(name)
+        if function is None:
+            if name not in QUERY_FUNCTIONS:
+                raise RulesError(f"({name}) is not a declared query; declared: "
+                                 f"{sorted(QUERY_FUNCTIONS)}")
+            self._router.take_errors()
+            try:
+                self.env.build(source)
+            except clips.CLIPSError as exc:
+                detail = " ".join(e.strip() for e in self._router.take_errors()) or str(exc)
+                raise RulesError(f"cannot define query {name}: {detail}") from None
+            function = self._queries[name] = self.env.find_function(name)
+        try:
+            return function()
+        except clips.CLIPSError as exc:
+            raise RulesError(f"query {name} failed: {exc}") from None
 
     # ---- running ----
     def run(self, limit: int | None = None) -> int:

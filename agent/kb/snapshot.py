@@ -4,7 +4,9 @@
 - `assert_world(gw, world, costs)`: objects, atoms (wm-facts), task goals, path lengths.
 - `planning_world(gw)`: the beliefs as a `WorldState` for `plan_world`, leaving out
   objects that are LOST or GIVEN-UP (unless held or staged); goals are the OPEN task
-  goals, returned with their task-goal ids in the same order.
+  goals, returned with their task-goal ids in the same order. It reads the facts with
+  ONE query into CLIPS (`read_rows`; the slot-by-slot `read_rows_plain` is its
+  reference and its fallback): a snapshot is taken after every skill.
 - `dump(gw)` / `restore(gw, data)`: every fact as JSON-ready data and back; a
   restored dump dumps to the same data.
 """
@@ -12,6 +14,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import clips
@@ -66,16 +69,111 @@ def assert_world(gw: Gateway, world: WorldState,
         gw.assert_fact("path-length", **{"from": a.lower()}, to=b.lower(), cost=cost)
 
 
+# ---- reading the beliefs ----
+@dataclass(frozen=True)
+class BeliefRows:
+    """The slots `planning_world` reads, every value as text, each template in fact order."""
+
+    atoms: tuple[tuple[str, tuple[str, ...]], ...]  # wm-fact: (predicate, args)
+    statuses: tuple[tuple[str, str], ...]  # object-status: (name, status)
+    objects: tuple[tuple[str, str, str], ...]  # domain-object: (name, type, kind)
+    goals: tuple[tuple[int, str, str, str, str, str], ...]  # task-goal: (id, state,
+    #                                                  object-type, place, into, obj)
+
+
+# One crossing into CLIPS for all of them: every fact's slots as one string (fields
+# separated by single spaces, each template's rows after their count; a wm-fact's args
+# after theirs). `read_rows` checks that the text splits back into exactly these fields.
+_ROWS_QUERY = "kb-belief-rows"
+_ROWS_SOURCE = """(deffunction kb-belief-rows ()
+  "The slots agent/kb/snapshot.py planning_world reads, as one string."
+  (bind ?w (create$)) (bind ?nw 0)
+  (do-for-all-facts ((?f wm-fact)) TRUE
+    (bind ?w (create$ ?w ?f:predicate (length$ ?f:args) ?f:args)) (bind ?nw (+ ?nw 1)))
+  (bind ?s (create$)) (bind ?ns 0)
+  (do-for-all-facts ((?f object-status)) TRUE
+    (bind ?s (create$ ?s ?f:name ?f:status)) (bind ?ns (+ ?ns 1)))
+  (bind ?d (create$)) (bind ?nd 0)
+  (do-for-all-facts ((?f domain-object)) TRUE
+    (bind ?d (create$ ?d ?f:name ?f:type ?f:kind)) (bind ?nd (+ ?nd 1)))
+  (bind ?g (create$)) (bind ?ng 0)
+  (do-for-all-facts ((?f task-goal)) TRUE
+    (bind ?g (create$ ?g ?f:id ?f:state ?f:object-type ?f:place ?f:into ?f:obj))
+    (bind ?ng (+ ?ng 1)))
+  (bind ?o (create$ ?nw ?w ?ns ?s ?nd ?d ?ng ?g))
+  (str-cat (length$ ?o) " " (implode$ ?o)))"""
+_NOT_PLAIN = frozenset('"<[')  # a STRING, fact or instance address: printed unlike str()
+
+
+def _plain_field(token: str) -> bool:
+    """Whether `token` as printed by `implode$` is what `str()` of the slot value gives:
+    a symbol or an integer (a float may print differently; text, addresses do)."""
+    if token[0] in _NOT_PLAIN:
+        return False
+    return not (token[0] in "0123456789+-." and not token.lstrip("+-").isdigit())
+
+
+def read_rows(gw: Gateway) -> BeliefRows:
+    """The beliefs `planning_world` needs, read with one query; the plain slot-by-slot
+    reading (`read_rows_plain`) whenever the text could stand for other values (a field
+    with white space in it, a string, a float)."""
+    text = gw.query(_ROWS_QUERY, _ROWS_SOURCE)
+    count, _, body = text.partition(" ")
+    fields = body.split()
+    if len(fields) != int(count) or " ".join(fields) != body \
+            or not all(map(_plain_field, fields)):
+        return read_rows_plain(gw)
+    pos = 0
+
+    def take(n: int) -> list[str]:
+        nonlocal pos
+        out = fields[pos:pos + n]
+        pos += n
+        return out
+
+    atoms = []
+    for _ in range(int(take(1)[0])):
+        pred, k = take(2)
+        atoms.append((pred, tuple(take(int(k)))))
+    statuses = [tuple(take(2)) for _ in range(int(take(1)[0]))]
+    objects = [tuple(take(3)) for _ in range(int(take(1)[0]))]
+    goals = []
+    for _ in range(int(take(1)[0])):
+        ident, *rest = take(6)
+        if not ident.lstrip("+-").isdigit():
+            return read_rows_plain(gw)
+        goals.append((int(ident), *rest))
+    return BeliefRows(tuple(atoms), tuple(statuses), tuple(objects), tuple(goals))
+
+
+def read_rows_plain(gw: Gateway) -> BeliefRows:
+    """`read_rows` slot by slot through clipspy (the reference `read_rows` must equal)."""
+    return BeliefRows(
+        atoms=tuple((str(f["predicate"]), tuple(str(a) for a in f["args"]))
+                    for f in gw.facts("wm-fact")),
+        statuses=tuple((str(f["name"]), str(f["status"])) for f in gw.facts("object-status")),
+        objects=tuple((str(f["name"]), str(f["type"]), str(f["kind"]))
+                      for f in gw.facts("domain-object")),
+        goals=tuple((int(f["id"]), str(f["state"]), str(f["object-type"]), str(f["place"]),
+                     str(f["into"]), str(f["obj"])) for f in gw.facts("task-goal")),
+    )
+
+
 def beliefs(gw: Gateway) -> set[tuple[str, tuple[str, ...]]]:
     """Every believed atom as (predicate, args)."""
-    return {(str(f["predicate"]), tuple(str(a) for a in f["args"])) for f in gw.facts("wm-fact")}
+    return set(read_rows(gw).atoms)
 
 
 def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
     """The beliefs as a `WorldState` (goals: OPEN task goals) and those goals' task-goal ids."""
-    atoms = beliefs(gw)
-    unusable = {str(f["name"]) for f in gw.facts("object-status")}
-    given_up = {str(f["name"]) for f in gw.facts("object-status") if f["status"] == "GIVEN-UP"}
+    return world_of(read_rows(gw))
+
+
+def world_of(rows: BeliefRows) -> tuple[WorldState, list[int]]:
+    """`planning_world` of the rows read."""
+    atoms = set(rows.atoms)
+    unusable = {name for name, _status in rows.statuses}
+    given_up = {name for name, status in rows.statuses if status == "GIVEN-UP"}
     by_pred: dict[str, list[tuple[str, ...]]] = {}
     for pred, args in atoms:
         by_pred.setdefault(pred, []).append(args)
@@ -89,21 +187,20 @@ def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
     taken = {s for o, s in stored.items() if o in given_up}
     taken |= {s for (s,) in by_pred.get("occupied", []) if s not in stored.values()}
     keep = {o for o in stored if o not in given_up} | ({holding} if holding else set())
-    objects = {str(f["name"]): str(f["kind"]) for f in gw.facts("domain-object")
-               if f["type"] == "object" and (str(f["name"]) not in unusable
-                                              or str(f["name"]) in keep)}
+    objects = {name: kind for name, kind_of, kind in rows.objects
+               if kind_of == "object" and (name not in unusable or name in keep)}
     robot_at = next(loc for r, loc in by_pred.get("at", []) if r == ROBOT)
     goals: list[GoalSpec] = []
     ids: list[int] = []
-    for f in sorted(gw.facts("task-goal"), key=lambda f: f["id"]):
-        if f["state"] != "OPEN":
+    for ident, state, object_type, place, into, obj in sorted(rows.goals, key=lambda g: g[0]):
+        if state != "OPEN":
             continue
-        goals.append(GoalSpec(object_type=str(f["object-type"]), place=str(f["place"]),
-                              into=None if f["into"] == "nil" else str(f["into"]),
-                              obj=None if f["obj"] == "nil" else str(f["obj"])))
-        ids.append(int(f["id"]))
-    slots = tuple(str(f["name"]) for f in gw.facts("domain-object")
-                  if f["type"] == "robot-platform" and str(f["name"]) not in taken)
+        goals.append(GoalSpec(object_type=object_type, place=place,
+                              into=None if into == "nil" else into,
+                              obj=None if obj == "nil" else obj))
+        ids.append(ident)
+    slots = tuple(name for name, kind_of, _kind in rows.objects
+                  if kind_of == "robot-platform" and name not in taken)
     world = WorldState(
         robot_at=robot_at,
         objects=objects,
@@ -117,6 +214,12 @@ def planning_world(gw: Gateway) -> tuple[WorldState, list[int]]:
         slots=slots,
     )
     return world, ids
+
+
+def lost_objects(rows: BeliefRows) -> dict[str, str]:
+    """The LOST instances and their kinds (they have no location in the beliefs)."""
+    names = {name for name, status in rows.statuses if status == "LOST"}
+    return {name: kind for name, _type, kind in rows.objects if name in names}
 
 
 def path_costs(gw: Gateway) -> dict[tuple[str, str], float]:

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import json
 
-from kb_scenarios import TASK_2016
+import pytest
+from kb_scenarios import TASK_2016, scenario
 from scripted_skills import ScriptedSkills
 
 from agent.kb.executive import Executive
-from agent.kb.snapshot import beliefs, planning_world
+from agent.kb.snapshot import beliefs, planning_world, read_rows, read_rows_plain, world_of
+from domains.errors import RulesError
 from domains.skill_contract import SkillResult
 from domains.task_world import task_world
 from domains.taskspec import parse_task
@@ -80,3 +82,56 @@ def test_dump_reloads_to_the_same_beliefs_mid_episode() -> None:
     finals = {e["id"] for e in copy.events if e.get("state") == "FINAL"}
     assert len(finals) == 19
     assert len(skills.requests) == 5 + 13  # the 6th was answered directly above
+
+
+# ---- the one-query reading (read_rows) against the slot-by-slot reference ----
+def _rows_agree(gw) -> None:
+    fast, plain = read_rows(gw), read_rows_plain(gw)
+    assert fast == plain
+    world, ids = world_of(plain)
+    assert planning_world(gw) == (world, ids)
+    assert list(planning_world(gw)[0].on) == list(world.on)  # same order too
+
+
+@pytest.mark.parametrize(("strategy", "name"), [
+    ("replan-on-failure", "pick-fails-once"), ("rules-only", "lost-from-platform"),
+    ("give-up-after-k", "pick-always-fails"), ("revalidate-suffix", "lost-from-platform")])
+def test_one_query_reads_what_the_slot_by_slot_reading_reads(strategy: str, name: str) -> None:
+    ex = Executive(strategy, costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    skills = scenario(name)
+    checked = 0
+    for _ in range(200):
+        _rows_agree(ex.gateway)
+        checked += 1
+        requests = ex.step()
+        if not requests and (ex.status().done or not ex.status().pending):
+            break
+        for request in requests:
+            ex.report(skills.answer(request))
+            for obs in skills.observations.get(len(skills.requests), []):
+                ex.observe(obs)
+    assert checked > 10 and ex.status().done
+
+
+@pytest.mark.parametrize("odd", ['(sym-cat "a b")', '(sym-cat "")', '(sym-cat "2.5")',
+                                 '(sym-cat "\\"q")', '(sym-cat "x" (str-cat (format nil "%n")))',
+                                 '(sym-cat "[i]")', '(sym-cat "<Fact-1>")'])
+def test_odd_symbols_fall_back_to_the_slot_by_slot_reading(odd: str) -> None:
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    ex.start(parse_task(TASK_2016))
+    gw = ex.gateway
+    gw.env.eval(f'(assert (wm-fact (predicate perceived) (args {odd})))')
+    gw.env.eval(f'(assert (domain-object (name {odd}) (type location)))')
+    gw.env.eval(f'(assert (object-status (name {odd}) (status LOST)))')
+    _rows_agree(gw)
+    assert any(args == (str(gw.env.eval(odd)),) for _p, args in read_rows(gw).atoms)
+
+
+def test_the_query_name_is_reserved(tmp_path) -> None:
+    clash = tmp_path / "clash.clp"
+    clash.write_text('(deffunction kb-belief-rows () "mine" 1)\n', encoding="utf-8")
+    ex = Executive("replan-on-failure", costs=load_cost_table())
+    with pytest.raises(RulesError, match=r"kb-belief-rows is already defined at "
+                                         r"agent/kb/gateway\.py"):
+        ex.gateway.load([clash])
