@@ -11,7 +11,8 @@ Two ways to call it, same result type:
 - `driver`: `python fast-downward.py` with its own `--overall-time-limit` and
   `--overall-memory-limit`; needed for portfolios (`alias=` configs).
 Both run the search in a private temporary directory per call, in a new process
-group with CPU-time and address-space limits (`resource.setrlimit`), under our own
+group with CPU-time and address-space limits (`resource.prlimit` on the child right
+after it is spawned, so `subprocess` can vfork), under our own
 wall-clock timeout that kills the whole group. The directory is polled while the
 search runs, so every anytime plan (`plan.1`, `plan.2`, ...) gets the time it
 appeared. Exit codes follow the driver's table: 0 solved, 10/11/12 unsolvable (12:
@@ -42,6 +43,7 @@ import logging
 import os
 import re
 import resource
+import select
 import shutil
 import signal
 import subprocess
@@ -146,12 +148,46 @@ def locate_planner() -> Planner:
     return planner
 
 
-def _limits(cpu_s: int, memory_mb: int):
-    def apply() -> None:
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu_s, cpu_s + 1))
-        mem = memory_mb * 1024 * 1024
-        resource.setrlimit(resource.RLIMIT_AS, (mem, mem))
-    return apply
+def _limit(pid: int, cpu_s: int, memory_mb: int) -> None:
+    """Set the child's CPU-time and address-space limits (`prlimit`, right after it was
+    spawned: a `preexec_fn` would make `subprocess` fork this whole process, with its
+    physics and knowledge base, instead of vfork-ing it, ~3 ms more per planner call)."""
+    mem = memory_mb * 1024 * 1024
+    with contextlib.suppress(ProcessLookupError):  # gone already (it can only have exited)
+        resource.prlimit(pid, resource.RLIMIT_CPU, (cpu_s, cpu_s + 1))
+        resource.prlimit(pid, resource.RLIMIT_AS, (mem, mem))
+
+
+class _ExitWait:
+    """`wait(timeout_s)`: True once the child has exited (and is reaped). On Linux it
+    blocks on a pidfd, so the exit wakes it at once; elsewhere `Popen.wait` with a
+    timeout, which sleeps in steps while it polls."""
+
+    def __init__(self, proc: subprocess.Popen[bytes]) -> None:
+        self.proc = proc
+        self.pidfd: int | None = None
+        self.poller: select.poll | None = None
+        with contextlib.suppress(AttributeError, OSError):
+            self.pidfd = os.pidfd_open(proc.pid)
+            self.poller = select.poll()
+            self.poller.register(self.pidfd, select.POLLIN)
+
+    def wait(self, timeout_s: float) -> bool:
+        if self.poller is None:
+            try:
+                self.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                return False
+            return True
+        if not self.poller.poll(max(1, round(timeout_s * 1000))):
+            return False
+        self.proc.wait()
+        return True
+
+    def close(self) -> None:
+        if self.pidfd is not None:
+            os.close(self.pidfd)
+            self.pidfd = None
 
 
 def translate_in_process(domain: Path, problem: Path, sas_file: Path) -> tuple[int, str]:
@@ -183,28 +219,31 @@ def _watch(cmd: list[str], workdir: Path, log, stdin, wall_s: float, cpu_s: int,
     deadline = start + wall_s
     killed = False
     proc: subprocess.Popen[bytes] | None = None
+    waiter: _ExitWait | None = None
     try:
         # A signal inside fork/exec would leave a child nobody waits for: held until
         # `proc` is known, then raised (Ctrl-C kills the planner's group below).
         with interrupts.deferred():
             proc = subprocess.Popen(cmd, cwd=workdir, stdin=stdin, stdout=log,
-                                    stderr=subprocess.STDOUT, start_new_session=True,
-                                    preexec_fn=_limits(cpu_s, memory_mb))
+                                    stderr=subprocess.STDOUT, start_new_session=True)
+            _limit(proc.pid, cpu_s, memory_mb)
+        waiter = _ExitWait(proc)
         while True:
             interrupts.raise_pending()  # a signal recorded where it could not raise
-            try:
-                proc.wait(timeout=0.005)
+            if waiter.wait(0.005):
                 break
-            except subprocess.TimeoutExpired:
-                _collect(workdir, seen, start)
-                if time.perf_counter() > deadline:
-                    _kill_group(proc)
-                    killed = True
-                    break
+            _collect(workdir, seen, start)
+            if time.perf_counter() > deadline:
+                _kill_group(proc)
+                killed = True
+                break
     except BaseException:
         if proc is not None:
             _kill_group(proc)
         raise
+    finally:
+        if waiter is not None:
+            waiter.close()
     _collect(workdir, seen, start)
     return proc.returncode, killed, seen
 

@@ -123,3 +123,33 @@ def test_sweep_removes_folders_of_dead_runs(tmp_path):
     os.utime(old, (0, 0))
     removed = sweep_stale(tmp_path, force=True)
     assert set(removed) == {dead, old} and mine.exists() and not dead.exists()
+
+
+def test_the_child_runs_under_the_cpu_and_memory_limits(tmp_path):
+    # The limits are set on the child right after it is spawned (prlimit), so the child
+    # waits until it sees them; without them it would wait until the wall-clock kill.
+    import subprocess
+    import time
+
+    from planning.fd import _watch
+
+    check = ("while ! grep -Eq 'Max cpu time +7 +8 ' /proc/$$/limits || "
+             "! grep -Eq 'Max address space +314572800 +314572800 ' /proc/$$/limits; "
+             "do sleep 0.01; done; echo limited")
+    with open(tmp_path / "log", "w") as log:
+        code, killed, _seen = _watch(["sh", "-c", check], tmp_path, log, subprocess.DEVNULL,
+                                     20.0, 7, 300, time.perf_counter())
+    assert (code, killed) == (0, False)
+    assert (tmp_path / "log").read_text().strip() == "limited"
+
+
+def test_a_child_that_ignores_its_end_is_killed_at_the_wall_clock_limit(tmp_path):
+    import subprocess
+    import time
+
+    from planning.fd import _watch
+
+    with open(tmp_path / "log", "w") as log:
+        code, killed, _seen = _watch(["sh", "-c", "sleep 30"], tmp_path, log,
+                                     subprocess.DEVNULL, 0.3, 5, 300, time.perf_counter())
+    assert killed and code == -9
