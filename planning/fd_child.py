@@ -14,16 +14,36 @@ Imports nothing of the project, so the child starts in about 0.1 s.
 
 from __future__ import annotations
 
+import copy
 import os
 import sys
+
+_DEFAULTS: list[object] = []  # the translator's options for two placeholder files, parsed once
+
+
+def _set_options(domain: str, problem: str, sas_file: str) -> None:
+    """`options.set_options([domain, problem, "--sas-file", sas_file])` without building
+    the translator's argparse parser for every call (0.7 ms): the defaults parsed once,
+    copied, with the three paths set (a path argparse could read as an option is
+    parsed as before)."""
+    from fast_downward.translate import options
+
+    if any(p.startswith("-") for p in (domain, problem, sas_file)):
+        options.set_options([domain, problem, "--sas-file", sas_file])
+        return
+    if not _DEFAULTS:
+        _DEFAULTS.append(options.parse_args(["DOMAIN", "PROBLEM"]))
+    parsed = copy.copy(_DEFAULTS[0])
+    parsed.domain, parsed.problem, parsed.sas_file = domain, problem, sas_file
+    options.options = parsed
 
 
 def translate(domain: str, problem: str, sas_file: str) -> int:
     """Run the translator here, printing its log; the driver's exit code (0 on success)."""
     try:
         from fast_downward.translate import main as tmain
-        from fast_downward.translate import normalize, options, pddl_parser
-        options.set_options([domain, problem, "--sas-file", sas_file])
+        from fast_downward.translate import normalize, pddl_parser
+        _set_options(domain, problem, sas_file)
         task = pddl_parser.open(domain_filename=domain, problem_filename=problem)
         normalize.normalize(task)
         sas_task = tmain.pddl_to_sas(task)

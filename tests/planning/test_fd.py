@@ -153,3 +153,18 @@ def test_a_child_that_ignores_its_end_is_killed_at_the_wall_clock_limit(tmp_path
         code, killed, _seen = _watch(["sh", "-c", "sleep 30"], tmp_path, log,
                                      subprocess.DEVNULL, 0.3, 5, 300, time.perf_counter())
     assert killed and code == -9
+
+
+def test_translator_options_are_what_its_own_parser_gives(capsys):
+    from fast_downward.translate import options
+
+    from planning.fd_child import _set_options
+
+    for domain, problem, sas in (("/d/domain.pddl", "/p/problem.pddl", "/s/output.sas"),
+                                 ("d.pddl", "p.pddl", "out.sas")):
+        _set_options(domain, problem, sas)
+        ours = vars(options.options)
+        options.set_options([domain, problem, "--sas-file", sas])
+        assert ours == vars(options.options) and ours["problem"] == problem
+    with pytest.raises(SystemExit):  # a path the parser reads as an option: refused as before
+        _set_options("-d.pddl", "p.pddl", "out.sas")
