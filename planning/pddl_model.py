@@ -50,8 +50,18 @@ REQUIREMENTS = frozenset({
     ":continuous-effects", ":derived-predicates", ":timed-initial-literals",
     ":preferences", ":constraints", ":action-costs"})
 
-__all__ = ["Action", "Domain", "Problem", "UnsupportedPDDL", "load_domain", "load_problem",
-           "parse_domain", "parse_problem", "read_file"]
+__all__ = [
+    "Action",
+    "Domain",
+    "Problem",
+    "UnsupportedPDDL",
+    "load_domain",
+    "load_problem",
+    "parse_domain",
+    "parse_problem",
+    "read_file",
+    "shared_domain",
+]
 
 Cost = int | Atom | None  # constant, function term over params, or None (no increase)
 
@@ -401,6 +411,25 @@ def read_file(path: Path) -> str:
 def load_domain(path: Path) -> Domain:
     """Parse a domain file."""
     return parse_domain(read_file(path), str(path))
+
+
+_SHARED: dict[tuple[str, str], Domain] = {}
+SHARED_KEPT = 32  # parsed domains kept per process, by path and content
+
+
+def shared_domain(path: Path) -> Domain:
+    """`load_domain(path)`, parsed once per path and content for every caller in this
+    process (the knowledge base's action model, the validator): the same object, not
+    to be changed. An edited file is parsed again."""
+    text = read_file(path)
+    key = (str(path), text)
+    domain = _SHARED.get(key)
+    if domain is None:
+        domain = parse_domain(text, str(path))
+        if len(_SHARED) >= SHARED_KEPT:
+            _SHARED.pop(next(iter(_SHARED)))
+        _SHARED[key] = domain
+    return domain
 
 
 def load_problem(path: Path, domain: Domain | None = None) -> Problem:

@@ -39,6 +39,7 @@ from planning.pddl_model import (
     load_problem,
     parse_domain,
     parse_problem,
+    shared_domain,
 )
 from planning.plan import GroundAction
 from planning.plan_cache import cached_run
@@ -97,15 +98,9 @@ class PlanResult:
         }
 
 
-_DOMAINS: dict[tuple[str, float], Domain] = {}
-
-
 def _domain(path: Path) -> Domain:
-    """Parsed domain, cached by path and modification time."""
-    key = (str(Path(path).resolve()), Path(path).stat().st_mtime)
-    if key not in _DOMAINS:
-        _DOMAINS[key] = load_domain(path)
-    return _DOMAINS[key]
+    """Parsed domain, shared and cached by path and content (pddl_model.shared_domain)."""
+    return shared_domain(Path(path).resolve())
 
 
 @cache

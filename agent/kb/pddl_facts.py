@@ -96,10 +96,26 @@ def _operator(action: pddl_model.Action, source: str) -> Operator:
                     literals(pre), literals(eff), cost, action.line)
 
 
+_MODELS: dict[tuple[str, str], DomainModel] = {}
+MODELS_KEPT = 32  # action models kept per process, by path and content
+
+
 def load_domain(path: str | Path) -> DomainModel:
-    """Parse a PDDL domain file; raise `PlanningError` naming the file (and line) if it fails."""
+    """Parse a PDDL domain file; raise `PlanningError` naming the file (and line) if it fails.
+    Made once per path and content (every executive of a sweep worker reads the same
+    file): the same model, not to be changed; an edited file is read anew."""
     path = Path(path)
-    domain = pddl_model.load_domain(path)
+    key = (str(path), pddl_model.read_file(path))
+    model = _MODELS.get(key)
+    if model is None:
+        model = _model(path, pddl_model.shared_domain(path))
+        if len(_MODELS) >= MODELS_KEPT:
+            _MODELS.pop(next(iter(_MODELS)))
+        _MODELS[key] = model
+    return model
+
+
+def _model(path: Path, domain: pddl_model.Domain) -> DomainModel:
     if domain.axioms:
         raise PlanningError(f"{path}:{domain.axioms[0].line}: derived predicates (:derived) "
                             "are not supported by the fact base")

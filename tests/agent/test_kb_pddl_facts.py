@@ -71,3 +71,19 @@ def test_derived_predicates_are_refused_with_file_and_line(tmp_path: Path) -> No
                    encoding="utf-8")
     with pytest.raises(PlanningError, match=rf"{bad}:3: derived predicates"):
         load_domain(bad)
+
+
+def test_the_model_is_made_once_per_content_and_anew_after_an_edit(tmp_path: Path) -> None:
+    from agent.kb.pddl_facts import _model
+    from planning.pddl_model import load_domain as parse_file
+
+    path = tmp_path / "domain.pddl"
+    text = (domain_dir() / "domain.pddl").read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    first = load_domain(path)
+    assert load_domain(path) is first
+    assert first == _model(path, parse_file(path))  # the plain reading, uncached
+    path.write_text(text.replace("(:action pick", "(:action grab"), encoding="utf-8")
+    edited = load_domain(path)
+    assert "grab" in edited.operators and "pick" not in edited.operators
+    assert edited == _model(path, parse_file(path))

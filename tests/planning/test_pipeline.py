@@ -105,3 +105,16 @@ def test_plan_files_beyond_strips_is_validated_by_the_own_validator(tmp_path):
     result = plan_files(domain, problem, config="seq-opt-lmcut", time_limit_s=10)
     assert result.status is PlanStatus.SOLVED and result.valid and result.cost == 5
     assert result.plan[0] == GroundAction("take-key", ())
+
+
+def test_the_shared_domain_is_parsed_once_per_content_and_anew_after_an_edit(tmp_path):
+    from planning.pddl_model import shared_domain
+
+    path = tmp_path / "domain.pddl"
+    text = (domain_dir() / "domain.pddl").read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    first = shared_domain(path)
+    assert shared_domain(path) is first and first == load_domain(path)
+    path.write_text(text.replace("(:action pick", "(:action grab"), encoding="utf-8")
+    edited = shared_domain(path)
+    assert edited is not first and edited == load_domain(path) and "grab" in edited.actions
