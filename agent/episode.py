@@ -615,9 +615,11 @@ class Episode:
                 if present[key] < n]
 
     def close(self) -> None:
-        """Release the physics client, the trace file and the output folder's lock."""
+        """Release the physics client, the trace file, the output folder's lock and the
+        knowledge base (its rules loaded, it may serve the next episode: Executive.close)."""
         if self.trace is not None:
             self.trace.close()
+        self.executive.close()
         self.world.close()
         if self._own_folder and self.folder is not None:
             self.folder.close()

@@ -69,6 +69,7 @@ class ClpSource:
     constructs: list[Construct] = field(default_factory=list)
     calls: list[tuple[str, int]] = field(default_factory=list)  # (function, line)
     problems: list[str] = field(default_factory=list)  # "file:line: message"
+    raw: bytes = b""  # the file's bytes as read (`read_clp`)
 
     def forbidden(self) -> list[str]:
         """`file:line: ...` for every forbidden call."""
@@ -192,6 +193,7 @@ def read_clp(path: Path) -> ClpSource:
     except OSError as exc:
         raise RulesError(f"{path}: cannot read rule file ({exc.strerror})") from None
     source = scan_clp(text, path)
+    source.raw = raw
     if len(_SCANNED) >= SCANS_KEPT:
         _SCANNED.pop(next(iter(_SCANNED)))
     _SCANNED[key] = source

@@ -78,6 +78,14 @@ def _sym(value: Any) -> str | None:
     return None if text == "nil" else text
 
 
+class _Closed:
+    """The gateway of a closed executive: every use says so."""
+
+    def __getattr__(self, name: str) -> Any:
+        raise RulesError("this executive was closed (Executive.close); its fact base "
+                         "is gone")
+
+
 class Executive:
     """A knowledge base running one strategy over one task."""
 
@@ -99,34 +107,38 @@ class Executive:
         self.events: list[dict[str, Any]] = []
         self._last_event: dict[tuple[str, int], dict[str, Any]] = {}
         self._cursor = 0
-        self.gateway = Gateway({"trace-event": self._trace})
-        self.expansion = PlannerExpansion(self.gateway, costs=self.costs, arena=arena,
-                                          config=planner_config, replan_config=replan_config,
-                                          time_limit_s=time_limit_s)
         params = self.strategy.params
         cost_model = str(params.get("cost-model", "plain"))
         if cost_model not in ("plain", "expected"):
             raise RulesError(f"strategy {self.strategy.name}: param cost-model must be plain "
                              f"or expected, got {cost_model!r}")
+        failure_cost = float(params.get("failure-cost", 10))
+        configs = self._strategy_configs(params)
+        self.gateway = Gateway.with_files(self.strategy.rule_files(),
+                                          {"trace-event": self._trace})
+        self.expansion = PlannerExpansion(self.gateway, costs=self.costs, arena=arena,
+                                          config=planner_config, replan_config=replan_config,
+                                          time_limit_s=time_limit_s)
         self.expansion.cost_model = cost_model
-        self.expansion.failure_cost = float(params.get("failure-cost", 10))
-        self._strategy_configs(params)
+        self.expansion.failure_cost = failure_cost
+        for attr, value in configs.items():
+            setattr(self.expansion, attr, value)
         self.experience = experience if experience is not None else Experience()
         self.gateway.set_handler("plan-goal", self.expansion)
         self.gateway.set_handler("suffix-check", self._suffix_check)
-        self.gateway.load(self.strategy.rule_files())
-        self.gateway.reset()
         self._issued: dict[int, SkillRequest] = {}
         self._started = False
 
-    def _strategy_configs(self, params: Mapping[str, Any]) -> None:
+    def _strategy_configs(self, params: Mapping[str, Any]) -> dict[str, Any]:
         """A strategy's own planner configurations (params `planner-config`, first plans,
         and `replan-config`, replans) win over the caller's: learned costs mean nothing to
         a unit-cost search, so `learned-costs` names a cost-aware one for both. Param
         `large-config` (with `large-objects`, default 10) replaces both on tasks with more
-        objects than that (cost-aware's exhaustive w = 1 phase took 13-45 s at 25)."""
+        objects than that (cost-aware's exhaustive w = 1 phase took 13-45 s at 25).
+        Returns the expansion's attributes to set."""
+        out: dict[str, Any] = {}
         if "large-objects" in params:
-            self.expansion.large_objects = int(params["large-objects"])
+            out["large_objects"] = int(params["large-objects"])
         for key, attr in (("planner-config", "config"), ("replan-config", "replan_config"),
                           ("large-config", "large_config")):
             if key not in params:
@@ -140,7 +152,16 @@ class Executive:
                 raise RulesError(f"strategy {self.strategy.name}: param {key}: {name!r} runs "
                                  "until its time limit, so its plans depend on machine speed; "
                                  "name a configuration that stops by itself")
-            setattr(self.expansion, attr, name)
+            out[attr] = name
+        return out
+
+    def close(self) -> None:
+        """Done with this executive: its gateway (rules loaded, facts reset) may serve the
+        next executive of the same rule files (`Gateway.release`). The executive's events
+        and results stay readable; its fact base does not."""
+        gateway, self.gateway = self.gateway, _Closed()
+        if not isinstance(gateway, _Closed):
+            gateway.release()
 
     # ---- trace ----
     def _trace(self, kind: Any, ident: Any, *rest: Any) -> None:

@@ -39,6 +39,7 @@ import clips
 from agent.kb.clp_source import ConstructIndex, quote, read_clp
 from domains import interrupts
 from domains.errors import RulesError
+from domains.files import MAX_BYTES, read_capped
 
 log = logging.getLogger("agent.clips")
 
@@ -59,6 +60,25 @@ PYTHON_FUNCTIONS: dict[str, str] = {
 QUERY_FUNCTIONS: dict[str, str] = {
     "kb-belief-rows": "agent/kb/snapshot.py: the facts planning_world reads, as one string",
 }
+
+# CLIPS functions whose effect outlives a `(reset)`: settings, counters, breakpoints and
+# constructs. An environment whose rule files call none of them is, after `(reset)`, as
+# good as a new one with the same files loaded, so `Gateway.release` keeps it for the
+# next `Gateway.with_files` of the same files (same paths, same bytes). A file calling
+# any of these (eval, build and funcall are refused anyway) gets a new environment.
+POOL_UNSAFE_CALLS: frozenset[str] = frozenset({
+    "set-strategy", "set-salience-evaluation", "set-fact-duplication", "set-reset-globals",
+    "set-sequence-operator-recognition", "set-dynamic-constraint-checking",
+    "set-static-constraint-checking", "set-auto-float-dividend", "set-incremental-reset",
+    "set-class-defaults-mode", "set-current-module", "set-break", "remove-break",
+    "set-locale", "setgen", "gensym", "gensym*", "seed", "random", "watch", "unwatch",
+    "undefrule", "undeftemplate", "undeffunction", "undefglobal", "undefgeneric",
+    "undefmethod", "undefclass", "undefinstances", "undeffacts", "undefmessage-handler",
+    "undefmodule", "clear", "reset", "halt", "conserve-mem", "release-mem", "profile",
+    "profile-reset", "set-profile-percent-threshold", "set-error-action",
+})
+POOL_KEPT = 16  # released environments kept per process (a sweep cycles through strategies)
+_POOL: list[Gateway] = []
 
 _ERROR_RE = re.compile(r"\[(?P<code>[A-Z]+\d*)\]\s+(?P<file>.+?), Line (?P<line>\d+): (?P<msg>.*)")
 _CAPTURED = ("stdout", "stderr", "stdwrn")
@@ -184,6 +204,8 @@ class Gateway:
         self._next_id = 0
         self._t0 = time.monotonic()
         self.loaded: list[Path] = []
+        self._sources: list[tuple[str, bytes, bool]] = []  # (path, bytes, pool-safe) loaded
+        self._poolable = True  # False once anything could have left the environment unlike new
         self.constructs = ConstructIndex()
         self._queries: dict[str, clips.Function] = {}
         for name in PYTHON_FUNCTIONS:
@@ -192,6 +214,12 @@ class Gateway:
         for name in QUERY_FUNCTIONS:
             self.constructs.add_reserved("deffunction", name, "agent/kb/gateway.py "
                                          "(a query the Python side defines)")
+        self._handlers = self._with_defaults(handlers)
+        for name in PYTHON_FUNCTIONS:
+            self.env.define_function(self._wrap(name), name=name)
+
+    def _with_defaults(self, handlers: Mapping[str, Callable[..., Any]]
+                       ) -> dict[str, Callable[..., Any]]:
         defaults: dict[str, Callable[..., Any]] = {
             "next-id": self.next_id,
             "log-info": lambda *parts: logging.getLogger("agent.rules").info(
@@ -199,9 +227,65 @@ class Gateway:
             "now": lambda: time.monotonic() - self._t0,
             "trace-event": lambda *_event: None,
         }
-        self._handlers = {**defaults, **handlers}
-        for name in PYTHON_FUNCTIONS:
-            self.env.define_function(self._wrap(name), name=name)
+        return {**defaults, **handlers}
+
+    # ---- reuse ----
+    @classmethod
+    def with_files(cls, paths: Iterable[str | Path],
+                   handlers: Mapping[str, Callable[..., Any]] | None = None) -> Gateway:
+        """A gateway with `paths` loaded (in order) and reset, as `Gateway(handlers)` then
+        `load(paths)` then `reset()` would give: a released one (`release`) whose files
+        were the same paths with the same bytes, else a new one. Loading the rules again
+        for every episode cost a sweep worker ~12 ms per episode."""
+        paths = [Path(p) for p in paths]
+        handlers = dict(handlers or {})
+        key = _files_key(paths)
+        for k, pooled in enumerate(_POOL):
+            if key is not None and pooled._pool_key() == key:
+                gw = _POOL.pop(k)
+                gw._adopt(handlers)
+                return gw
+        gw = cls(handlers)
+        gw.load(paths)
+        gw.reset()
+        return gw
+
+    def _pool_key(self) -> tuple[tuple[str, bytes], ...]:
+        return tuple((path, raw) for path, raw, _safe in self._sources)
+
+    def _adopt(self, handlers: Mapping[str, Callable[..., Any]]) -> None:
+        """Start over as a new gateway would after load and reset (facts were reset by
+        `release`): new handlers, ids from 1, the clock from 0."""
+        unknown = sorted(set(handlers) - set(PYTHON_FUNCTIONS))
+        if unknown:
+            raise RulesError(f"handlers for undeclared functions {unknown}; "
+                             f"declared: {sorted(PYTHON_FUNCTIONS)}")
+        self._handlers = self._with_defaults(handlers)
+        self._callback_error = None
+        self._next_id = 0
+        self._t0 = time.monotonic()
+
+    def release(self) -> None:
+        """Done with this gateway: reset, it serves the next `with_files` of the same files,
+        if nothing can have made its environment differ from a new one (its files call no
+        `POOL_UNSAFE_CALLS`, nothing failed or was watched, nothing loaded since). Its
+        handlers are dropped either way; it must not be used after this."""
+        self._handlers = self._with_defaults({})
+        if not (self._poolable and self._sources and all(s for _p, _r, s in self._sources)):
+            return
+        self._poolable = False  # until the reset below succeeds
+        try:
+            self.reset()
+        except BaseException:
+            return
+        if self.env.error_state is not None or self._router.take_errors():
+            return
+        self._poolable = True
+        if any(gw is self for gw in _POOL):
+            return
+        if len(_POOL) >= POOL_KEPT:
+            _POOL.pop(0)
+        _POOL.append(self)
 
     # ---- callbacks ----
     def _wrap(self, name: str) -> Callable[..., Any]:
@@ -257,6 +341,7 @@ class Gateway:
             refused = source.problems + source.forbidden() + self.constructs.clashes(source)
             if refused:
                 raise RulesError("; ".join(refused))
+            self._poolable = False  # until this file has loaded without a problem
             self._router.take_errors()
             self._router.loading = True
             try:
@@ -273,20 +358,28 @@ class Gateway:
                 raise RulesError("; ".join(str(p) for p in leftover))
             self.constructs.add(source)
             self.loaded.append(path)
+            self._sources.append((str(path), source.raw, not any(
+                name.lower() in POOL_UNSAFE_CALLS for name, _line in source.calls)))
+            self._poolable = True
         self._templates.clear()
 
     def watch(self, listener: Callable[[str], None]) -> None:
         """Send every fact change and rule firing to `listener`, one CLIPS watch line each
         (`==> f-12 (fact)`, `<== f-12 (fact)`, `FIRE 3 rule: f-1,f-2`), for the trace."""
+        self._poolable = False  # watching stays on in the environment
         self._router.watcher = listener
         self.env.eval("(watch facts)")
         self.env.eval("(watch rules)")
 
     def reset(self) -> None:
         """`(reset)`: remove all facts (rules and templates stay)."""
-        with interrupts.deferred():
-            self.env.reset()
-        self._check("reset")
+        try:
+            with interrupts.deferred():
+                self.env.reset()
+            self._check("reset")
+        except BaseException:
+            self._poolable = False
+            raise
 
     # ---- facts ----
     def template(self, name: str) -> clips.Template:
@@ -306,6 +399,7 @@ class Gateway:
         try:
             return self.template(template).assert_fact(**conv)
         except (TypeError, ValueError, clips.CLIPSError) as exc:
+            self._poolable = False
             raise RulesError(f"cannot assert ({template} {conv}): {exc}") from None
 
     def modify(self, fact: clips.TemplateFact, **slots: Any) -> None:
@@ -351,16 +445,21 @@ class Gateway:
         try:
             return function()
         except clips.CLIPSError as exc:
+            self._poolable = False
             raise RulesError(f"query {name} failed: {exc}") from None
 
     # ---- running ----
     def run(self, limit: int | None = None) -> int:
         """Fire at most `limit` rules (None: to quiescence); return the number fired."""
         try:
-            with interrupts.deferred():
-                fired = self.env.run(limit) if limit is not None else self.env.run()
-        finally:
-            self._check("run")
+            try:
+                with interrupts.deferred():
+                    fired = self.env.run(limit) if limit is not None else self.env.run()
+            finally:
+                self._check("run")
+        except BaseException:
+            self._poolable = False
+            raise
         return fired
 
     def _check(self, what: str) -> None:
@@ -408,3 +507,12 @@ def parse_load_errors(lines: list[str], default_file: str) -> list[LoadProblem]:
         text = " ".join(line.strip() for line in lines if line.strip() != "ERROR:")
         problems.append(LoadProblem(default_file, None, text))
     return problems
+
+
+def _files_key(paths: list[Path]) -> tuple[tuple[str, bytes], ...] | None:
+    """(path, bytes) of each rule file, as `Gateway.load` records them; None if one cannot
+    be read (a new gateway's load then reports it)."""
+    try:
+        return tuple((str(p), read_capped(p, MAX_BYTES)) for p in paths)
+    except OSError:
+        return None
