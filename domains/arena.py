@@ -168,6 +168,11 @@ class Arena:
             self._grids[key] = grid
         return grid
 
+    def boxes(self) -> list[tuple[float, float, float, float, float]]:
+        """(x, y, size_x, size_y, yaw) of every wall, then every table."""
+        return [*((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in self.walls),
+                *((t.x, t.y, t.size_x, t.size_y, t.yaw) for t in self.tables().values())]
+
     def _rasterise(self, inflate_m: float) -> OccupancyGrid:
         x_min, y_min, x_max, y_max = self.bounds
         cols = round((x_max - x_min) / self.resolution)
@@ -176,17 +181,38 @@ class Arena:
         ys = y_min + (np.arange(rows) + 0.5) * self.resolution
         gx, gy = np.meshgrid(xs, ys)  # shape (rows, cols)
         occupied = np.zeros((rows, cols), dtype=bool)
-        boxes = [(w.x, w.y, w.size_x, w.size_y, w.yaw) for w in self.walls]
-        boxes += [(t.x, t.y, t.size_x, t.size_y, t.yaw) for t in self.tables().values()]
-        for cx, cy, sx, sy, yaw in boxes:
+        for cx, cy, sx, sy, yaw in self.boxes():
+            # only the cells near the box can be within inflate_m of it
+            win = box_window(self.origin, self.resolution, (rows, cols), (cx, cy, sx, sy, yaw),
+                             inflate_m)
             c, s = math.cos(yaw), math.sin(yaw)
-            dx, dy = gx - cx, gy - cy
+            dx, dy = gx[win] - cx, gy[win] - cy
             u = np.abs(c * dx + s * dy) - sx / 2.0
             v = np.abs(-s * dx + c * dy) - sy / 2.0
             du, dv = np.maximum(u, 0.0), np.maximum(v, 0.0)
-            occupied |= (du * du + dv * dv) <= inflate_m * inflate_m + 1e-12
+            occupied[win] |= (du * du + dv * dv) <= inflate_m * inflate_m + 1e-12
         occupied.setflags(write=False)
         return OccupancyGrid(occupied=occupied, origin=self.origin, resolution=self.resolution)
+
+
+def box_window(origin: tuple[float, float], resolution: float, shape: tuple[int, int],
+               box: tuple[float, float, float, float, float], reach: float) -> tuple[slice, slice]:
+    """(rows, cols) slices of a grid (cell centres at origin + (index + 0.5) * resolution)
+    holding every cell whose centre may lie within `reach` of the box (x, y, size_x,
+    size_y, yaw): its axis-aligned bounds grown by `reach`, with two cells to spare
+    (the centres of the cells outside are farther than `reach` + 2 cells from it)."""
+    x, y, sx, sy, yaw = box
+    c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
+    grow = reach + 2.0 * resolution
+    rows, cols = shape
+
+    def span(centre: float, half: float, start: float, n: int) -> slice:
+        lo = math.floor((centre - half - start) / resolution) - 1
+        hi = math.ceil((centre + half - start) / resolution) + 1
+        return slice(min(max(lo, 0), n), min(max(hi, 0), n))
+
+    return (span(y, s * sx / 2.0 + c * sy / 2.0 + grow, origin[1], rows),
+            span(x, c * sx / 2.0 + s * sy / 2.0 + grow, origin[0], cols))
 
 
 def _box_corners(x: float, y: float, sx: float, sy: float, yaw: float) -> list[tuple[float, float]]:

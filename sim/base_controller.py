@@ -26,6 +26,7 @@ from typing import ClassVar
 import numpy as np
 import pybullet as p
 
+from domains.arena import box_window
 from domains.errors import SimError
 from sim import model as m
 from sim.angles import wrap
@@ -53,6 +54,7 @@ LASER_PERIOD = 12  # steps between laser checks (20 Hz)
 HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
+PERIMETER_GROUP = 16  # `Footprint.free_table` tests the perimeter points it must in groups of 8
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
 ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
 ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
@@ -120,20 +122,25 @@ class Footprint:
     def free_table(self, points, headings) -> np.ndarray:
         """free[i, j]: the footprint at points[i] with headings[j] lies in free cells.
 
-        A point farther from every occupied cell (and the grid's edge) than the base's
-        half diagonal plus 1.5 cells is free at every heading (each perimeter point then
-        lies in a free cell whatever the rounding); only the other points are tested
-        point by point, with the same answer the full test gives.
+        A perimeter point at distance r from the base centre lies in a free cell at every
+        heading when the centre's cell is farther than r plus 1.5 cells from every occupied
+        cell (and the grid's edge): the cell holding the point has its centre within
+        r + sqrt(2) cells of the centre's cell centre. So a point clear by the base's half
+        diagonal is free at every heading, and at the others only the perimeter points not
+        cleared so are tested (`_free_table`), with the answer the full test gives.
         """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         hs = np.asarray(headings, dtype=float)
         out = np.ones((len(pts), len(hs)), dtype=bool)
-        near = ~self._clear(pts)
+        clearance = self._clearance_at(pts)
+        near = ~(clearance > self._reach)
         if near.any():
-            out[near] = self._free_table(pts[near], hs)
+            out[near] = self._free_table(pts[near], hs, clearance[near])
         return out
 
-    def _clear(self, pts: np.ndarray) -> np.ndarray:
+    def _clearance_at(self, pts: np.ndarray) -> np.ndarray:
+        """Per point: its cell's distance (m) to the nearest occupied cell or the grid's
+        edge (0 off the grid)."""
         if not hasattr(self, "_clearance"):
             from scipy.ndimage import distance_transform_edt
 
@@ -141,22 +148,64 @@ class Footprint:
             self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
             self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
                 + 1.5 * self.grid.resolution + 1e-6
+            # perimeter points farthest from the centre first; each clear where the
+            # clearance exceeds its own reach (its distance + 1.5 cells)
+            r = np.hypot(self.pts[:, 0], self.pts[:, 1])
+            order = np.argsort(-r, kind="stable")
+            self._by_reach = self.pts[order]
+            self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
+            # free cells with a row and a column of border cells after the last (not free):
+            # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
+            self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
+                                         constant_values=False).ravel()
         g = self.grid
         cols = np.floor((pts[:, 0] - g.origin[0]) / g.resolution).astype(int)
         rows = np.floor((pts[:, 1] - g.origin[1]) / g.resolution).astype(int)
         rows_n, cols_n = g.shape
         inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
-        clear = np.zeros(len(pts), dtype=bool)
-        clear[inside] = self._clearance[rows[inside], cols[inside]] > self._reach
-        return clear
+        clearance = np.zeros(len(pts))
+        clearance[inside] = self._clearance[rows[inside], cols[inside]]
+        return clearance
 
-    def _free_table(self, pts: np.ndarray, hs: np.ndarray) -> np.ndarray:
+    def _free_table(self, pts: np.ndarray, hs: np.ndarray, clearance: np.ndarray) -> np.ndarray:
+        """`free_table` of points near the arena: per point, its perimeter points that its
+        clearance does not clear (a prefix of `_by_reach`), in groups of PERIMETER_GROUP."""
+        # needed[i]: how many of the farthest perimeter points point i must test
+        needed = np.searchsorted(-self._point_reach, -clearance, side="right")
+        needed = np.minimum(-(-needed // PERIMETER_GROUP) * PERIMETER_GROUP, len(self._by_reach))
+        out = np.ones((len(pts), len(hs)), dtype=bool)
         c, s = np.cos(hs)[None, :, None], np.sin(hs)[None, :, None]
-        u, v = self.pts[:, 0][None, None, :], self.pts[:, 1][None, None, :]
-        wx = pts[:, 0][:, None, None] + c * u - s * v
-        wy = pts[:, 1][:, None, None] + s * u + c * v
-        inside, occ = grid_cells(self.grid, wx, wy)
-        return np.all(inside & ~occ, axis=2)
+        for k in np.unique(needed):
+            if k == 0:
+                continue
+            sel = needed == k
+            u, v = self._by_reach[:k, 0][None, None, :], self._by_reach[:k, 1][None, None, :]
+            out[sel] = self._cells_free(pts[sel], c * u, s * v, s * u, c * v)
+        return out
+
+    def _cells_free(self, pts: np.ndarray, cu: np.ndarray, sv: np.ndarray, su: np.ndarray,
+                    cv: np.ndarray) -> np.ndarray:
+        """free[i, j]: every offset point (x + cu - sv, y + su + cv) of heading j lies in a
+        free cell of the grid (what `grid_cells` says: inside and not occupied)."""
+        g = self.grid
+        rows_n, cols_n = g.shape
+        # in place, the float operations of `grid_cells` in its order
+        wx = pts[:, 0][:, None, None] + cu
+        wx -= sv
+        wx -= g.origin[0]
+        wx /= g.resolution
+        np.floor(wx, out=wx)
+        np.clip(wx, -1, cols_n, out=wx)  # off the grid: a cell of the border (not free)
+        wy = pts[:, 1][:, None, None] + su
+        wy += cv
+        wy -= g.origin[1]
+        wy /= g.resolution
+        np.floor(wy, out=wy)
+        np.clip(wy, -1, rows_n, out=wy)
+        flat = wy.astype(np.intp)
+        flat *= cols_n + 1
+        flat += wx.astype(np.intp)
+        return self._free_bordered[flat].all(axis=2)
 
     def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
         """Points reached by a straight move from (x, y) at heading th where the footprint
@@ -203,9 +252,7 @@ _ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
 
 def _arena_key(arena) -> tuple:
     """What a route and the clearance depend on in an arena: its boxes, bounds, grid."""
-    return (tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls)
-            + tuple((t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values()),
-            tuple(arena.bounds), arena.resolution, arena.robot)
+    return tuple(arena.boxes()), tuple(arena.bounds), arena.resolution, arena.robot
 
 
 class Clearance:
@@ -227,12 +274,16 @@ class Clearance:
         gx, gy = np.meshgrid(x0 + (np.arange(cols) + 0.5) * resolution,
                              y0 + (np.arange(rows) + 0.5) * resolution)
         dist = np.full((rows, cols), np.inf)
-        for cx, cy, sx, sy, yaw in boxes:
-            c, s = math.cos(yaw), math.sin(yaw)
-            du = np.maximum(np.abs(c * (gx - cx) + s * (gy - cy)) - sx / 2.0, 0.0)
-            dv = np.maximum(np.abs(-s * (gx - cx) + c * (gy - cy)) - sy / 2.0, 0.0)
-            dist = np.minimum(dist, np.hypot(du, dv))
         self.reach = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2) + CLEAR_SLACK
+        threshold = self.reach + resolution * math.sqrt(0.5)
+        for cx, cy, sx, sy, yaw in boxes:
+            # farther cells stay clear of this box whatever their distance (`box_window`)
+            win = box_window(self.origin, resolution, (rows, cols), (cx, cy, sx, sy, yaw),
+                             threshold)
+            c, s = math.cos(yaw), math.sin(yaw)
+            du = np.maximum(np.abs(c * (gx[win] - cx) + s * (gy[win] - cy)) - sx / 2.0, 0.0)
+            dv = np.maximum(np.abs(-s * (gx[win] - cx) + c * (gy[win] - cy)) - sy / 2.0, 0.0)
+            dist[win] = np.minimum(dist[win], np.hypot(du, dv))
         self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
         self._shape = (rows, cols)
 
