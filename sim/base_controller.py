@@ -69,9 +69,6 @@ NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
 CLEAR_SLACK = 0.10  # m added to the footprint's reach before a pose is sure to be free
 OBSTACLE_REACH = 0.25  # m: at least an obstacle's half diagonal (sim.scene.spawn_obstacle)
-_HALF_DIAG = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2)
-# farthest from the base centre a point the blocked check counts can be (`_out_of_sight`)
-SIGHT_M = math.hypot(_HALF_DIAG + BLOCK_RANGE, _HALF_DIAG)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
 
@@ -635,7 +632,7 @@ class BaseController:
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
         if speed > 1e-6 and self._sensed is not None:  # running ahead
-            if self._out_of_sight():
+            if self._out_of_sight(want[0] / speed, want[1] / speed):
                 speed = 0.0  # nothing the check could count is near: it finds nothing
             else:  # the laser needs the pose stepping would have
                 self.robot.set_base_pose(*self._sensed)
@@ -917,30 +914,47 @@ class BaseController:
         self._near = [tuple(self.world.body_position(b)[:2])
                       for b in self.world.obstacle_bodies()]
 
-    def _in_laser_plane(self) -> list[tuple[float, float, float]]:
-        """(x, y, reach) of what the blocked check could count: obstacles, and objects
-        reaching down to the lasers' plane (not those riding on the platform or held up
-        high); reach: the farthest a counted return or proximity point on it can be from
-        the base centre while its centre is at (x, y)."""
+    def _in_laser_plane(self) -> list[tuple[float, float, float, bool]]:
+        """(x, y, reach, obstacle) of what the blocked check could count: obstacles, and
+        objects reaching down to the lasers' plane (not those riding on the platform or held
+        up high); reach: the farthest a counted return or proximity point on it can be from
+        (x, y), its centre; obstacle: the proximity field sees it too."""
         w = self.world
-        out = [(x, y, OBSTACLE_REACH) for x, y in self._near]
+        out = [(x, y, OBSTACLE_REACH, True) for x, y in self._near]
         plane = m.BASE_LINK_Z + m.LASER_FRONT[2] + 1e-3
         for obj in w.objects.values():
             low, _high = p.getAABB(obj.body, physicsClientId=w.client)
             if low[2] < plane:
                 x, y, _ = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
-                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2))
+                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2, False))
         return out
 
-    def _out_of_sight(self) -> bool:
-        """Running ahead: nothing the blocked check could count (`_in_laser_plane`) is
-        within its reach of the base. A counted laser return lies ahead of the footprint
-        by less than BLOCK_RANGE and beside it by less than its half width, so within
-        SIGHT_M of the centre; a proximity point lies within BLOCK_RANGE of the box."""
+    def _out_of_sight(self, dx: float, dy: float) -> bool:
+        """Running ahead, driving along the unit vector (dx, dy): nothing the blocked check
+        could count (`_in_laser_plane`) is within CLEAR_SLACK plus its reach of where the
+        check counts it (`_obstacle_ahead`). A counted laser return lies in the corridor ahead
+        of the footprint: along the direction between its front and BLOCK_RANGE beyond, across
+        it within its half width; a proximity point (obstacles) lies within BLOCK_RANGE of
+        the base box and ahead of the centre."""
         assert self._sensed is not None
-        x, y = self._sensed[0], self._sensed[1]
-        return all(math.hypot(x - ox, y - oy) > SIGHT_M + reach + CLEAR_SLACK
-                   for ox, oy, reach in self._seeable)
+        x, y, th = self._sensed
+        c, s = math.cos(th), math.sin(th)
+        d0, d1 = c * dx + s * dy, -s * dx + c * dy  # the direction in the base frame
+        lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
+        ahead = abs(lx * d0) + abs(ly * d1)
+        side = abs(lx * d1) + abs(ly * d0)
+        for ox, oy, reach, obstacle in self._seeable:
+            rx, ry = ox - x, oy - y
+            along, across = rx * dx + ry * dy, abs(ry * dx - rx * dy)
+            off_along = max(ahead - along, along - ahead - BLOCK_RANGE, 0.0)
+            if math.hypot(off_along, max(across - side, 0.0)) <= reach + CLEAR_SLACK:
+                return False
+            if obstacle and along > -(reach + CLEAR_SLACK):
+                u, v = c * rx + s * ry, c * ry - s * rx  # its centre in the base frame
+                off_box = math.hypot(max(abs(u) - lx, 0.0), max(abs(v) - ly, 0.0))
+                if off_box <= BLOCK_RANGE + reach + CLEAR_SLACK:
+                    return False
+        return True
 
     def _clear_at(self, x: float, y: float) -> bool:
         """Whether the footprint centred at (x, y), at any heading, surely touches no wall,

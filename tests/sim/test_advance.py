@@ -235,3 +235,43 @@ def test_a_kept_route_gives_the_track_a_fresh_plan_gives(monkeypatch):
     monkeypatch.setattr(bc.BaseController, "_route", no_search)
     kept = track(1.2345678)
     assert kept == fresh and [r[:3] for r in kept] == [r[:3] for r in first]
+
+
+def test_out_of_sight_only_where_the_blocked_check_finds_nothing():
+    """Where `_out_of_sight` says the blocked check cannot count anything (so running ahead
+    casts no rays), the check itself (laser returns and proximity field) finds nothing, for
+    poses and directions of travel around an obstacle and an object on the floor."""
+    import pybullet as p
+
+    from sim import scene
+
+    rng = np.random.default_rng(11)
+    with World(mode="kinematic", seed=2) as w:
+        open_floor = w.arena.occupancy(1.0)  # far from walls and tables
+        x0, y0, x1, y1 = w.arena.bounds
+        mx, my = next((float(x), float(y)) for x in np.arange(x0, x1, 0.1)
+                      for y in np.arange(y0, y1, 0.1)
+                      if open_floor.is_free(x, y) and open_floor.is_free(x + 0.2, y + 0.9))
+        w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+        obj = next(iter(w.populate({"S3": ["CONTAINER_B"]}).values()))  # 7 cm tall
+        p.resetBasePositionAndOrientation(obj.body, (mx + 0.2, my + 0.9, 0.036), (0, 0, 0, 1),
+                                          physicsClientId=w.client)
+        base = w.base
+        base._near_obstacles()
+        base._seeable = base._in_laser_plane()
+        assert any(not seen[3] for seen in base._seeable)  # the floor object counts
+        skipped = seen_any = 0
+        for k in range(1500):
+            cx, cy = (mx, my) if k % 2 else (mx + 0.2, my + 0.9)  # around either
+            x, y = cx + rng.uniform(-1.3, 1.3), cy + rng.uniform(-1.3, 1.3)
+            th, a = rng.uniform(-math.pi, math.pi, 2)
+            w.robot.set_base_pose(float(x), float(y), float(th))
+            base._sensed = [float(x), float(y), float(th)]
+            d = np.array([math.cos(a), math.sin(a)])
+            seen = base._obstacle_ahead(d)
+            seen_any += seen
+            if base._out_of_sight(float(d[0]), float(d[1])):
+                skipped += 1
+                assert not seen, (x, y, th, a)
+        base._sensed = None
+        assert seen_any > 50 and skipped > 300
