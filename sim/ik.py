@@ -8,13 +8,17 @@ theta4 = q4 - CANDLE4, theta5 = CANDLE5 - q5. The approach pitch is the tool
 axis' angle from straight up (pi = top-down, pi/2 = horizontal forward; negative
 when reaching backwards over the robot). A 5-DOF arm cannot take every
 orientation, so `solve` searches the pitch from top-down to horizontal and checks
-every joint limit (Bullet's own IK ignores them).
+every joint limit (Bullet's own IK ignores them). A candidate's height above the
+support is checked in closed form with plain floats (`_lowest`); only the answer's
+roll, and heights too near the support to decide in floats, take the numpy chain,
+so the answers are those of the all-numpy search to the bit.
 """
 
 from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
@@ -128,22 +132,27 @@ def within_limits(q, tol: float = 1e-4) -> str:
     return ""
 
 
-def _planar(r: float, z: float, pitch: float, elbow: int) -> tuple[float, float, float] | None:
-    """theta2..theta4 putting the TCP at (r, z) of the arm plane with the given pitch."""
-    s, c = math.sin(pitch), math.cos(pitch)
+def _planar(r: float, z: float, pitch: float, sin_p: float, cos_p: float,
+            elbows: tuple[int, int]) -> list[tuple[float, float, float]] | None:
+    """theta2..theta4 putting the TCP at (r, z) of the arm plane with the given pitch (its
+    sine and cosine given), one per elbow sign in `elbows`; None out of reach."""
     # Offset of the TCP from J4 in the arm plane: tool frame (WRIST_X, TOOL_LEN) rotated by pitch.
-    wr = r - (m.WRIST_X * c + m.TOOL_LEN * s)
-    wz = z - (-m.WRIST_X * s + m.TOOL_LEN * c)
+    wr = r - (m.WRIST_X * cos_p + m.TOOL_LEN * sin_p)
+    wz = z - (-m.WRIST_X * sin_p + m.TOOL_LEN * cos_p)
     dr, dz = wr - m.SHOULDER_R, wz - m.SHOULDER_Z
     d2 = dr * dr + dz * dz
     l2, l3 = m.UPPER_ARM, m.FOREARM
     cos3 = (d2 - l2 * l2 - l3 * l3) / (2 * l2 * l3)
     if cos3 > 1 + _EPS or cos3 < -1 - _EPS:
         return None
-    t3 = elbow * math.acos(max(-1.0, min(1.0, cos3)))
-    t2 = math.atan2(dr, dz) - math.atan2(l3 * math.sin(t3), l2 + l3 * math.cos(t3))
-    t4 = pitch - t2 - t3
-    return t2, t3, t4
+    bend = math.acos(max(-1.0, min(1.0, cos3)))
+    toward = math.atan2(dr, dz)
+    out = []
+    for elbow in elbows:
+        t3 = elbow * bend
+        t2 = toward - math.atan2(l3 * math.sin(t3), l2 + l3 * math.cos(t3))
+        out.append((t2, t3, pitch - t2 - t3))
+    return out
 
 
 def _roll(q4: tuple[float, ...], jaw_dir: np.ndarray,
@@ -167,6 +176,17 @@ def _pitches(pitch: float | None, backwards: bool) -> list[float]:
     n = round((math.pi / 2) / PITCH_STEP)
     forward_pitches = [math.pi - k * PITCH_STEP for k in range(n + 1)]
     return [-p for p in forward_pitches] if backwards else forward_pitches
+
+
+@cache
+def _searched(backwards: bool) -> tuple[tuple[float, float, float], ...]:
+    """(pitch, sine, cosine) of `_pitches(None, backwards)`, computed once."""
+    return tuple((p, math.sin(p), math.cos(p)) for p in _pitches(None, backwards))
+
+
+# J2..J4's limits as `within_limits` checks them (J1 is checked first, more tightly; J5's
+# candle angle is inside its limits).
+_LIMITS_234 = tuple((spec.name, spec.lower - 1e-4, spec.upper + 1e-4) for spec in m.ARM_JOINTS[1:4])
 
 
 SOLVE_MEMO = 4096  # answers of `solve` kept per process
@@ -206,55 +226,131 @@ _SOLVED: OrderedDict[tuple, IKResult] = OrderedDict()
 def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z: float,
            jaw: float | None) -> IKResult:
     """`solve` without the memo."""
+    jaw_dir = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
+    tip_pts = _TIPS if jaw is None else tips(jaw)
+    tip_y = _tip_reach(JAW_MAX if jaw is None else jaw)
+    floor = min_z - 1e-6
+
+    def branch(theta1: float, q1: float, r: float, backwards: bool) -> IKResult | str:
+        first_fail = ""
+        jaw_in_plane = yaw + math.pi / 2 - theta1
+        elbows = (1, -1) if not backwards else (-1, 1)
+        for p, sin_p, cos_p in (_searched(backwards) if pitch is None
+                                else ((pitch, math.sin(pitch), math.cos(pitch)),)):
+            sols = _planar(r, z, p, sin_p, cos_p, elbows)
+            if sols is None:
+                first_fail = first_fail or f"out of reach at pitch {math.degrees(p):.0f} deg"
+                continue
+            for t2, t3, t4 in sols:
+                t3, t4 = wrap(t3), wrap(t4)
+                q4 = (q1, t2 + m.CANDLE[1], t3 + m.CANDLE[2], t4 + m.CANDLE[3])
+                bad = next((name for (name, lo, hi), qi in zip(_LIMITS_234, q4[1:], strict=True)
+                            if qi < lo or qi > hi), "")
+                if bad:
+                    first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
+                    continue
+                # (`_roll` always finds a roll, see _ROLL_ALWAYS: the plain-float height needs
+                # none; where it is too near the floor to decide, the numpy chain decides.)
+                low, q5 = _lowest(t2, t3, t4, jaw_in_plane, tip_y), None
+                if low is None or abs(low - floor) <= _LOW_SLACK:
+                    prefix = _prefix(q4)
+                    q5 = _roll(q4, jaw_dir, prefix)
+                    if q5 is None:
+                        first_fail = first_fail or "arm_joint_5 limit"
+                        continue
+                    low = _lowest_of_chain([*prefix, *_wrist(prefix[-1], q5)], tip_pts)
+                if low < floor:
+                    first_fail = first_fail or (f"arm below {min_z:.3f} m at pitch "
+                                                f"{math.degrees(p):.0f} deg")
+                    continue
+                q5 = _roll(q4, jaw_dir) if q5 is None else q5
+                if q5 is None:
+                    first_fail = first_fail or "arm_joint_5 limit"
+                    continue
+                return IKResult(True, tuple(float(v) for v in (*q4, q5)), p)
+        return first_fail
+
+    return _branch_search(x, y, z, pitch, branch)
+
+
+Branch = Callable[[float, float, float, bool], "IKResult | str"]
+
+
+def _branch_search(x: float, y: float, z: float, pitch: float | None, branch: Branch) -> IKResult:
+    """The reach test, then `branch(theta1, q1, r, backwards)` on each branch of the arm plane
+    J1 can turn to: the answer it finds, or the first failure (a string) it met.
+
+    Branch 1 faces the target (r > 0), branch 2 faces away and reaches backwards (r < 0).
+    """
     j1x, j1y = m.ARM_J1[0], m.ARM_J1[1]
     heading = math.atan2(y - j1y, x - j1x)
     dist = math.hypot(x - j1x, y - j1y)
-    jaw_dir = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
     reach = m.SHOULDER_R + m.UPPER_ARM + m.FOREARM + m.TOOL_LEN
     dz = z - m.SHOULDER_Z
     if math.hypot(max(dist - m.SHOULDER_R, 0.0), dz) > reach + 1e-9:
         return IKResult(False, reason=f"out of reach: {math.hypot(dist, dz):.3f} m from the "
                         f"shoulder, at most {reach:.3f} m")
     reasons: list[str] = []
-    tip_pts = _TIPS if jaw is None else tips(jaw)
-    # Branch 1: face the target (r > 0); branch 2: face away and reach backwards (r < 0).
     for theta1, r, backwards in ((heading, dist, False), (wrap(heading + math.pi), -dist, True)):
         q1 = m.CANDLE[0] - theta1
-        first_fail = ""
         if not LIMITS[0][0] - 1e-9 <= q1 <= LIMITS[0][1] + 1e-9:
             reasons.append(f"arm_joint_1 limit: heading {math.degrees(theta1):.1f} deg")
             continue
-        for p in _pitches(pitch, backwards):
-            for elbow in ((1, -1) if not backwards else (-1, 1)):
-                sol = _planar(r, z, p, elbow)
-                if sol is None:
-                    first_fail = first_fail or f"out of reach at pitch {math.degrees(p):.0f} deg"
-                    continue
-                t2, t3, t4 = sol
-                q4 = (q1, t2 + m.CANDLE[1], wrap(t3) + m.CANDLE[2], wrap(t4) + m.CANDLE[3])
-                bad = within_limits((*q4, m.CANDLE[4]))
-                if bad:
-                    first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
-                    continue
-                prefix = _prefix(q4)
-                q5 = _roll(q4, jaw_dir, prefix)
-                if q5 is None:
-                    first_fail = first_fail or "arm_joint_5 limit"
-                    continue
-                q = (*q4, q5)
-                frames = [*prefix, *_wrist(prefix[-1], q5)]
-                low = min(min(float(f[2, 3]) for f in frames[2:]),
-                          float((frames[5] @ tip_pts)[2].min()) - TIP_MARGIN)
-                if low < min_z - 1e-6:
-                    first_fail = first_fail or (f"arm below {min_z:.3f} m at pitch "
-                                                f"{math.degrees(p):.0f} deg")
-                    continue
-                return IKResult(True, tuple(float(v) for v in q), p)
+        found = branch(theta1, q1, r, backwards)
+        if isinstance(found, IKResult):
+            return found
         span = "the given pitch" if pitch is not None else "any pitch from top-down to horizontal"
-        reasons.append(f"no solution at {span}; first: {first_fail}")
+        reasons.append(f"no solution at {span}; first: {found}")
     # The facing branch's reason is the informative one unless J1 ruled it out.
     first = reasons[0]
     return IKResult(False, reason=reasons[1] if first.startswith("arm_joint_1") else first)
+
+
+def _lowest_of_chain(frames: list[np.ndarray], tip_pts: np.ndarray) -> float:
+    """The lowest point of arm_link_2 onwards and the open fingertips (less TIP_MARGIN), from
+    the transforms of `chain`: what `min_z` is checked against."""
+    return min(min(float(f[2, 3]) for f in frames[2:]),
+               float((frames[5] @ tip_pts)[2].min()) - TIP_MARGIN)
+
+
+# J5's range is wider than pi, so `_roll` always finds a roll within limits (its candidates
+# step by pi): the plain-float check below need not look for one.
+_ROLL_ALWAYS = LIMITS[4][1] - LIMITS[4][0] > math.pi + 1e-6
+if not _ROLL_ALWAYS:
+    raise RuntimeError(f"arm_joint_5's range {LIMITS[4]} no longer exceeds pi: sim/ik.py's "
+                       f"_solve must look for a roll before its plain-float height check")
+_LOW_SLACK = 1e-9  # m: nearer than this to the floor, `_lowest` defers to the numpy chain
+_ROLL_DEGENERATE = 1e-6  # the jaw direction this near the tool axis leaves the roll ill-posed
+
+
+def _tip_reach(jaw: float) -> float:
+    """How far the fingertip corners of `tips(jaw)` reach out along the jaw axis."""
+    return max(abs(jaw / 2), abs(jaw / 2 + m.FINGER_BOX[1]))
+
+
+def _lowest(t2: float, t3: float, t4: float, jaw_in_plane: float, tip_y: float) -> float | None:
+    """`_lowest_of_chain` in closed form for the planar chain (math angles t2..t4, jaw
+    direction `jaw_in_plane` from the arm plane's heading, fingertip half-span `tip_y`),
+    equal to it up to rounding (~1e-15 m), or None where the roll is ill-posed.
+
+    The arm's frames only turn about z before J2, so heights follow the planar angles:
+    shoulder, elbow (+ UPPER_ARM cos t2), wrist (+ FOREARM cos(t2 + t3)), arm_link_5 and
+    the TCP (tool axis at a = t2 + t3 + t4 from up). `_roll`'s angle t5 = atan2(-d0, d1) of
+    the jaw direction in the wrist frame; the fingertip box is symmetric under a half turn
+    about the tool axis, so which of t5's pi-spaced rolls `_roll` picks does not matter.
+    """
+    a = t2 + t3 + t4
+    sa, ca = math.sin(a), math.cos(a)
+    z3 = m.SHOULDER_Z + m.UPPER_ARM * math.cos(t2)
+    z4 = z3 + m.FOREARM * math.cos(t2 + t3)
+    z5 = z4 - m.WRIST_X * sa + m.WRIST_LEN * ca
+    d0, d1 = math.cos(jaw_in_plane) * ca, math.sin(jaw_in_plane)
+    if math.hypot(d0, d1) < _ROLL_DEGENERATE:
+        return None
+    t5 = math.atan2(-d0, d1)
+    tip = (z5 + _TIP_Z * ca - abs(sa * math.cos(t5)) * m.FINGER_BOX[0] / 2
+           - abs(sa * math.sin(t5)) * tip_y)
+    return min(m.SHOULDER_Z, z3, z4, z5, z5 + m.TCP_Z * ca, tip - TIP_MARGIN)
 
 
 def solve_approach(x: float, y: float, z: float, yaw: float = 0.0, back: float = 0.08,
