@@ -113,7 +113,7 @@ def body_boxes(client: int, eye, forward, up, width: int, height: int, bodies: l
     k = Intrinsics.from_fov(width, height, fov_deg)
     f = np.asarray(forward, dtype=float)
     u = np.asarray(up, dtype=float)
-    r = np.cross(f, u)
+    r = cross(f, u)
     boxes = []
     for body in bodies:
         lo, hi = p.getAABB(body, physicsClientId=client)
@@ -177,6 +177,14 @@ def base_in_world(x: float, y: float, theta: float) -> np.ndarray:
     return t
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """`np.cross` of two 3-vectors, bit for bit (the same products and differences), without
+    its general machinery."""
+    a0, a1, a2 = (float(v) for v in a)
+    b0, b1, b2 = (float(v) for v in b)
+    return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
+
+
 def back_project(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, k: Intrinsics,
                  camera: np.ndarray) -> np.ndarray:
     """(n, 3) points of the pixels (rows, cols) of a depth image (metres along the viewing
@@ -186,7 +194,7 @@ def back_project(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, k: Intri
     down = (rows + 1 - k.cy) / k.fy * z
     rot, eye = camera[:3, :3], camera[:3, 3]
     up_axis, view = rot[:, 0], rot[:, 2]
-    return (eye + np.outer(z, view) + np.outer(right, np.cross(view, up_axis))
+    return (eye + np.outer(z, view) + np.outer(right, cross(view, up_axis))
             - np.outer(down, up_axis))
 
 

@@ -19,6 +19,7 @@ answer is `UNKNOWN`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -62,20 +63,30 @@ def top_kind(otype) -> str:
     return "round" if otype.shape == "cylinder" and otype.axis == "x" else "flat"
 
 
-def distance(fp: Footprint, otype, cut: bool = False) -> float:
-    """Squared-sigma distance of a footprint to one catalogue type."""
+@lru_cache(maxsize=4096)
+def _rendered(rgb: tuple[float, float, float]) -> np.ndarray:
+    """The lit-face colour the camera renders of catalogue colour `rgb`."""
+    return COLOUR_GAIN * np.asarray(rgb)
+
+
+def distance(fp: Footprint, otype, cut: bool = False, colour: np.ndarray | None = None) -> float:
+    """Squared-sigma distance of a footprint to one catalogue type (`colour`: the
+    footprint's colour as an array, when the caller has it)."""
     sx, sy, sz = otype.size
     dl = _one_sided(fp.length, sx, cut) / (SIGMA_LENGTH + SIGMA_LENGTH_REL * sx)
     dw = _one_sided(fp.width, sy, cut) / SIGMA_WIDTH
     dh = _one_sided(fp.height, sz, cut) / SIGMA_HEIGHT
-    dc = (np.asarray(fp.colour) - COLOUR_GAIN * np.asarray(otype.rgba[:3])) / SIGMA_COLOUR
+    colour = np.asarray(fp.colour) if colour is None else colour
+    dc = (colour - _rendered(tuple(otype.rgba[:3]))) / SIGMA_COLOUR
     df = (fp.flat - FLAT_SHARE[top_kind(otype)]) / SIGMA_FLAT
     return float(dl * dl + dw * dw + dh * dh + df * df + float(dc @ dc))
 
 
 def classify(fp: Footprint, types, cut: bool = False) -> Verdict:
     """The catalogue type (`types`: ObjectType values) the footprint measures, or UNKNOWN."""
-    ranking = sorted(((t.name, distance(fp, t, cut)) for t in types), key=lambda r: (r[1], r[0]))
+    colour = np.asarray(fp.colour)
+    ranking = sorted(((t.name, distance(fp, t, cut, colour)) for t in types),
+                     key=lambda r: (r[1], r[0]))
     best, d0 = ranking[0]
     d1 = ranking[1][1] if len(ranking) > 1 else float("inf")
     margin = d1 - d0

@@ -44,13 +44,39 @@ class Footprint:
     flat: float  # share of the points within FLAT_TOL_M of the top (a flat top face: high)
 
 
+def percentile(x: np.ndarray, q: float) -> float:
+    """`np.percentile(x, q)` of a 1-d array (its default linear interpolation), bit for bit,
+    without its general machinery (a partition around the two neighbours, numpy's own
+    interpolation formula in float64; other dtypes go to numpy)."""
+    if x.dtype != np.float64:
+        return float(np.percentile(x, q))
+    n = x.size
+    virtual = (n - 1) * (q / 100)
+    if virtual >= n - 1:
+        return float(x.max())
+    lo = math.floor(virtual)
+    part = np.partition(x, (lo, lo + 1))
+    a, b = float(part[lo]), float(part[lo + 1])
+    t = virtual - lo
+    return b - (b - a) * (1 - t) if t >= 0.5 else a + (b - a) * t
+
+
+def median(x: np.ndarray) -> float:
+    """`np.median(x)` of a 1-d array, bit for bit (the middle element, or numpy's mean of the
+    two middle ones in the array's own dtype), without its general machinery."""
+    half = x.size // 2
+    if x.size % 2:
+        return float(np.partition(x, half)[half])
+    return float(np.mean(np.partition(x, (half - 1, half))[half - 1:half + 1]))
+
+
 def support_height(obj_z: np.ndarray, background_z: np.ndarray) -> float:
     """Height of the surface an object stands on: the median of the background points around
     it that lie near its lowest point; the lowest point itself if there are none."""
     low = float(obj_z.min())
     near = background_z[(background_z >= low - SUPPORT_BELOW_M)
                         & (background_z <= low + SUPPORT_ABOVE_M)]
-    return float(np.median(near)) if near.size else low
+    return median(near) if near.size else low
 
 
 def _min_area_yaw(xy: np.ndarray, guess: float) -> float:
@@ -60,7 +86,7 @@ def _min_area_yaw(xy: np.ndarray, guess: float) -> float:
         c, s = np.cos(angles), np.sin(angles)
         u = xy @ np.stack([c, s])
         v = xy @ np.stack([-s, c])
-        return np.ptp(u, axis=0) * np.ptp(v, axis=0)
+        return (u.max(axis=0) - u.min(axis=0)) * (v.max(axis=0) - v.min(axis=0))  # np.ptp
 
     coarse = guess + np.radians(np.arange(-45.0, 45.0, 1.0))
     best = float(coarse[int(np.argmin(area(coarse)))])
@@ -91,23 +117,19 @@ def measure(points: np.ndarray, rgb: np.ndarray, support_z: float,
     c, s = math.cos(yaw), math.sin(yaw)
     u = rel @ np.array([c, s])
     v = rel @ np.array([-s, c])
-    u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
-    if v1 - v0 > u1 - u0:  # the long side is across: turn a quarter
-        yaw += math.pi / 2
-        u, v = v, -u
-        u0, u1, v0, v1 = -v1, -v0, u0, u1
-        u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
+    if float(v.max()) - float(v.min()) > float(u.max()) - float(u.min()):
+        yaw += math.pi / 2  # the long side is across: turn a quarter
     yaw = _half_turn(yaw)
     c, s = math.cos(yaw), math.sin(yaw)
     u = rel @ np.array([c, s])
     v = rel @ np.array([-s, c])
     u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
     cu, cv = (u0 + u1) / 2, (v0 + v1) / 2
-    top = float(np.percentile(points[:, 2], TOP_PERCENTILE))
+    top = percentile(points[:, 2], TOP_PERCENTILE)
     height = max(top - support_z, 0.0)
     flat = float(np.mean(points[:, 2] >= top - FLAT_TOL_M))
     bright = rgb.mean(axis=1)
-    lit = bright >= np.percentile(bright, BRIGHT_PERCENTILE)
+    lit = bright >= percentile(bright, BRIGHT_PERCENTILE)
     colour = rgb[lit].mean(axis=0) / 255.0
     spread = math.sqrt(max(vals[1], 0.0) / max(vals[0], 1e-12))
     return Footprint(

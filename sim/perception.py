@@ -36,7 +36,7 @@ import numpy as np
 from sim import camera as cam
 from sim.angles import wrap
 from sim.classify import UNKNOWN, Verdict, classify
-from sim.footprint import Footprint, measure, support_height
+from sim.footprint import Footprint, measure, median, support_height
 from sim.robot import Pose
 
 MIN_PIXELS = 12
@@ -195,22 +195,22 @@ class Perception:
         r0, r1 = max(int(rows.min()) - RING_PX, 0), min(int(rows.max()) + RING_PX, k.height - 1)
         c0, c1 = max(int(cols.min()) - RING_PX, 0), min(int(cols.max()) + RING_PX, k.width - 1)
         crop = seg[r0:r1 + 1, c0:c1 + 1]
-        back = (crop != body) & (crop >= 0)  # a peg on a plate stands on another object
+        mask = crop == body
+        back = ~mask & (crop >= 0)  # a peg on a plate stands on another object
         br, bc = np.nonzero(back)
-        obj_depth = depth[rows, cols]
         border = (rows.min() == 0 or cols.min() == 0 or rows.max() == k.height - 1
                   or cols.max() == k.width - 1)
-        points = cam.back_project(depth, rows, cols, k, pose)
-        background = cam.back_project(depth, br + r0, bc + c0, k, pose)
+        # The mask's pixels and the background's around it, back-projected at once.
+        both = cam.back_project(depth, np.concatenate((rows, br + r0)),
+                                np.concatenate((cols, bc + c0)), k, pose)
+        points, background = both[:len(rows)], both[len(rows):]
         support = (support_height(points[:, 2], background[:, 2]) if known_support is None
                    else known_support)
         # Hidden in part: something standing up from the support (another object, a finger,
-        # a platform rim) right beside the mask.
-        ring = _ring(crop == body) & back
-        rr, rc = np.nonzero(ring)
-        beside = cam.back_project(depth, rr + r0, rc + c0, k, pose)
+        # a platform rim) right beside the mask (the ring is background).
+        beside = background[_ring(mask)[back]]
         occluded = bool((beside[:, 2] > support + OCCLUDER_M).any())
-        pixel_m = float(np.median(obj_depth)) / k.fx
+        pixel_m = median(depth[rows, cols]) / k.fx
         fp = measure(points, frame.rgb[rows, cols].astype(float), support, pixel_m)
         cut = bool(border or occluded)
         verdict = classify(fp, types, cut)
