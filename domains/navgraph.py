@@ -25,10 +25,15 @@ its table, `<arena>.lengths.json` beside it (`write_table`; `make arena-tables` 
 the shipped arena's): it is used only while the arena file's hash, the inflation and
 the algorithm version it names all match, so a map ships its distance table the way a
 map server ships its costmap, and an edited arena falls back to computing (about 0.3 s).
+The table also ships the route trees (Dijkstra predecessors) from the cells of the arena's
+places, where a base sets off (`station_trees`, one neighbour code per cell, zlib +
+base64, about 2 kB each): used only while, besides that header, a hash of the graph and
+scipy's version (its tie-breaking) match, so each is the tree `grid_path` would compute.
 """
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import itertools
 import json
@@ -36,11 +41,13 @@ import logging
 import math
 import os
 import tempfile
+import zlib
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import scipy
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
@@ -252,6 +259,8 @@ def grid_path(arena: Arena, start_xy: Point, goal_xy: Point, inflate_m: float | 
         return []
     if s == g:
         return [start_xy, goal_xy]
+    if id(graph) not in _SHIPPED:
+        station_trees(arena, inflate_m)
     pred = _tree(graph, s)
     if pred[g] < 0:
         return []
@@ -260,23 +269,96 @@ def grid_path(arena: Arena, start_xy: Point, goal_xy: Point, inflate_m: float | 
 
 _TREES: OrderedDict[tuple[int, int], np.ndarray] = OrderedDict()
 TREES_KEPT = 64  # shortest-path trees kept (one per start cell; ~4 bytes per free cell each)
+# The stations' trees shipped in the arena's table (`station_trees`), encoded, per graph
+_SHIPPED: dict[int, dict[int, str]] = {}
 
 
 def _tree(graph: NavGraph, source: int) -> np.ndarray:
     """Dijkstra predecessors from `source` (negative: unreachable), cached per start cell:
-    a base sets off from the same few cells (its stations) again and again."""
+    a base sets off from the same few cells (its stations) again and again; a station's
+    tree comes from the arena's table when it ships one (`station_trees`)."""
     key = (id(graph), source)
     pred = _TREES.get(key)
     if pred is None:
-        _, pred = dijkstra(graph.matrix, directed=False, indices=source,
-                           return_predecessors=True)
-        pred = pred.astype(np.int32)
+        shipped = _SHIPPED.get(id(graph), {}).get(source)
+        pred = _decode_tree(graph, shipped) if shipped is not None else _dijkstra_tree(
+            graph, source)
         _TREES[key] = pred
         while len(_TREES) > TREES_KEPT:
             _TREES.popitem(last=False)
     else:
         _TREES.move_to_end(key)
     return pred
+
+
+def _dijkstra_tree(graph: NavGraph, source: int) -> np.ndarray:
+    _, pred = dijkstra(graph.matrix, directed=False, indices=source, return_predecessors=True)
+    return pred.astype(np.int32)
+
+
+# A predecessor is one of a cell's 8 neighbours: (row, col) steps, code = position here;
+# code 8: none (the source, or unreachable: scipy's -9999).
+_STEPS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1), (0, 0)])
+_NO_PRED = -9999
+
+
+def _encode_tree(graph: NavGraph, pred: np.ndarray) -> str:
+    """A predecessor array as base64 of zlib of one neighbour code per node."""
+    has = pred >= 0
+    step = graph.cells[pred[has]] - graph.cells[has]
+    codes = np.full(len(pred), 8, dtype=np.uint8)
+    codes[has] = (step[:, 0] + 1) * 3 + (step[:, 1] + 1)
+    codes[has] -= codes[has] > 4  # (0, 0) is not a step: codes 5..8 -> 4..7
+    return base64.b64encode(zlib.compress(codes.tobytes(), 9)).decode("ascii")
+
+
+def _decode_tree(graph: NavGraph, text: str) -> np.ndarray:
+    codes = np.frombuffer(zlib.decompress(base64.b64decode(text)), dtype=np.uint8)
+    if len(codes) != len(graph.cells) or codes.max(initial=0) > 8:
+        raise ValueError("a shipped tree that does not fit the graph")
+    cols = graph.index.shape[1]
+    flat = graph.cells[:, 0] * cols + graph.cells[:, 1]
+    flat += (_STEPS[:, 0] * cols + _STEPS[:, 1])[codes]
+    pred = graph.index.ravel()[flat].astype(np.int32)
+    pred[codes == 8] = _NO_PRED
+    return pred
+
+
+def _graph_digest(graph: NavGraph) -> str:
+    """What a tree depends on besides the solver: the graph's cells and edge weights."""
+    h = hashlib.sha256(repr((graph.index.shape, graph.grid.resolution)).encode())
+    h.update(np.ascontiguousarray(graph.free).tobytes())
+    h.update(np.ascontiguousarray(graph.matrix.data).tobytes())
+    return h.hexdigest()
+
+
+def _trees_header(graph: NavGraph) -> dict[str, str]:
+    # scipy's Dijkstra breaks ties its own way: a tree is only reused from the same version
+    return {"graph_sha256": _graph_digest(graph), "scipy": scipy.__version__}
+
+
+def _station_nodes(arena: Arena, graph: NavGraph) -> list[int]:
+    return sorted({n for p in arena.places.values()
+                   if (n := graph.node_of(p.x, p.y)) is not None})
+
+
+def station_trees(arena: Arena, inflate_m: float | None = None) -> int:
+    """Make the route trees from the arena's places (its stations: where a base sets off)
+    that its table ships known to `grid_path` (they are decoded when first used). A tree
+    is used only while the table matches the arena file, the inflation and the algorithm
+    (`_read_table`'s header) and its graph and scipy's version match too, so it is the
+    tree Dijkstra would give. Returns how many trees the table offers."""
+    inflate = _inflation(arena, inflate_m)
+    graph = nav_graph(arena, inflate)
+    if id(graph) not in _SHIPPED:
+        doc = _table_doc(arena, inflate)
+        trees = doc.get("trees") if doc is not None else None
+        offered: dict[int, str] = {}
+        if isinstance(trees, dict) and all(
+                trees.get(k) == v for k, v in _trees_header(graph).items()):
+            offered = {int(k): str(v) for k, v in trees.get("nodes", {}).items()}
+        _SHIPPED[id(graph)] = offered
+    return len(_SHIPPED[id(graph)])
 
 
 def _cache_file(arena: Arena, inflate: float) -> Path | None:
@@ -329,17 +411,31 @@ def _table_header(arena: Arena, inflate: float) -> dict[str, object]:
             "algorithm": ALGORITHM_VERSION}
 
 
-def _read_table(arena: Arena, inflate: float) -> dict[tuple[str, str], float] | None:
+def _table_doc(arena: Arena, inflate: float) -> dict | None:
+    """The arena file's table as read, if it was made for this arena file, inflation and
+    algorithm (else None)."""
     path = table_file(arena)
     if path is None or not arena.source_hash or not path.is_file():
         return None
     try:
         doc = json.loads(read_capped(path, MAX_TABLE_BYTES).decode("utf-8"))
-        if any(doc.get(k) != v for k, v in _table_header(arena, inflate).items()):
-            return None  # made for another arena file, inflation or algorithm
-        return {(str(a), str(b)): float(v) for a, b, v in doc["lengths"]}
-    except (OSError, ValueError, TypeError, KeyError, AttributeError) as exc:
+    except (OSError, ValueError) as exc:
         log.debug("ignoring unreadable path-length table %s: %s", path, exc)
+        return None
+    if not isinstance(doc, dict) or any(
+            doc.get(k) != v for k, v in _table_header(arena, inflate).items()):
+        return None  # made for another arena file, inflation or algorithm
+    return doc
+
+
+def _read_table(arena: Arena, inflate: float) -> dict[tuple[str, str], float] | None:
+    doc = _table_doc(arena, inflate)
+    if doc is None:
+        return None
+    try:
+        return {(str(a), str(b)): float(v) for a, b, v in doc["lengths"]}
+    except (ValueError, TypeError, KeyError) as exc:
+        log.debug("ignoring unreadable path-length table of %s: %s", _where(arena), exc)
         return None
 
 
@@ -352,7 +448,12 @@ def write_table(arena: Arena, inflate_m: float | None = None) -> Path:
     lengths = _compute_lengths(arena, inflate)
     head = json.dumps(_table_header(arena, inflate))[:-1]  # one pair per line below
     rows = ",\n".join(json.dumps([a, b, v]) for (a, b), v in sorted(lengths.items()))
-    path.write_text(f'{head}, "lengths": [\n{rows}\n]}}\n', encoding="utf-8")
+    graph = nav_graph(arena, inflate)
+    nodes = {str(n): _encode_tree(graph, _dijkstra_tree(graph, n))
+             for n in _station_nodes(arena, graph)}
+    trees = json.dumps({**_trees_header(graph), "nodes": nodes}, indent=0)
+    path.write_text(f'{head}, "lengths": [\n{rows}\n],\n"trees": {trees}}}\n',
+                    encoding="utf-8")
     return path
 
 

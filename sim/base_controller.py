@@ -25,9 +25,11 @@ from typing import ClassVar
 
 import numpy as np
 import pybullet as p
+from scipy.ndimage import distance_transform_edt
 
 from domains.arena import box_window
 from domains.errors import SimError
+from domains.navgraph import grid_path, station_trees
 from sim import model as m
 from sim.angles import wrap
 from sim.control import DONE, FAILED, IDLE, RUNNING, Control
@@ -101,6 +103,20 @@ class Footprint:
         self.pts = np.concatenate([
             np.stack([us, np.full(nu, ly)], 1), np.stack([us, np.full(nu, -ly)], 1),
             np.stack([np.full(nv, lx), vs], 1), np.stack([np.full(nv, -lx), vs], 1)])
+        occ = np.pad(self.grid.occupied, 1, constant_values=True)
+        self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
+        self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
+            + 1.5 * self.grid.resolution + 1e-6
+        # perimeter points farthest from the centre first; each clear where the
+        # clearance exceeds its own reach (its distance + 1.5 cells)
+        r = np.hypot(self.pts[:, 0], self.pts[:, 1])
+        order = np.argsort(-r, kind="stable")
+        self._by_reach = self.pts[order]
+        self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
+        # free cells with a row and a column of border cells after the last (not free):
+        # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
+        self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
+                                     constant_values=False).ravel()
 
     def free(self, x: float, y: float, th: float) -> bool:
         """Whether the footprint at (x, y, th) lies in free cells."""
@@ -138,23 +154,6 @@ class Footprint:
     def _clearance_at(self, pts: np.ndarray) -> np.ndarray:
         """Per point: its cell's distance (m) to the nearest occupied cell or the grid's
         edge (0 off the grid)."""
-        if not hasattr(self, "_clearance"):
-            from scipy.ndimage import distance_transform_edt
-
-            occ = np.pad(self.grid.occupied, 1, constant_values=True)
-            self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
-            self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
-                + 1.5 * self.grid.resolution + 1e-6
-            # perimeter points farthest from the centre first; each clear where the
-            # clearance exceeds its own reach (its distance + 1.5 cells)
-            r = np.hypot(self.pts[:, 0], self.pts[:, 1])
-            order = np.argsort(-r, kind="stable")
-            self._by_reach = self.pts[order]
-            self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
-            # free cells with a row and a column of border cells after the last (not free):
-            # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
-            self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
-                                         constant_values=False).ravel()
         g = self.grid
         cols = np.floor((pts[:, 0] - g.origin[0]) / g.resolution).astype(int)
         rows = np.floor((pts[:, 1] - g.origin[1]) / g.resolution).astype(int)
@@ -334,7 +333,10 @@ class BaseController:
         self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
         self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
         self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
-        self._clearance: Clearance | None = None
+        # The maps load at start-up, each made once per arena and process: the clearance
+        # that skips collision tests, the route graph and its stations' trees.
+        self._clearance: Clearance | None = Clearance.of(world.arena)
+        station_trees(world.arena, world.arena.robot.inflate)
 
     # --- commands ---------------------------------------------------------------------
     def command_goto(self, x: float, y: float, theta: float, resume: bool = False) -> Control:
@@ -393,8 +395,6 @@ class BaseController:
         """A grid path from (sx, sy) to (x, y) that enters the goal straight along its
         heading from PRE_GOAL behind it where it can (so that the base turns with room
         around it rather than right in front of the table); [] if there is none."""
-        from domains.navgraph import grid_path
-
         arena = self.world.arena
         inflate = arena.robot.inflate
         pre = (x - PRE_GOAL * math.cos(theta), y - PRE_GOAL * math.sin(theta))

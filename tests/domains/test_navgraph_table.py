@@ -136,3 +136,68 @@ def test_segment_test_equals_the_linspace_samples() -> None:
         assert graph.segment_free(a, b) == expected
         verdicts.add(expected)
     assert verdicts == {True, False}
+
+
+@pytest.mark.parametrize("arena_file", _shipped_arenas())
+def test_shipped_station_trees_are_what_dijkstra_gives(arena_file: str) -> None:
+    arena = load_arena(arena_file)
+    graph = navgraph.nav_graph(arena)
+    navgraph._SHIPPED.pop(id(graph), None)
+    offered = navgraph.station_trees(arena)
+    stations = navgraph._station_nodes(arena, graph)
+    assert offered == len(stations) > 0, "stale station trees: run `make arena-tables`"
+    for node in stations:
+        shipped = navgraph._decode_tree(graph, navgraph._SHIPPED[id(graph)][node])
+        assert shipped.dtype == np.int32
+        assert np.array_equal(shipped, navgraph._dijkstra_tree(graph, node))
+
+
+def test_tree_codes_round_trip_and_unreachable_cells() -> None:
+    """Encoding keeps every predecessor, also in a graph with unreachable cells."""
+    arena = load_arena(_shipped_arenas()[0])
+    grid = arena.occupancy(arena.robot.inflate)
+    occupied = grid.occupied.copy()
+    occupied[:, occupied.shape[1] // 2] = True  # a wall cutting the grid in two
+    cut = navgraph._build_graph(type(grid)(occupied=occupied, origin=grid.origin,
+                                           resolution=grid.resolution), 0.2)
+    rng = np.random.default_rng(2)
+    for graph in (navgraph.nav_graph(arena), cut):
+        for node in rng.choice(len(graph.cells), 5, replace=False):
+            pred = navgraph._dijkstra_tree(graph, int(node))
+            back = navgraph._decode_tree(graph, navgraph._encode_tree(graph, pred))
+            assert np.array_equal(back, pred) and back.dtype == pred.dtype
+        assert (pred == -9999).sum() > 1 or graph is not cut
+
+
+@pytest.mark.parametrize("spoil", ["scipy", "graph_sha256", "arena"])
+def test_stale_station_trees_are_not_used(tmp_path, monkeypatch, spoil: str) -> None:
+    """Trees made with another scipy, for another graph or arena file are ignored: routes
+    are then computed (and are the same)."""
+    arena_file = _copy_arena(tmp_path, edit="\n# edited\n" if spoil == "arena" else "")
+    table = arena_file.with_name(arena_file.stem + navgraph.TABLE_SUFFIX)
+    if spoil != "arena":
+        doc = json.loads(table.read_text(encoding="utf-8"))
+        doc["trees"][spoil] = "other"
+        table.write_text(json.dumps(doc), encoding="utf-8")
+    arena = load_arena(str(arena_file))
+    graph = navgraph.nav_graph(arena)
+    navgraph._SHIPPED.pop(id(graph), None)
+    assert navgraph.station_trees(arena) == 0
+
+
+def test_routes_from_stations_are_the_same_with_shipped_trees(monkeypatch) -> None:
+    arena = load_arena(_shipped_arenas()[0])
+    graph = navgraph.nav_graph(arena)
+    names = sorted(arena.places)
+
+    def routes() -> list:
+        monkeypatch.setattr(navgraph, "_TREES", type(navgraph._TREES)())
+        return [navgraph.grid_path(arena, (arena.places[a].x, arena.places[a].y),
+                                   (arena.places[b].x, arena.places[b].y))
+                for a in names for b in names]
+
+    navgraph._SHIPPED.pop(id(graph), None)
+    assert navgraph.station_trees(arena) > 0
+    shipped = routes()
+    monkeypatch.setitem(navgraph._SHIPPED, id(graph), {})  # nothing shipped: computed
+    assert routes() == shipped
