@@ -103,13 +103,31 @@ def _merged(boxes: list[list[int]]) -> list[tuple[int, int, int, int]]:
     return [(a, b, c, d) for a, b, c, d in sorted(out)]
 
 
+_BOX_EDGES = tuple((a, b) for a in range(8) for b in range(a + 1, 8) if a ^ b in (1, 2, 4))
+
+
+def _in_front(corners: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """The corners of a box's part at least NEAR in front of the camera: its `corners`
+    (8, 3: bit 2 of the index x, bit 1 y, bit 0 z; `depth` along the viewing direction)
+    there, and where its edges cross the near plane. The renderer draws nothing nearer:
+    it clips triangles behind the eye at the near plane and discards fragments nearer
+    than it (PyBullet's TinyRenderer), so every pixel of the box's contents is a ray
+    through this part."""
+    out = [corners[depth >= NEAR]]
+    for a, b in _BOX_EDGES:
+        if (depth[a] < NEAR) != (depth[b] < NEAR):
+            t = (NEAR - depth[a]) / (depth[b] - depth[a])
+            out.append(corners[a][None] + t * (corners[b] - corners[a])[None])
+    return np.concatenate(out)
+
+
 def body_boxes(client: int, eye, forward, up, width: int, height: int, bodies: list[int],
                fov_deg: float = m.CAMERA_FOV_DEG) -> list[tuple[int, int, int, int]] | None:
     """The image boxes (`render_regions`) that hold every pixel of `bodies`: each body's
-    axis-aligned bounding box projected into the frame, REGION_MARGIN_PX around it,
-    overlapping boxes merged (bodies behind the camera have none); None when the whole
-    frame is needed or as cheap (a body across the near plane, or boxes covering about
-    the frame)."""
+    axis-aligned bounding box projected into the frame (of a box across the near plane,
+    its part beyond it, `_in_front`), REGION_MARGIN_PX around it, overlapping boxes merged
+    (bodies behind the camera have none); None when the whole frame is as cheap (boxes
+    covering about the frame)."""
     k = Intrinsics.from_fov(width, height, fov_deg)
     f = np.asarray(forward, dtype=float)
     u = np.asarray(up, dtype=float)
@@ -122,8 +140,9 @@ def body_boxes(client: int, eye, forward, up, width: int, height: int, bodies: l
         depth = corners @ f
         if (depth <= NEAR).all():
             continue  # behind the camera
-        if (depth <= NEAR).any():
-            return None  # across the near plane: no box to project
+        if (depth < NEAR).any():
+            corners = _in_front(corners, depth)  # across the near plane: the part beyond it
+            depth = corners @ f
         cols = k.cx + k.fx * (corners @ r) / depth
         rows = k.cy - k.fy * (corners @ u) / depth - 1
         u0 = max(math.floor(cols.min()) - REGION_MARGIN_PX, 0)

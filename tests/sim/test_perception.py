@@ -61,6 +61,43 @@ def test_rendering_only_where_objects_show_gives_their_pixels_as_the_whole_frame
         assert shown > 1000
 
 
+def test_a_body_across_the_near_plane_is_rendered_in_its_part_beyond_it():
+    """A box across the near plane is culled to its part beyond it (the renderer draws
+    nothing nearer): no whole-frame render, and the same pixels as the whole frame."""
+    from scipy.ndimage import binary_dilation
+
+    from sim.camera import NEAR, body_boxes
+
+    with World(mode="kinematic", seed=0) as w:
+        names = list(w.populate({"S1": ["R20", "M20", "F20_20_B"]}))
+        bodies = [o.body for o in w.objects.values()]
+        near_body = w.objects[names[0]].body
+        w.robot.set_base_pose(*w.arena.places["S1"].pose)
+        w.robot.set_arm_q(configurations()["look_at_workspace"])
+        eye, forward, up = w.camera.pose()
+        right = np.cross(forward, up)
+        shown = 0
+        for along, side, lift in ((0.01, 0.0, 0.0), (0.015, 0.02, 0.0), (0.0, 0.0, 0.03),
+                                  (0.02, 0.03, 0.02), (0.01, 0.1, 0.0)):
+            c = eye + along * forward + side * right + lift * up
+            w.move_object(names[0], float(c[0]), float(c[1]), float(c[2]), 0.0)
+            lo, hi = p.getAABB(near_body, physicsClientId=w.client)
+            depth = [(np.array((x, y, z)) - eye) @ forward for x in (lo[0], hi[0])
+                     for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+            assert min(depth) < NEAR < max(depth)  # across the near plane
+            assert body_boxes(w.client, eye, forward, up, 128, 96, bodies) is not None
+            full = w.camera.render(128, 96)
+            part = w.camera.render_bodies(128, 96, bodies)
+            mask = np.isin(full.seg, bodies)
+            ring = binary_dilation(mask, np.ones((3, 3), dtype=bool), iterations=3)
+            assert (part.seg[ring] == full.seg[ring]).all(), (along, side, lift)
+            assert (part.rgb[ring] == full.rgb[ring]).all(), (along, side, lift)
+            assert np.allclose(part.depth[ring], full.depth[ring], atol=1e-5)
+            assert np.isin(part.seg, bodies).sum() == mask.sum()
+            shown += int((full.seg == near_body).sum())
+        assert shown > 1000  # the body across the plane shows in some views
+
+
 def test_perceive_reads_no_true_pose(monkeypatch):
     with World(mode="kinematic", seed=3) as w:
         w.populate({"S2": ["F20_20_B", "M30", "R20"]})
