@@ -74,17 +74,16 @@ class Gripper:
             ql, qr = self.robot.finger_q()
             ok = max(abs(ql - self._held_q[0]), abs(qr - self._held_q[1])) < HELD_JAW_TOL
             return ({self._held_body}, {self._held_body}) if ok else (set(), set())
-        out = []
-        for name in ("gripper_finger_link_l", "gripper_finger_link_r"):
-            link = self.robot.link[name]
-            hits: set[int] = set()
-            for b in self._candidates(body):
-                pts = p.getClosestPoints(self.robot.body, b, CONTACT_DIST, link, -1,
-                                         physicsClientId=self.world.client)
-                if pts:
-                    hits.add(b)
-            out.append(hits)
-        return out[0], out[1]
+        bodies = self._candidates(body)
+        return self._hits("gripper_finger_link_l", bodies), self._hits("gripper_finger_link_r",
+                                                                       bodies)
+
+    def _hits(self, finger: str, bodies: list[int]) -> set[int]:
+        """Those of `bodies` within CONTACT_DIST of a finger link."""
+        link = self.robot.link[finger]
+        return {b for b in bodies
+                if p.getClosestPoints(self.robot.body, b, CONTACT_DIST, link, -1,
+                                      physicsClientId=self.world.client)}
 
     def break_grasp(self) -> None:
         """Drop the held object (fault): the constraint goes, the fingers stay."""
@@ -151,10 +150,14 @@ class Gripper:
         if getattr(self, "_contact_cache", (None,))[0] == key:
             return self._contact_cache[1]
 
+        # The candidates near the TCP do not move with the fingers: found once. Both fingers
+        # touch one of them if the right finger touches one the left finger touches.
+        bodies = self._candidates(None)
+
         def touching(k: int) -> bool:
             self.robot.set_finger_q(self._after(q, k))
-            left, right = self.finger_contacts()
-            return bool(left & right)
+            left = self._hits("gripper_finger_link_l", bodies)
+            return bool(left) and bool(self._hits("gripper_finger_link_r", sorted(left)))
 
         found: int | None = None
         if touching(0):
