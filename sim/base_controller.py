@@ -26,6 +26,7 @@ from typing import ClassVar
 import numpy as np
 import pybullet as p
 
+from domains.arena import box_window
 from domains.errors import SimError
 from sim import model as m
 from sim.angles import wrap
@@ -53,6 +54,7 @@ LASER_PERIOD = 12  # steps between laser checks (20 Hz)
 HEADING_PERIOD = 6  # steps between heading decisions
 FOOTPRINT_MARGIN = 0.012  # m kept between the collision box and the arena (grid check)
 PERIMETER_STEP = 0.015  # m between the footprint's perimeter test points
+PERIMETER_GROUP = 16  # `Footprint.free_table` tests the perimeter points it must in groups of 16
 TURN_POINT_TOL = 0.004  # m: reach a point where the heading changes this closely
 ESCAPE_MAX_M = 0.20  # m: a drive that starts too close to the arena backs off at most this far
 ESCAPE_STEP_M = 0.01  # m between the back-off distances tried
@@ -67,9 +69,6 @@ NEAR_UNMAPPED_M = 0.30 + BLOCK_SCAN_RANGE + BLOCK_RANGE + 0.30
 _ZERO = (0.0, 0.0, 0.0)
 CLEAR_SLACK = 0.10  # m added to the footprint's reach before a pose is sure to be free
 OBSTACLE_REACH = 0.25  # m: at least an obstacle's half diagonal (sim.scene.spawn_obstacle)
-_HALF_DIAG = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2)
-# farthest from the base centre a point the blocked check counts can be (`_out_of_sight`)
-SIGHT_M = math.hypot(_HALF_DIAG + BLOCK_RANGE, _HALF_DIAG)
 _hypot = np.hypot  # C hypot on floats: the same values the array version gave
 
 
@@ -120,20 +119,25 @@ class Footprint:
     def free_table(self, points, headings) -> np.ndarray:
         """free[i, j]: the footprint at points[i] with headings[j] lies in free cells.
 
-        A point farther from every occupied cell (and the grid's edge) than the base's
-        half diagonal plus 1.5 cells is free at every heading (each perimeter point then
-        lies in a free cell whatever the rounding); only the other points are tested
-        point by point, with the same answer the full test gives.
+        A perimeter point at distance r from the base centre lies in a free cell at every
+        heading when the centre's cell is farther than r plus 1.5 cells from every occupied
+        cell (and the grid's edge): the cell holding the point has its centre within
+        r + sqrt(2) cells of the centre's cell centre. So a point clear by the base's half
+        diagonal is free at every heading, and at the others only the perimeter points not
+        cleared so are tested (`_free_table`), with the answer the full test gives.
         """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         hs = np.asarray(headings, dtype=float)
         out = np.ones((len(pts), len(hs)), dtype=bool)
-        near = ~self._clear(pts)
+        clearance = self._clearance_at(pts)
+        near = ~(clearance > self._reach)
         if near.any():
-            out[near] = self._free_table(pts[near], hs)
+            out[near] = self._free_table(pts[near], hs, clearance[near])
         return out
 
-    def _clear(self, pts: np.ndarray) -> np.ndarray:
+    def _clearance_at(self, pts: np.ndarray) -> np.ndarray:
+        """Per point: its cell's distance (m) to the nearest occupied cell or the grid's
+        edge (0 off the grid)."""
         if not hasattr(self, "_clearance"):
             from scipy.ndimage import distance_transform_edt
 
@@ -141,22 +145,64 @@ class Footprint:
             self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
             self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
                 + 1.5 * self.grid.resolution + 1e-6
+            # perimeter points farthest from the centre first; each clear where the
+            # clearance exceeds its own reach (its distance + 1.5 cells)
+            r = np.hypot(self.pts[:, 0], self.pts[:, 1])
+            order = np.argsort(-r, kind="stable")
+            self._by_reach = self.pts[order]
+            self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
+            # free cells with a row and a column of border cells after the last (not free):
+            # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
+            self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
+                                         constant_values=False).ravel()
         g = self.grid
         cols = np.floor((pts[:, 0] - g.origin[0]) / g.resolution).astype(int)
         rows = np.floor((pts[:, 1] - g.origin[1]) / g.resolution).astype(int)
         rows_n, cols_n = g.shape
         inside = (rows >= 0) & (rows < rows_n) & (cols >= 0) & (cols < cols_n)
-        clear = np.zeros(len(pts), dtype=bool)
-        clear[inside] = self._clearance[rows[inside], cols[inside]] > self._reach
-        return clear
+        clearance = np.zeros(len(pts))
+        clearance[inside] = self._clearance[rows[inside], cols[inside]]
+        return clearance
 
-    def _free_table(self, pts: np.ndarray, hs: np.ndarray) -> np.ndarray:
+    def _free_table(self, pts: np.ndarray, hs: np.ndarray, clearance: np.ndarray) -> np.ndarray:
+        """`free_table` of points near the arena: per point, its perimeter points that its
+        clearance does not clear (a prefix of `_by_reach`), in groups of PERIMETER_GROUP."""
+        # needed[i]: how many of the farthest perimeter points point i must test
+        needed = np.searchsorted(-self._point_reach, -clearance, side="right")
+        needed = np.minimum(-(-needed // PERIMETER_GROUP) * PERIMETER_GROUP, len(self._by_reach))
+        out = np.ones((len(pts), len(hs)), dtype=bool)
         c, s = np.cos(hs)[None, :, None], np.sin(hs)[None, :, None]
-        u, v = self.pts[:, 0][None, None, :], self.pts[:, 1][None, None, :]
-        wx = pts[:, 0][:, None, None] + c * u - s * v
-        wy = pts[:, 1][:, None, None] + s * u + c * v
-        inside, occ = grid_cells(self.grid, wx, wy)
-        return np.all(inside & ~occ, axis=2)
+        for k in np.unique(needed):
+            if k == 0:
+                continue
+            sel = needed == k
+            u, v = self._by_reach[:k, 0][None, None, :], self._by_reach[:k, 1][None, None, :]
+            out[sel] = self._cells_free(pts[sel], c * u, s * v, s * u, c * v)
+        return out
+
+    def _cells_free(self, pts: np.ndarray, cu: np.ndarray, sv: np.ndarray, su: np.ndarray,
+                    cv: np.ndarray) -> np.ndarray:
+        """free[i, j]: every offset point (x + cu - sv, y + su + cv) of heading j lies in a
+        free cell of the grid (what `grid_cells` says: inside and not occupied)."""
+        g = self.grid
+        rows_n, cols_n = g.shape
+        # in place, the float operations of `grid_cells` in its order
+        wx = pts[:, 0][:, None, None] + cu
+        wx -= sv
+        wx -= g.origin[0]
+        wx /= g.resolution
+        np.floor(wx, out=wx)
+        np.clip(wx, -1, cols_n, out=wx)  # off the grid: a cell of the border (not free)
+        wy = pts[:, 1][:, None, None] + su
+        wy += cv
+        wy -= g.origin[1]
+        wy /= g.resolution
+        np.floor(wy, out=wy)
+        np.clip(wy, -1, rows_n, out=wy)
+        flat = wy.astype(np.intp)
+        flat *= cols_n + 1
+        flat += wx.astype(np.intp)
+        return self._free_bordered[flat].all(axis=2)
 
     def escapes(self, x: float, y: float, th: float) -> Iterator[tuple[float, float]]:
         """Points reached by a straight move from (x, y) at heading th where the footprint
@@ -203,9 +249,7 @@ _ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
 
 def _arena_key(arena) -> tuple:
     """What a route and the clearance depend on in an arena: its boxes, bounds, grid."""
-    return (tuple((w.x, w.y, w.size_x, w.size_y, w.yaw) for w in arena.walls)
-            + tuple((t.x, t.y, t.size_x, t.size_y, t.yaw) for t in arena.tables().values()),
-            tuple(arena.bounds), arena.resolution, arena.robot)
+    return tuple(arena.boxes()), tuple(arena.bounds), arena.resolution, arena.robot
 
 
 class Clearance:
@@ -227,12 +271,16 @@ class Clearance:
         gx, gy = np.meshgrid(x0 + (np.arange(cols) + 0.5) * resolution,
                              y0 + (np.arange(rows) + 0.5) * resolution)
         dist = np.full((rows, cols), np.inf)
-        for cx, cy, sx, sy, yaw in boxes:
-            c, s = math.cos(yaw), math.sin(yaw)
-            du = np.maximum(np.abs(c * (gx - cx) + s * (gy - cy)) - sx / 2.0, 0.0)
-            dv = np.maximum(np.abs(-s * (gx - cx) + c * (gy - cy)) - sy / 2.0, 0.0)
-            dist = np.minimum(dist, np.hypot(du, dv))
         self.reach = math.hypot(m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2) + CLEAR_SLACK
+        threshold = self.reach + resolution * math.sqrt(0.5)
+        for cx, cy, sx, sy, yaw in boxes:
+            # farther cells stay clear of this box whatever their distance (`box_window`)
+            win = box_window(self.origin, resolution, (rows, cols), (cx, cy, sx, sy, yaw),
+                             threshold)
+            c, s = math.cos(yaw), math.sin(yaw)
+            du = np.maximum(np.abs(c * (gx[win] - cx) + s * (gy[win] - cy)) - sx / 2.0, 0.0)
+            dv = np.maximum(np.abs(-s * (gx[win] - cx) + c * (gy[win] - cy)) - sy / 2.0, 0.0)
+            dist[win] = np.minimum(dist[win], np.hypot(du, dv))
         self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
         self._shape = (rows, cols)
 
@@ -584,7 +632,7 @@ class BaseController:
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
         if speed > 1e-6 and self._sensed is not None:  # running ahead
-            if self._out_of_sight():
+            if self._out_of_sight(want[0] / speed, want[1] / speed):
                 speed = 0.0  # nothing the check could count is near: it finds nothing
             else:  # the laser needs the pose stepping would have
                 self.robot.set_base_pose(*self._sensed)
@@ -866,30 +914,47 @@ class BaseController:
         self._near = [tuple(self.world.body_position(b)[:2])
                       for b in self.world.obstacle_bodies()]
 
-    def _in_laser_plane(self) -> list[tuple[float, float, float]]:
-        """(x, y, reach) of what the blocked check could count: obstacles, and objects
-        reaching down to the lasers' plane (not those riding on the platform or held up
-        high); reach: the farthest a counted return or proximity point on it can be from
-        the base centre while its centre is at (x, y)."""
+    def _in_laser_plane(self) -> list[tuple[float, float, float, bool]]:
+        """(x, y, reach, obstacle) of what the blocked check could count: obstacles, and
+        objects reaching down to the lasers' plane (not those riding on the platform or held
+        up high); reach: the farthest a counted return or proximity point on it can be from
+        (x, y), its centre; obstacle: the proximity field sees it too."""
         w = self.world
-        out = [(x, y, OBSTACLE_REACH) for x, y in self._near]
+        out = [(x, y, OBSTACLE_REACH, True) for x, y in self._near]
         plane = m.BASE_LINK_Z + m.LASER_FRONT[2] + 1e-3
         for obj in w.objects.values():
             low, _high = p.getAABB(obj.body, physicsClientId=w.client)
             if low[2] < plane:
                 x, y, _ = p.getBasePositionAndOrientation(obj.body, physicsClientId=w.client)[0]
-                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2))
+                out.append((x, y, math.hypot(*w.catalogue[obj.type].size) / 2, False))
         return out
 
-    def _out_of_sight(self) -> bool:
-        """Running ahead: nothing the blocked check could count (`_in_laser_plane`) is
-        within its reach of the base. A counted laser return lies ahead of the footprint
-        by less than BLOCK_RANGE and beside it by less than its half width, so within
-        SIGHT_M of the centre; a proximity point lies within BLOCK_RANGE of the box."""
+    def _out_of_sight(self, dx: float, dy: float) -> bool:
+        """Running ahead, driving along the unit vector (dx, dy): nothing the blocked check
+        could count (`_in_laser_plane`) is within CLEAR_SLACK plus its reach of where the
+        check counts it (`_obstacle_ahead`). A counted laser return lies in the corridor ahead
+        of the footprint: along the direction between its front and BLOCK_RANGE beyond, across
+        it within its half width; a proximity point (obstacles) lies within BLOCK_RANGE of
+        the base box and ahead of the centre."""
         assert self._sensed is not None
-        x, y = self._sensed[0], self._sensed[1]
-        return all(math.hypot(x - ox, y - oy) > SIGHT_M + reach + CLEAR_SLACK
-                   for ox, oy, reach in self._seeable)
+        x, y, th = self._sensed
+        c, s = math.cos(th), math.sin(th)
+        d0, d1 = c * dx + s * dy, -s * dx + c * dy  # the direction in the base frame
+        lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
+        ahead = abs(lx * d0) + abs(ly * d1)
+        side = abs(lx * d1) + abs(ly * d0)
+        for ox, oy, reach, obstacle in self._seeable:
+            rx, ry = ox - x, oy - y
+            along, across = rx * dx + ry * dy, abs(ry * dx - rx * dy)
+            off_along = max(ahead - along, along - ahead - BLOCK_RANGE, 0.0)
+            if math.hypot(off_along, max(across - side, 0.0)) <= reach + CLEAR_SLACK:
+                return False
+            if obstacle and along > -(reach + CLEAR_SLACK):
+                u, v = c * rx + s * ry, c * ry - s * rx  # its centre in the base frame
+                off_box = math.hypot(max(abs(u) - lx, 0.0), max(abs(v) - ly, 0.0))
+                if off_box <= BLOCK_RANGE + reach + CLEAR_SLACK:
+                    return False
+        return True
 
     def _clear_at(self, x: float, y: float) -> bool:
         """Whether the footprint centred at (x, y), at any heading, surely touches no wall,
