@@ -60,39 +60,43 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     free_c[:lead, 0] = True  # the robot is where it is (and backs out from there)
     fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
 
-    def sweep_column(a: int, b: int) -> np.ndarray:
-        """sweep[i]: turning in place at point i from cand[a] to cand[b] sweeps free space."""
-        delta = wrap(cand[b] - cand[a])
-        steps = round(abs(delta) / (2 * math.pi / FINE))
-        sign = 1 if delta > 0 else -1
-        idx = [(fine_idx[a] + sign * k) % FINE for k in range(1, steps)]
-        return free_f[:, idx].all(axis=1) if idx else np.ones(n, dtype=bool)
-
     settle_steps = math.ceil(settle / (2 * math.pi / FINE) - 1e-9)
+    # free_f with a column FINE that is all free (an empty turn sweeps nothing); next_free: the
+    # next point's row (the last point's is all free)
+    here = np.ones((n, FINE + 1), dtype=bool)
+    here[:, :FINE] = free_f
+    next_free = np.ones((n, FINE + 1), dtype=bool)
+    next_free[:-1, :FINE] = free_f[1:]
 
-    def settle_column(a: int, b: int) -> np.ndarray:
-        """settle[i]: after turning at point i from cand[a] to cand[b], the next point is free
-        at the fine headings up to `settle` short of cand[b] (the turn's last part)."""
-        delta = wrap(cand[b] - cand[a])
-        steps = round(abs(delta) / (2 * math.pi / FINE))
-        sign = 1 if delta > 0 else -1
-        idx = [(fine_idx[b] - sign * k) % FINE for k in range(1, min(settle_steps, steps - 1) + 1)]
-        out = np.ones(n, dtype=bool)
-        if idx:
-            out[:-1] = free_f[1:, idx].all(axis=1)
-        return out
-
-    # Per candidate j: (k, turn cost, sweep-free column as a list) for every neighbour k;
+    # Per candidate j: (k, turn cost, turn-free column as a list) for every neighbour k;
     # the costs are the same floats the search always added (computed when the search
-    # first leaves a state at heading j: many headings it never reaches).
+    # first leaves a state at heading j: many headings it never reaches). Turn-free at
+    # point i: turning in place from cand[j] to cand[k] sweeps free space (the fine
+    # headings between), and the next point is free at the fine headings up to `settle`
+    # short of cand[k] (the turn's last part, driven on).
     turns_of: dict[int, list[tuple[int, float, list[bool]]]] = {}
 
     def turns(j: int) -> list[tuple[int, float, list[bool]]]:
         if j not in turns_of:
             near = [k for k in range(n_c) if k != j and
                     (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
-            turns_of[j] = [(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY,
-                            (sweep_column(j, k) & settle_column(j, k)).tolist()) for k in near]
+            sweep: list[int] = []
+            settle_at: list[int] = []
+            sweep_starts: list[int] = []
+            settle_starts: list[int] = []
+            for k in near:
+                delta = wrap(cand[k] - cand[j])
+                steps = round(abs(delta) / (2 * math.pi / FINE))
+                sign = 1 if delta > 0 else -1
+                sweep_starts.append(len(sweep))
+                sweep += [(fine_idx[j] + sign * i) % FINE for i in range(1, steps)] or [FINE]
+                settle_starts.append(len(settle_at))
+                settle_at += [(fine_idx[k] - sign * i) % FINE
+                              for i in range(1, min(settle_steps, steps - 1) + 1)] or [FINE]
+            ok = np.logical_and.reduceat(here[:, sweep], sweep_starts, axis=1)
+            ok &= np.logical_and.reduceat(next_free[:, settle_at], settle_starts, axis=1)
+            turns_of[j] = [(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY, col)
+                           for k, col in zip(near, ok.T.tolist(), strict=True)]
         return turns_of[j]
 
     free_rows = free_c.tolist()
@@ -102,10 +106,17 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     dist = [math.inf] * (n * n_c)
     dist[0] = 0.0
     prev = [-1] * (n * n_c)
-    heap = [(0.0, 0)]
-    pop, push = heapq.heappop, heapq.heappush
-    while heap:
-        d, state = pop(heap)
+    heap: list[tuple[float, int]] = []
+    # The forward move's entry waits beside the heap: pushing it and popping the least is
+    # heappushpop (it comes straight back while nothing in the heap is less).
+    pending: tuple[float, int] | None = (0.0, 0)
+    pop, push, pushpop = heapq.heappop, heapq.heappush, heapq.heappushpop
+    while heap or pending is not None:
+        if pending is not None:
+            d, state = pushpop(heap, pending)
+            pending = None
+        else:
+            d, state = pop(heap)
         if d > dist[state]:
             continue
         if state == goal_state:
@@ -116,10 +127,10 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
             if d < dist[nxt] - 1e-12:
                 dist[nxt] = d
                 prev[nxt] = state
-                push(heap, (d, nxt))
+                pending = (d, nxt)
         row = free_rows[i]
         base = state - j
-        for k, cost, swept in turns(j):
+        for k, cost, swept in turns_of[j] if j in turns_of else turns(j):
             if row[k] and swept[i]:
                 nd = d + cost
                 nxt = base + k
