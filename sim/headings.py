@@ -58,46 +58,7 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     free_c = np.concatenate([footprint.free_table(points, cand[:2]),
                              free_f[:, ::COARSE_EVERY]], axis=1)
     free_c[:lead, 0] = True  # the robot is where it is (and backs out from there)
-    fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
-
-    settle_steps = math.ceil(settle / (2 * math.pi / FINE) - 1e-9)
-    # free_f with a column FINE that is all free (an empty turn sweeps nothing); next_free: the
-    # next point's row (the last point's is all free)
-    here = np.ones((n, FINE + 1), dtype=bool)
-    here[:, :FINE] = free_f
-    next_free = np.ones((n, FINE + 1), dtype=bool)
-    next_free[:-1, :FINE] = free_f[1:]
-
-    # Per candidate j: (k, turn cost, turn-free column as a list) for every neighbour k;
-    # the costs are the same floats the search always added (computed when the search
-    # first leaves a state at heading j: many headings it never reaches). Turn-free at
-    # point i: turning in place from cand[j] to cand[k] sweeps free space (the fine
-    # headings between), and the next point is free at the fine headings up to `settle`
-    # short of cand[k] (the turn's last part, driven on).
-    turns_of: dict[int, list[tuple[int, float, list[bool]]]] = {}
-
-    def turns(j: int) -> list[tuple[int, float, list[bool]]]:
-        if j not in turns_of:
-            near = [k for k in range(n_c) if k != j and
-                    (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
-            sweep: list[int] = []
-            settle_at: list[int] = []
-            sweep_starts: list[int] = []
-            settle_starts: list[int] = []
-            for k in near:
-                delta = wrap(cand[k] - cand[j])
-                steps = round(abs(delta) / (2 * math.pi / FINE))
-                sign = 1 if delta > 0 else -1
-                sweep_starts.append(len(sweep))
-                sweep += [(fine_idx[j] + sign * i) % FINE for i in range(1, steps)] or [FINE]
-                settle_starts.append(len(settle_at))
-                settle_at += [(fine_idx[k] - sign * i) % FINE
-                              for i in range(1, min(settle_steps, steps - 1) + 1)] or [FINE]
-            ok = np.logical_and.reduceat(here[:, sweep], sweep_starts, axis=1)
-            ok &= np.logical_and.reduceat(next_free[:, settle_at], settle_starts, axis=1)
-            turns_of[j] = [(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY, col)
-                           for k, col in zip(near, ok.T.tolist(), strict=True)]
-        return turns_of[j]
+    turns = TurnTable(free_f, cand, settle)
 
     free_rows = free_c.tolist()
     # Dijkstra over the states s = i * n_c + j (point i, candidate j): the heap's (d, s)
@@ -106,17 +67,10 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     dist = [math.inf] * (n * n_c)
     dist[0] = 0.0
     prev = [-1] * (n * n_c)
-    heap: list[tuple[float, int]] = []
-    # The forward move's entry waits beside the heap: pushing it and popping the least is
-    # heappushpop (it comes straight back while nothing in the heap is less).
-    pending: tuple[float, int] | None = (0.0, 0)
-    pop, push, pushpop = heapq.heappop, heapq.heappush, heapq.heappushpop
-    while heap or pending is not None:
-        if pending is not None:
-            d, state = pushpop(heap, pending)
-            pending = None
-        else:
-            d, state = pop(heap)
+    heap = [(0.0, 0)]
+    pop, push = heapq.heappop, heapq.heappush
+    while heap:
+        d, state = pop(heap)
         if d > dist[state]:
             continue
         if state == goal_state:
@@ -127,10 +81,10 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
             if d < dist[nxt] - 1e-12:
                 dist[nxt] = d
                 prev[nxt] = state
-                pending = (d, nxt)
+                push(heap, (d, nxt))
         row = free_rows[i]
         base = state - j
-        for k, cost, swept in turns_of[j] if j in turns_of else turns(j):
+        for k, cost, swept in turns(j):
             if row[k] and swept[i]:
                 nd = d + cost
                 nxt = base + k
@@ -148,3 +102,57 @@ def plan_headings(footprint, points: list[tuple[float, float]], start: float,
     for i, j in reversed(chain):
         result[i] = cand[j]
     return result
+
+
+class TurnTable:
+    """The turns the heading search may take from each candidate heading j of a plan.
+
+    `table(j)`: (k, turn cost, turn-free column as a list) for every neighbour k (the
+    start and goal headings, and the candidates within 31 degrees); the costs are the same
+    floats the search always added. Computed when the search first leaves a state at
+    heading j (many headings it never reaches). Turn-free at point i: turning in place
+    from cand[j] to cand[k] sweeps free space (the fine headings between), and the next
+    point is free at the fine headings up to `settle` short of cand[k] (the turn's last
+    part, driven on); one gather and `reduceat` per column kind for all k at once.
+    """
+
+    def __init__(self, free_f: np.ndarray, cand: list[float], settle: float) -> None:
+        n = len(free_f)
+        self.cand = cand
+        self.fine_idx = [round((h + math.pi) / (2 * math.pi) * FINE) % FINE for h in cand]
+        self.settle_steps = math.ceil(settle / (2 * math.pi / FINE) - 1e-9)
+        # free_f with a column FINE that is all free (an empty turn sweeps nothing); next:
+        # the next point's row (the last point's is all free)
+        self.here = np.ones((n, FINE + 1), dtype=bool)
+        self.here[:, :FINE] = free_f
+        self.next = np.ones((n, FINE + 1), dtype=bool)
+        self.next[:-1, :FINE] = free_f[1:]
+        self._of: dict[int, list[tuple[int, float, list[bool]]]] = {}
+
+    def __call__(self, j: int) -> list[tuple[int, float, list[bool]]]:
+        turns = self._of.get(j)
+        if turns is None:
+            turns = self._of[j] = self._turns(j)
+        return turns
+
+    def _turns(self, j: int) -> list[tuple[int, float, list[bool]]]:
+        cand, fine_idx = self.cand, self.fine_idx
+        near = [k for k in range(len(cand)) if k != j and
+                (k < 2 or abs(wrap(cand[k] - cand[j])) <= math.radians(31))]
+        sweep: list[int] = []
+        settle_at: list[int] = []
+        sweep_starts: list[int] = []
+        settle_starts: list[int] = []
+        for k in near:
+            delta = wrap(cand[k] - cand[j])
+            steps = round(abs(delta) / (2 * math.pi / FINE))
+            sign = 1 if delta > 0 else -1
+            sweep_starts.append(len(sweep))
+            sweep += [(fine_idx[j] + sign * i) % FINE for i in range(1, steps)] or [FINE]
+            settle_starts.append(len(settle_at))
+            settle_at += [(fine_idx[k] - sign * i) % FINE
+                          for i in range(1, min(self.settle_steps, steps - 1) + 1)] or [FINE]
+        ok = np.logical_and.reduceat(self.here[:, sweep], sweep_starts, axis=1)
+        ok &= np.logical_and.reduceat(self.next[:, settle_at], settle_starts, axis=1)
+        return [(k, TURN_COST * abs(wrap(cand[k] - cand[j])) + TURN_PENALTY, col)
+                for k, col in zip(near, ok.T.tolist(), strict=True)]
