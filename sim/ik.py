@@ -17,10 +17,12 @@ so the answers are those of the all-numpy search to the bit.
 from __future__ import annotations
 
 import math
+import struct
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
+from math import atan2, cos, sin
 
 import numpy as np
 
@@ -184,17 +186,34 @@ def _searched(backwards: bool) -> tuple[tuple[float, float, float], ...]:
     return tuple((p, math.sin(p), math.cos(p)) for p in _pitches(None, backwards))
 
 
-# J2..J4's limits as `within_limits` checks them (J1 is checked first, more tightly; J5's
-# candle angle is inside its limits).
-_LIMITS_234 = tuple((spec.name, spec.lower - 1e-4, spec.upper + 1e-4) for spec in m.ARM_JOINTS[1:4])
+_TOL = 1e-4  # `within_limits`' default tolerance
+_J2, _J3, _J4 = m.ARM_JOINTS[1:4]
+
+
+def _outside_234(q2: float, q3: float, q4: float) -> str:
+    """`within_limits((q1, q2, q3, q4, CANDLE[4]))` for a q1 inside J1's limits (J5's candle
+    angle is inside its own): J2..J4 checked in turn, spelled out."""
+    if q2 < _J2.lower - _TOL or q2 > _J2.upper + _TOL:
+        return _J2.name
+    if q3 < _J3.lower - _TOL or q3 > _J3.upper + _TOL:
+        return _J3.name
+    if q4 < _J4.lower - _TOL or q4 > _J4.upper + _TOL:
+        return _J4.name
+    return ""
 
 
 SOLVE_MEMO = 4096  # answers of `solve` kept per process
 
 
-def _bits(v: float | None) -> str | None:
-    """A float's exact value, -0.0 told from 0.0 (atan2 tells them apart)."""
-    return None if v is None else float(v).hex()
+_PACK = struct.Struct("<7d").pack
+
+
+def _bits(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z: float,
+          jaw: float | None) -> tuple[bytes, bool, bool]:
+    """The arguments' exact values (-0.0 told from 0.0: atan2 tells them apart), a None
+    pitch or jaw told from any number."""
+    return (_PACK(x, y, z, yaw, 0.0 if pitch is None else pitch, min_z,
+                  0.0 if jaw is None else jaw), pitch is None, jaw is None)
 
 
 def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = None,
@@ -210,7 +229,7 @@ def solve(x: float, y: float, z: float, yaw: float = 0.0, pitch: float | None = 
     process, keyed by the arguments' exact bits (an unstage raises the same grasp
     points in the same 1 mm steps on every episode that staged the object alike).
     """
-    key = tuple(map(_bits, (x, y, z, yaw, pitch, min_z, jaw)))
+    key = _bits(x, y, z, yaw, pitch, min_z, jaw)
     if key in _SOLVED:
         _SOLVED.move_to_end(key)
         return _SOLVED[key]
@@ -226,12 +245,13 @@ _SOLVED: OrderedDict[tuple, IKResult] = OrderedDict()
 def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z: float,
            jaw: float | None) -> IKResult:
     """`solve` without the memo."""
-    jaw_dir = np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
-    tip_pts = _TIPS if jaw is None else tips(jaw)
+    # The jaw direction and the fingertips as numpy arrays only for the numpy chain (below).
+    jaw_dir = None
     tip_y = _tip_reach(JAW_MAX if jaw is None else jaw)
     floor = min_z - 1e-6
 
     def branch(theta1: float, q1: float, r: float, backwards: bool) -> IKResult | str:
+        nonlocal jaw_dir
         first_fail = ""
         jaw_in_plane = yaw + math.pi / 2 - theta1
         elbows = (1, -1) if not backwards else (-1, 1)
@@ -242,10 +262,9 @@ def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z:
                 first_fail = first_fail or f"out of reach at pitch {math.degrees(p):.0f} deg"
                 continue
             for t2, t3, t4 in sols:
-                t3, t4 = wrap(t3), wrap(t4)
+                t3, t4 = atan2(sin(t3), cos(t3)), atan2(sin(t4), cos(t4))  # wrap()
                 q4 = (q1, t2 + m.CANDLE[1], t3 + m.CANDLE[2], t4 + m.CANDLE[3])
-                bad = next((name for (name, lo, hi), qi in zip(_LIMITS_234, q4[1:], strict=True)
-                            if qi < lo or qi > hi), "")
+                bad = _outside_234(q4[1], q4[2], q4[3])
                 if bad:
                     first_fail = first_fail or f"{bad} limit at pitch {math.degrees(p):.0f} deg"
                     continue
@@ -254,16 +273,18 @@ def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z:
                 low, q5 = _lowest(t2, t3, t4, jaw_in_plane, tip_y), None
                 if low is None or abs(low - floor) <= _LOW_SLACK:
                     prefix = _prefix(q4)
+                    jaw_dir = _jaw_dir(yaw) if jaw_dir is None else jaw_dir
                     q5 = _roll(q4, jaw_dir, prefix)
                     if q5 is None:
                         first_fail = first_fail or "arm_joint_5 limit"
                         continue
-                    low = _lowest_of_chain([*prefix, *_wrist(prefix[-1], q5)], tip_pts)
+                    low = _lowest_of_chain([*prefix, *_wrist(prefix[-1], q5)],
+                                           _TIPS if jaw is None else tips(jaw))
                 if low < floor:
                     first_fail = first_fail or (f"arm below {min_z:.3f} m at pitch "
                                                 f"{math.degrees(p):.0f} deg")
                     continue
-                q5 = _roll(q4, jaw_dir) if q5 is None else q5
+                q5 = _roll(q4, _jaw_dir(yaw)) if q5 is None else q5
                 if q5 is None:
                     first_fail = first_fail or "arm_joint_5 limit"
                     continue
@@ -274,6 +295,11 @@ def _solve(x: float, y: float, z: float, yaw: float, pitch: float | None, min_z:
 
 
 Branch = Callable[[float, float, float, bool], "IKResult | str"]
+
+
+def _jaw_dir(yaw: float) -> np.ndarray:
+    """The direction the jaw closes along for a grasp yaw (base frame)."""
+    return np.array([math.cos(yaw + math.pi / 2), math.sin(yaw + math.pi / 2), 0.0])
 
 
 def _branch_search(x: float, y: float, z: float, pitch: float | None, branch: Branch) -> IKResult:

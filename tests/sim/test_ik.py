@@ -127,4 +127,8 @@ def test_solve_memo_is_keyed_by_the_exact_arguments():
     zero = ik.solve(0.3, 0.0, 0.1, 0.0)
     assert ik.solve(0.3, 0.0, 0.1, -0.0) is not zero
     assert ik.solve(0.3, 0.0, 0.1, 0.0, None, 0.0, 0.03) is not zero
+    # A pitch or jaw of 0 is not "none given" (the key packs None as 0).
+    assert ik.solve(0.3, 0.0, 0.1, 0.0, 0.0) is not zero
+    assert ik.solve(0.3, 0.0, 0.1, 0.0, None, 0.0, 0.0) is not zero
+    assert ik.solve(0.3, 0.0, 0.1, 0.0, None, 0.0, None) is zero
     assert len(ik._SOLVED) <= ik.SOLVE_MEMO
