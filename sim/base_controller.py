@@ -103,20 +103,30 @@ class Footprint:
         self.pts = np.concatenate([
             np.stack([us, np.full(nu, ly)], 1), np.stack([us, np.full(nu, -ly)], 1),
             np.stack([np.full(nv, lx), vs], 1), np.stack([np.full(nv, -lx), vs], 1)])
+        key = (_arena_key(arena), round(float(margin), 6))
+        if key not in self._maps:
+            self._maps[key] = self._make_maps()
+        self._clearance, self._reach, self._by_reach, self._point_reach, self._free_bordered \
+            = self._maps[key]
+
+    # the clearance tables of a footprint, made once per arena and margin (`_make_maps`)
+    _maps: ClassVar[dict[tuple, tuple]] = {}
+
+    def _make_maps(self) -> tuple:
         occ = np.pad(self.grid.occupied, 1, constant_values=True)
-        self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
-        self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
-            + 1.5 * self.grid.resolution + 1e-6
+        clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
+        reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) + 1.5 * self.grid.resolution \
+            + 1e-6
         # perimeter points farthest from the centre first; each clear where the
         # clearance exceeds its own reach (its distance + 1.5 cells)
         r = np.hypot(self.pts[:, 0], self.pts[:, 1])
         order = np.argsort(-r, kind="stable")
-        self._by_reach = self.pts[order]
-        self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
+        point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
         # free cells with a row and a column of border cells after the last (not free):
         # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
-        self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
-                                     constant_values=False).ravel()
+        free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
+                               constant_values=False).ravel()
+        return clearance, reach, self.pts[order], point_reach, free_bordered
 
     def free(self, x: float, y: float, th: float) -> bool:
         """Whether the footprint at (x, y, th) lies in free cells."""
