@@ -70,6 +70,17 @@ def median(x: np.ndarray) -> float:
     return float(np.mean(np.partition(x, (half - 1, half))[half - 1:half + 1]))
 
 
+def covariance(rel: np.ndarray) -> np.ndarray:
+    """`np.cov(rel.T)` of (n, 2) points, bit for bit (numpy's own steps: centre on the
+    mean, the product with the transpose, times 1 / (n - 1)) without its general
+    machinery."""
+    x = np.array(rel.T, dtype=float)
+    x -= x.mean(axis=1)[:, None]
+    c = np.dot(x, x.T.conj())
+    c *= np.true_divide(1, x.shape[1] - 1)
+    return c
+
+
 def support_height(obj_z: np.ndarray, background_z: np.ndarray) -> float:
     """Height of the surface an object stands on: the median of the background points around
     it that lie near its lowest point; the lowest point itself if there are none."""
@@ -110,7 +121,7 @@ def measure(points: np.ndarray, rgb: np.ndarray, support_z: float,
     xy = points[:, :2]
     mean = xy.mean(axis=0)
     rel = xy - mean
-    cov = np.cov(rel.T) if len(xy) > 2 else np.eye(2) * 1e-9
+    cov = covariance(rel) if len(xy) > 2 else np.eye(2) * 1e-9
     vals, vecs = np.linalg.eigh(cov)
     pca = math.atan2(vecs[1, 1], vecs[0, 1])
     yaw = _min_area_yaw(rel, pca)

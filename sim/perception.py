@@ -113,12 +113,26 @@ class Perception:
         self.last: list[Recognised] = []
         self.last_measurements: list[Measurement] = []
         self.render_ms = 0.0  # wall ms of the last frame's render (benchmarks)
+        self._looks: tuple = (None, [], {})  # (catalogue, its appearances, them by name)
 
     # --- the camera's pose and the frame -------------------------------------------------
     def camera_pose(self) -> np.ndarray:
         """4x4 world pose of the arm camera from odometry and the arm's forward kinematics."""
         return (cam.base_in_world(*self.world.odometry.pose())
                 @ cam.camera_in_base(self.world.robot.arm_q()))
+
+    def _appearances(self) -> list:
+        """The catalogue's `appearances` (what classify compares with), listed once per
+        catalogue (a catalogue does not change); `_type` finds one by name."""
+        cat = self.world.catalogue
+        if self._looks[0] is not cat:
+            types = cat.appearances()
+            self._looks = (cat, types, {t.name: t for t in types})
+        return self._looks[1]
+
+    def _type(self, name: str):
+        """The appearance (catalogue type) `name` of the listed ones (`catalogue[name]`)."""
+        return self._looks[2][name]
 
     def _masks(self, seg: np.ndarray) -> list[tuple[str, int, int]]:
         """(name, body, pixels) of the objects in view (not the held one), by name."""
@@ -152,7 +166,7 @@ class Perception:
         self.render_ms = (time.perf_counter() - t0) * 1000
         k = cam.Intrinsics.from_fov(width, height)
         pose = self.camera_pose()
-        types = self.world.catalogue.appearances()
+        types = self._appearances()
         out = []
         for name, body, count in self._masks(frame.seg):
             out.append(self._measure(frame, k, pose, types, name, body, count, support_z))
@@ -215,7 +229,7 @@ class Perception:
         cut = bool(border or occluded)
         verdict = classify(fp, types, cut)
         if cut and verdict.type != UNKNOWN:
-            size = self.world.catalogue[verdict.type].size
+            size = self._type(verdict.type).size
             if fp.length * fp.width < MIN_CUT_SHARE * size[0] * size[1]:
                 # Too little of it in view to place it: its type is a guess from a part.
                 verdict = replace(verdict, type=UNKNOWN)
@@ -239,7 +253,7 @@ class Perception:
             if fp.elongation < ROUND_ELONGATION:
                 yaw_sigma = SYMMETRIC_YAW_SIGMA
         else:
-            otype = self.world.catalogue[verdict.type]
+            otype = self._type(verdict.type)
             sx, sy, sz = otype.size
             z = fp.support_z + sz / 2
             c, s = math.cos(yaw), math.sin(yaw)

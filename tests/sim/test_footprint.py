@@ -1,5 +1,5 @@
 """The footprint's and camera's numeric shortcuts give numpy's answers bit for bit (numpy's
-general functions are the reference): percentile, median, the cross product."""
+general functions are the reference): percentile, median, covariance, the cross product."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sim.camera import cross
-from sim.footprint import median, percentile
+from sim.footprint import covariance, median, percentile
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
@@ -35,3 +35,12 @@ def test_cross_is_numpys():
     for _ in range(2000):
         a, b = rng.normal(size=3), rng.normal(size=3) * rng.uniform(1e-3, 1e3)
         assert cross(a, b).tobytes() == np.cross(a, b).tobytes()
+
+
+def test_covariance_is_numpys():
+    rng = np.random.default_rng(9)
+    for n in (3, 4, 5, 17, 89, 300, 2000):
+        for _ in range(20):
+            xy = rng.normal(2.9, 0.02, (n, 2)) * rng.uniform(0.1, 10, 2)
+            rel = xy - xy.mean(axis=0)
+            assert covariance(rel).tobytes() == np.cov(rel.T).tobytes(), n

@@ -3,6 +3,7 @@ from measured features ("unknown" when unlike every type), generic objects told 
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -181,3 +182,19 @@ def test_the_slot_views_see_what_lies_on_each_slot(slot):
             true = w.object_pose(name)
             assert math.hypot(r.pose.x - true.x, r.pose.y - true.y) < 0.005
             w.move_object(name, 40.0, 40.0, 0.05, 0.0)
+
+
+def test_perception_lists_the_catalogues_appearances_once_and_finds_them_by_name():
+    """The listed appearances are the catalogue's (standard and generic types), each found
+    by name as `catalogue[name]` finds it; a new catalogue is listed anew."""
+    with World(mode="kinematic", seed=2) as w:
+        w.populate({"S1": ["o1", "o2", "R20"]})
+        cat = w.catalogue
+        listed = w.perception._appearances()
+        assert listed == cat.appearances() and w.perception._appearances() is listed
+        for t in cat.appearances():
+            assert w.perception._type(t.name) == cat[t.name]
+        assert {"o1", "o2", "R20"} <= {t.name for t in listed}
+        w.catalogue = copy.copy(cat)
+        assert w.perception._appearances() is not listed
+        assert w.perception._appearances() == listed
