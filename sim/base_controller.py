@@ -342,6 +342,7 @@ class BaseController:
         self._track_d0 = 0.0
         self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
         self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
+        self._seen: dict[tuple, bool] = {}  # `run_ahead`: its blocked checks (`_blocked`)
         self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
         # The maps load at start-up, each made once per arena and process: the clearance
         # that skips collision tests, the route graph and its stations' trees.
@@ -641,12 +642,19 @@ class BaseController:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
-        if speed > 1e-6 and self._sensed is not None:  # running ahead
-            if self._out_of_sight(want[0] / speed, want[1] / speed):
-                speed = 0.0  # nothing the check could count is near: it finds nothing
-            else:  # the laser needs the pose stepping would have
-                self.robot.set_base_pose(*self._sensed)
-        seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
+        if speed <= 1e-6:
+            seen = False
+        elif self._sensed is None:
+            seen = self._obstacle_ahead(np.array(want[:2]) / speed)
+        elif self._out_of_sight(want[0] / speed, want[1] / speed):
+            seen = False  # nothing the check could count is near: it finds nothing
+        else:  # running ahead: the world stands still but for the base, so a check from
+            # the same pose in the same direction finds what it found (`_seen`)
+            key = (*self._sensed, want[0], want[1])
+            seen = self._seen.get(key)
+            if seen is None:
+                self.robot.set_base_pose(*self._sensed)  # the pose stepping would have
+                seen = self._seen[key] = self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += self.world.dt * LASER_PERIOD
             want[:] = _ZERO
@@ -890,8 +898,8 @@ class BaseController:
         one `advance()` per law update (`_law_steps`) would, and stop after the update whose
         status is no longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
         steps returned only takes the result (the World moves the rest over them then).
-        The pose stays in Python: pybullet sees it at every laser check, at every step the
-        arena could touch the footprint (`Clearance`), and at the end."""
+        The pose stays in Python: pybullet sees it at every laser check that casts rays, at
+        every step the arena could touch the footprint (`Clearance`), and at the end."""
         if not self.stepped() or limit < 1:
             return 0
         start = self.robot.base_pose()
@@ -901,6 +909,7 @@ class BaseController:
         self._sensed = list(raw)
         self._near_obstacles()
         self._seeable = self._in_laser_plane()
+        self._seen = {}
         dt, steps = self.world.dt, 0
         try:
             while steps < limit:
