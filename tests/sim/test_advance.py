@@ -275,3 +275,32 @@ def test_out_of_sight_only_where_the_blocked_check_finds_nothing():
                 assert not seen, (x, y, th, a)
         base._sensed = None
         assert seen_any > 50 and skipped > 300
+
+
+def test_a_base_waiting_before_an_obstacle_checks_once_per_pose(monkeypatch):
+    """Running ahead, the repeated blocked checks of a base standing before an obstacle come
+    from `_seen` (one ray cast per pose and direction in a run): the run ends bit for bit
+    where it ends when every check casts its rays, with far fewer casts."""
+
+    class Forgetful(dict):
+        def __setitem__(self, key, value) -> None:
+            pass
+
+    calls = []
+    plain = bc.BaseController._obstacle_ahead
+
+    def counted(self, direction, forget=False):
+        calls.append((self.robot.base_pose(), tuple(direction)))
+        if forget:
+            self._seen = Forgetful()  # the run's remaining checks all cast their rays
+        return plain(self, direction)
+
+    monkeypatch.setattr(bc.BaseController, "_obstacle_ahead", counted)
+    kept = _stepped_run(monkeypatch, False, lambda w: _drive_to_s3(w, True))
+    cast = list(calls)
+    calls.clear()
+    monkeypatch.setattr(bc.BaseController, "_obstacle_ahead",
+                        lambda self, d: counted(self, d, forget=True))
+    every = _stepped_run(monkeypatch, False, lambda w: _drive_to_s3(w, True))
+    assert kept == every and kept[3].reason == "BLOCKED"
+    assert set(calls) == set(cast) and len(calls) > len(cast)
