@@ -280,15 +280,28 @@ def _tree(graph: NavGraph, source: int) -> np.ndarray:
     key = (id(graph), source)
     pred = _TREES.get(key)
     if pred is None:
-        shipped = _SHIPPED.get(id(graph), {}).get(source)
-        pred = _decode_tree(graph, shipped) if shipped is not None else _dijkstra_tree(
-            graph, source)
+        pred = _shipped_tree(graph, source)
+        if pred is None:
+            pred = _dijkstra_tree(graph, source)
         _TREES[key] = pred
         while len(_TREES) > TREES_KEPT:
             _TREES.popitem(last=False)
     else:
         _TREES.move_to_end(key)
     return pred
+
+
+def _shipped_tree(graph: NavGraph, source: int) -> np.ndarray | None:
+    """The tree from `source` the arena's table ships (`station_trees`), or None (none,
+    or one that does not decode: then it is computed)."""
+    text = _SHIPPED.get(id(graph), {}).get(source)
+    if text is None:
+        return None
+    try:
+        return _decode_tree(graph, text)
+    except (ValueError, zlib.error) as exc:
+        log.debug("ignoring a shipped route tree from node %d: %s", source, exc)
+        return None
 
 
 def _dijkstra_tree(graph: NavGraph, source: int) -> np.ndarray:
@@ -356,7 +369,10 @@ def station_trees(arena: Arena, inflate_m: float | None = None) -> int:
         offered: dict[int, str] = {}
         if isinstance(trees, dict) and all(
                 trees.get(k) == v for k, v in _trees_header(graph).items()):
-            offered = {int(k): str(v) for k, v in trees.get("nodes", {}).items()}
+            try:
+                offered = {int(k): str(v) for k, v in trees.get("nodes", {}).items()}
+            except (ValueError, TypeError, AttributeError) as exc:
+                log.debug("ignoring the route trees of %s: %s", _where(arena), exc)
         _SHIPPED[id(graph)] = offered
     return len(_SHIPPED[id(graph)])
 

@@ -201,3 +201,29 @@ def test_routes_from_stations_are_the_same_with_shipped_trees(monkeypatch) -> No
     shipped = routes()
     monkeypatch.setitem(navgraph._SHIPPED, id(graph), {})  # nothing shipped: computed
     assert routes() == shipped
+
+
+@pytest.mark.parametrize("spoil", ["nodes", "keys", "tree"])
+def test_broken_station_trees_fall_back_to_computing(tmp_path, spoil: str) -> None:
+    """Trees under a matching header that do not parse or decode are computed instead."""
+    arena_file = _copy_arena(tmp_path)
+    table = arena_file.with_name(arena_file.stem + navgraph.TABLE_SUFFIX)
+    doc = json.loads(table.read_text(encoding="utf-8"))
+    nodes = doc["trees"]["nodes"]
+    first = next(iter(nodes))
+    if spoil == "nodes":
+        doc["trees"]["nodes"] = [1, 2]
+    elif spoil == "keys":
+        nodes["not a node"] = nodes[first]
+    else:
+        nodes[first] = "bm90IHpsaWI="  # base64 of something that is not zlib
+    table.write_text(json.dumps(doc), encoding="utf-8")
+    arena = load_arena(str(arena_file))
+    graph = navgraph.nav_graph(arena)
+    navgraph._SHIPPED.pop(id(graph), None)
+    offered = navgraph.station_trees(arena)
+    assert offered == (0 if spoil != "tree" else len(nodes))
+    place = next(p for p in arena.places.values() if graph.node_of(p.x, p.y) == int(first))
+    navgraph._TREES.pop((id(graph), int(first)), None)
+    pred = navgraph._tree(graph, int(first))
+    assert np.array_equal(pred, navgraph._dijkstra_tree(graph, int(first))), place.name
