@@ -103,20 +103,30 @@ class Footprint:
         self.pts = np.concatenate([
             np.stack([us, np.full(nu, ly)], 1), np.stack([us, np.full(nu, -ly)], 1),
             np.stack([np.full(nv, lx), vs], 1), np.stack([np.full(nv, -lx), vs], 1)])
+        key = (_arena_key(arena), round(float(margin), 6))
+        if key not in self._maps:
+            self._maps[key] = self._make_maps()
+        self._clearance, self._reach, self._by_reach, self._point_reach, self._free_bordered \
+            = self._maps[key]
+
+    # the clearance tables of a footprint, made once per arena and margin (`_make_maps`)
+    _maps: ClassVar[dict[tuple, tuple]] = {}
+
+    def _make_maps(self) -> tuple:
         occ = np.pad(self.grid.occupied, 1, constant_values=True)
-        self._clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
-        self._reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) \
-            + 1.5 * self.grid.resolution + 1e-6
+        clearance = distance_transform_edt(~occ)[1:-1, 1:-1] * self.grid.resolution
+        reach = float(np.hypot(*np.abs(self.pts).max(axis=0))) + 1.5 * self.grid.resolution \
+            + 1e-6
         # perimeter points farthest from the centre first; each clear where the
         # clearance exceeds its own reach (its distance + 1.5 cells)
         r = np.hypot(self.pts[:, 0], self.pts[:, 1])
         order = np.argsort(-r, kind="stable")
-        self._by_reach = self.pts[order]
-        self._point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
+        point_reach = r[order] + 1.5 * self.grid.resolution + 1e-6
         # free cells with a row and a column of border cells after the last (not free):
         # flat index row * (cols + 1) + col reads a border cell for row or col -1 or n
-        self._free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
-                                     constant_values=False).ravel()
+        free_bordered = np.pad(~self.grid.occupied, ((0, 1), (0, 1)),
+                               constant_values=False).ravel()
+        return clearance, reach, self.pts[order], point_reach, free_bordered
 
     def free(self, x: float, y: float, th: float) -> bool:
         """Whether the footprint at (x, y, th) lies in free cells."""
@@ -332,6 +342,7 @@ class BaseController:
         self._track_d0 = 0.0
         self._sensed: list[float] | None = None  # the pose while the stepped law runs ahead
         self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
+        self._seen: dict[tuple, bool] = {}  # `run_ahead`: its blocked checks (`_blocked`)
         self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
         # The maps load at start-up, each made once per arena and process: the clearance
         # that skips collision tests, the route graph and its stations' trees.
@@ -631,12 +642,19 @@ class BaseController:
                 want[:] = _ZERO
             return self._blocked_for > BLOCK_WAIT
         speed = float(_hypot(want[0], want[1]))
-        if speed > 1e-6 and self._sensed is not None:  # running ahead
-            if self._out_of_sight(want[0] / speed, want[1] / speed):
-                speed = 0.0  # nothing the check could count is near: it finds nothing
-            else:  # the laser needs the pose stepping would have
-                self.robot.set_base_pose(*self._sensed)
-        seen = speed > 1e-6 and self._obstacle_ahead(np.array(want[:2]) / speed)
+        if speed <= 1e-6:
+            seen = False
+        elif self._sensed is None:
+            seen = self._obstacle_ahead(np.array(want[:2]) / speed)
+        elif self._out_of_sight(want[0] / speed, want[1] / speed):
+            seen = False  # nothing the check could count is near: it finds nothing
+        else:  # running ahead: the world stands still but for the base, so a check from
+            # the same pose in the same direction finds what it found (`_seen`)
+            key = (*self._sensed, want[0], want[1])
+            seen = self._seen.get(key)
+            if seen is None:
+                self.robot.set_base_pose(*self._sensed)  # the pose stepping would have
+                seen = self._seen[key] = self._obstacle_ahead(np.array(want[:2]) / speed)
         if seen:
             self._blocked_for += self.world.dt * LASER_PERIOD
             want[:] = _ZERO
@@ -880,8 +898,8 @@ class BaseController:
         one `advance()` per law update (`_law_steps`) would, and stop after the update whose
         status is no longer RUNNING or whose distance reaches `drop_at`. The next `update` over the
         steps returned only takes the result (the World moves the rest over them then).
-        The pose stays in Python: pybullet sees it at every laser check, at every step the
-        arena could touch the footprint (`Clearance`), and at the end."""
+        The pose stays in Python: pybullet sees it at every laser check that casts rays, at
+        every step the arena could touch the footprint (`Clearance`), and at the end."""
         if not self.stepped() or limit < 1:
             return 0
         start = self.robot.base_pose()
@@ -891,6 +909,7 @@ class BaseController:
         self._sensed = list(raw)
         self._near_obstacles()
         self._seeable = self._in_laser_plane()
+        self._seen = {}
         dt, steps = self.world.dt, 0
         try:
             while steps < limit:
