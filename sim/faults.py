@@ -225,15 +225,22 @@ class FaultSampler:
         """For the next sighting of `obj` on `place`: (missed, reported type, pose noise)."""
         n = self.occurrence("perceive", obj, place)
         prof = self.profile
-        missed = bool(self.rng("perception_miss", obj, place, n).random()
-                      < prof.rate("perception_miss", place))
-        g = self.rng("misclassification", obj, place, n)
-        others = [t for t in types if t != true_type]
-        wrong = g.random() < prof.misclassification
-        reported = others[int(g.integers(len(others)))] if wrong and others else true_type
-        g = self.rng("pose_noise", obj, place, n)
-        dx, dy = g.normal(0.0, 1.0, 2) * prof.pose_noise_m
-        noise = (float(dx), float(dy), float(g.normal() * prof.pose_noise_yaw))
+        # A zero rate decides without its stream (a draw in [0, 1) is never below 0, and
+        # the streams are keyed, so no other draw moves); zero noise is (0, 0, 0).
+        miss_rate = prof.rate("perception_miss", place)
+        missed = miss_rate > 0.0 and bool(
+            self.rng("perception_miss", obj, place, n).random() < miss_rate)
+        reported = true_type
+        if prof.misclassification > 0.0:
+            g = self.rng("misclassification", obj, place, n)
+            others = [t for t in types if t != true_type]
+            wrong = g.random() < prof.misclassification
+            reported = others[int(g.integers(len(others)))] if wrong and others else true_type
+        noise = (0.0, 0.0, 0.0)
+        if prof.pose_noise_m or prof.pose_noise_yaw:
+            g = self.rng("pose_noise", obj, place, n)
+            dx, dy = g.normal(0.0, 1.0, 2) * prof.pose_noise_m
+            noise = (float(dx), float(dy), float(g.normal() * prof.pose_noise_yaw))
         self._decided("perception", (obj, place, n), (missed, reported, noise))
         return missed, reported, noise
 
@@ -241,9 +248,11 @@ class FaultSampler:
         """For the next grasp of `obj` (at `place`): the TCP travel (m) after which it
         slips, or None."""
         n = self.occurrence("grasp", obj)
-        g = self.rng("grasp_slip", obj, n)
-        slip = g.random() < self.profile.rate("grasp_slip", place)
-        travel = float(g.uniform(*SLIP_TRAVEL)) if slip else None
+        rate = self.profile.rate("grasp_slip", place)
+        travel = None
+        if rate > 0.0:
+            g = self.rng("grasp_slip", obj, n)
+            travel = float(g.uniform(*SLIP_TRAVEL)) if g.random() < rate else None
         self._decided("grasp_slip", (obj, n), travel)
         return travel
 
@@ -323,7 +332,7 @@ class FaultInjector:
 
     def drop_budget(self, name: str) -> float | None:
         """The hazard budget a staged object had left at the last platform check (None
-        when it is not staged)."""
+        when it is not staged, or when the profile drops nothing)."""
         return self._drop_left.get(name)
 
     def on_grasp(self, name: str) -> None:
@@ -382,6 +391,9 @@ class FaultInjector:
         off once it is spent: `_drops` holds the odometer reading where that happens at
         the current load, recomputed at every check (the load changes only at stops)."""
         w = self.world
+        prof = self.sampler.profile
+        if prof.platform_drop_per_m <= 0.0 and prof.platform_drop_per_extra_m <= 0.0:
+            return  # no hazard at any load: nothing can fall, no budget is ever spent
         contents = {n for n in w.platform.contents().values() if n is not None}
         odometer = w.base.distance_m
         driven = odometer - self._drop_odometer

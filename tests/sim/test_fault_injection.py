@@ -212,3 +212,41 @@ def test_a_fuller_platform_drops_sooner_in_sim():
             dropped_at[load] = (budget, w.base.distance_m)
     assert dropped_at[1][0] == dropped_at[3][0]  # common random numbers: same budget
     assert dropped_at[3][1] < dropped_at[1][1]
+
+
+def _drawn_perception(s: FaultSampler, obj, place, true_type, types, n):
+    """The sampler's perception decision drawn from every stream (the code before the
+    zero-rate shortcut): the reference."""
+    prof = s.profile
+    missed = bool(s.rng("perception_miss", obj, place, n).random()
+                  < prof.rate("perception_miss", place))
+    g = s.rng("misclassification", obj, place, n)
+    others = [t for t in types if t != true_type]
+    wrong = g.random() < prof.misclassification
+    reported = others[int(g.integers(len(others)))] if wrong and others else true_type
+    g = s.rng("pose_noise", obj, place, n)
+    dx, dy = g.normal(0.0, 1.0, 2) * prof.pose_noise_m
+    return missed, reported, (float(dx), float(dy), float(g.normal() * prof.pose_noise_yaw))
+
+
+def _drawn_slip(s: FaultSampler, obj, place, n):
+    from sim.faults import SLIP_TRAVEL
+
+    g = s.rng("grasp_slip", obj, n)
+    slip = g.random() < s.profile.rate("grasp_slip", place)
+    return float(g.uniform(*SLIP_TRAVEL)) if slip else None
+
+
+@pytest.mark.parametrize("name", profile_names())
+def test_zero_rates_decide_as_drawing_every_stream(name):
+    """Zero rates skip their streams: every decision equals the all-streams reference
+    (zero noise compares equal to +-0.0), for every shipped profile."""
+    prof = load_profile(name)
+    s = FaultSampler(prof, seed=3)
+    types = ["A", "B", "C"]
+    for n in range(200):
+        for place in ("S1", "S2", None):
+            got = s.perception("a-1", place, "A", types)
+            assert got == _drawn_perception(s, "a-1", place, "A", types, n)
+    for n in range(300):
+        assert s.grasp_slip("b-1", "S2") == _drawn_slip(s, "b-1", "S2", n)
