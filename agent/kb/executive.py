@@ -24,9 +24,10 @@ from pathlib import Path
 from typing import Any
 
 from agent.kb.expansion import PlannerExpansion, experience_counts
+from agent.kb.fact_batch import Row, assert_rows
 from agent.kb.gateway import Gateway, clips_string
 from agent.kb.pddl_facts import DomainModel, load_domain
-from agent.kb.snapshot import assert_domain, assert_world, dump, restore
+from agent.kb.snapshot import domain_rows, dump, restore, world_rows
 from agent.kb.strategies import Strategy, get_strategy
 from agent.kb.suffix import suffix_check
 from domains.errors import PlanningError, RulesError, SkillError
@@ -128,6 +129,7 @@ class Executive:
         self.gateway.set_handler("suffix-check", self._suffix_check)
         self._issued: dict[int, SkillRequest] = {}
         self._started = False
+        self.plain_start = False  # True: `start` asserts fact by fact (agent.kb.fact_batch)
 
     def _strategy_configs(self, params: Mapping[str, Any]) -> dict[str, Any]:
         """A strategy's own planner configurations (params `planner-config`, first plans,
@@ -211,19 +213,22 @@ class Executive:
 
             self.costs = world_costs(self.arena)
             self.expansion.costs = self.costs
-        gw = self.gateway
-        assert_domain(gw, self.model)
-        gw.assert_fact("strategy", name=self.strategy.name, expansion=self.strategy.expansion)
-        for name, value in self.strategy.params.items():
-            gw.assert_fact("strategy-param", name=name, value=value)
-        assert_world(gw, world, self.costs)
-        for (action, place, kind), (attempts, failures) in sorted(self.experience.counts.items()):
-            gw.assert_fact("experience", action=action, place=place, kind=kind,
-                           attempts=attempts, failures=failures)
-        for index, wp in enumerate(getattr(task_or_world, "waypoints", ()), start=1):
-            gw.assert_fact("task-waypoint", index=index, place=wp.place.lower(),
-                           heading=f"heading-{wp.orientation.lower()}", pause=f"pause-{wp.pause}")
-        gw.assert_fact("task", kind=kind, spec=clips_string(spec))
+        rows: list[Row] = domain_rows(self.model)
+        rows.append(("strategy", {"name": self.strategy.name,
+                                  "expansion": self.strategy.expansion}))
+        rows += [("strategy-param", {"name": name, "value": value})
+                 for name, value in self.strategy.params.items()]
+        rows += world_rows(world, self.costs)
+        rows += [("experience", {"action": action, "place": place, "kind": kind,
+                                 "attempts": attempts, "failures": failures})
+                 for (action, place, kind), (attempts, failures)
+                 in sorted(self.experience.counts.items())]
+        rows += [("task-waypoint", {"index": index, "place": wp.place.lower(),
+                                    "heading": f"heading-{wp.orientation.lower()}",
+                                    "pause": f"pause-{wp.pause}"})
+                 for index, wp in enumerate(getattr(task_or_world, "waypoints", ()), start=1)]
+        rows.append(("task", {"kind": kind, "spec": clips_string(spec)}))
+        assert_rows(self.gateway, rows, plain=self.plain_start)
         self._started = True
 
     def step(self) -> list[SkillRequest]:

@@ -404,6 +404,29 @@ class Gateway:
             self._poolable = False
             raise RulesError(f"cannot assert ({template} {conv}): {exc}") from None
 
+    def load_fact_text(self, text: str) -> bool:
+        """Assert the facts of `text` (`LoadFactsFromString`, in order) with the Python
+        routers switched off: CLIPS asks every router about every character it reads
+        (400 facts: ~50 ms with them, ~1 ms without). False, nothing asserted, when the
+        gateway is watched (the watch lines go through the router). The caller makes
+        sure the text reads without errors (agent.kb.fact_batch)."""
+        if self._router.watcher is not None:
+            return False
+        routers = list(clips.common.environment_data(self.env._env, "routers").values())
+        try:
+            with interrupts.deferred():
+                for router in routers:
+                    router.deactivate()
+                try:
+                    self.env.load_facts(text)
+                finally:
+                    for router in routers:
+                        router.activate()
+        except (clips.CLIPSError, RuntimeError) as exc:
+            self._poolable = False
+            raise RulesError(f"cannot assert facts at once: {exc}") from None
+        return True
+
     def modify(self, fact: clips.TemplateFact, **slots: Any) -> None:
         """Modify slots of a template fact."""
         conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}

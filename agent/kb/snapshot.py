@@ -2,6 +2,8 @@
 
 - `assert_domain(gw, model)`: the PDDL action model as domain-* facts.
 - `assert_world(gw, world, costs)`: objects, atoms (wm-facts), task goals, path lengths.
+  Both assert in one crossing into CLIPS when exact (agent.kb.fact_batch); `domain_rows`
+  and `world_rows` are their facts, for a caller that batches more.
 - `planning_world(gw)`: the beliefs as a `WorldState` for `plan_world`, leaving out
   objects that are LOST or GIVEN-UP (unless held or staged); goals are the OPEN task
   goals, returned with their task-goal ids in the same order. It reads the facts with
@@ -19,26 +21,36 @@ from typing import Any
 
 import clips
 
+from agent.kb.fact_batch import Row, assert_rows
 from agent.kb.gateway import Gateway
 from agent.kb.pddl_facts import DomainModel
 from domains.world import GRIPPER, ROBOT, GoalSpec, WorldState
 from planning.problem import world_atoms
 
 
+def domain_rows(model: DomainModel) -> list[Row]:
+    """The facts `assert_domain` asserts: operators, preconditions, effects and costs."""
+    rows: list[Row] = []
+    for op in model.operators.values():
+        rows.append(("domain-operator", {"name": op.name,
+                                         "param_names": [p for p, _ in op.params],
+                                         "param_types": [t for _, t in op.params]}))
+        for lit in op.preconditions:
+            rows.append(("domain-precondition", {"operator": op.name, "predicate": lit.predicate,
+                                                 "args": list(lit.args),
+                                                 "negated": lit.negated}))
+        for lit in op.effects:
+            rows.append(("domain-effect", {"operator": op.name, "predicate": lit.predicate,
+                                           "args": list(lit.args), "negated": lit.negated}))
+        rows.append(("domain-cost", {"operator": op.name, "value": op.cost.value,
+                                     "function": op.cost.function,
+                                     "args": list(op.cost.args)}))
+    return rows
+
+
 def assert_domain(gw: Gateway, model: DomainModel) -> None:
     """Assert operators, preconditions, effects and costs of `model`."""
-    for op in model.operators.values():
-        gw.assert_fact("domain-operator", name=op.name,
-                       param_names=[p for p, _ in op.params],
-                       param_types=[t for _, t in op.params])
-        for lit in op.preconditions:
-            gw.assert_fact("domain-precondition", operator=op.name, predicate=lit.predicate,
-                           args=list(lit.args), negated=lit.negated)
-        for lit in op.effects:
-            gw.assert_fact("domain-effect", operator=op.name, predicate=lit.predicate,
-                           args=list(lit.args), negated=lit.negated)
-        gw.assert_fact("domain-cost", operator=op.name, value=op.cost.value,
-                       function=op.cost.function, args=list(op.cost.args))
+    assert_rows(gw, domain_rows(model))
 
 
 def _locations(world: WorldState, costs: Mapping[tuple[str, str], float] | None) -> list[str]:
@@ -49,24 +61,31 @@ def _locations(world: WorldState, costs: Mapping[tuple[str, str], float] | None)
     return list(dict.fromkeys(locs))
 
 
+def world_rows(world: WorldState,
+               costs: Mapping[tuple[str, str], float] | None = None) -> list[Row]:
+    """The facts `assert_world` asserts: objects, beliefs, task goals, navigation costs."""
+    rows: list[Row] = [("domain-object", {"name": ROBOT, "type": "robot"}),
+                       ("domain-object", {"name": GRIPPER, "type": "gripper"})]
+    rows += [("domain-object", {"name": slot, "type": "robot-platform"})
+             for slot in world.slots]
+    rows += [("domain-object", {"name": loc, "type": "location"})
+             for loc in _locations(world, costs)]
+    rows += [("domain-object", {"name": name, "type": "object", "kind": kind})
+             for name, kind in world.objects.items()]
+    rows += [("wm-fact", {"predicate": pred, "args": list(args)})
+             for pred, args in world_atoms(world)]
+    rows += [("task-goal", {"id": k + 1, "object_type": goal.object_type, "place": goal.place,
+                            "into": goal.into, "obj": goal.obj})
+             for k, goal in enumerate(world.goals)]
+    rows += [("path-length", {"from": a.lower(), "to": b.lower(), "cost": cost})
+             for (a, b), cost in (costs or {}).items()]
+    return rows
+
+
 def assert_world(gw: Gateway, world: WorldState,
                  costs: Mapping[tuple[str, str], float] | None = None) -> None:
     """Assert the objects, beliefs, task goals and navigation costs of `world`."""
-    gw.assert_fact("domain-object", name=ROBOT, type="robot")
-    gw.assert_fact("domain-object", name=GRIPPER, type="gripper")
-    for slot in world.slots:
-        gw.assert_fact("domain-object", name=slot, type="robot-platform")
-    for loc in _locations(world, costs):
-        gw.assert_fact("domain-object", name=loc, type="location")
-    for name, kind in world.objects.items():
-        gw.assert_fact("domain-object", name=name, type="object", kind=kind)
-    for pred, args in world_atoms(world):
-        gw.assert_fact("wm-fact", predicate=pred, args=list(args))
-    for k, goal in enumerate(world.goals):
-        gw.assert_fact("task-goal", id=k + 1, object_type=goal.object_type, place=goal.place,
-                       into=goal.into, obj=goal.obj)
-    for (a, b), cost in (costs or {}).items():
-        gw.assert_fact("path-length", **{"from": a.lower()}, to=b.lower(), cost=cost)
+    assert_rows(gw, world_rows(world, costs))
 
 
 # ---- reading the beliefs ----
