@@ -168,8 +168,9 @@ class Referee:
     def present(self) -> Counter[tuple[str, str]]:
         """(place, type) -> objects there now (places: tables, slots, gripper, floor)."""
         present: Counter[tuple[str, str]] = Counter()
+        places = self.world.object_places()
         for name, obj in self.world.objects.items():
-            place = self.world.object_place(name)
+            place = places[name]
             if place is not None:
                 present[(place, obj.type)] += 1
         return present
@@ -228,7 +229,7 @@ class Referee:
         return sum(min(n, self.wanted_types[t]) for t, n in held.items())
 
     def _lost(self) -> int:
-        return sum(1 for n in self.world.objects if self.world.object_place(n) == "floor")
+        return sum(1 for place in self.world.object_places().values() if place == "floor")
 
     def _check_waypoint(self, request: SkillRequest) -> None:
         """Count a BNT waypoint when the real base pose is at the next one, facing its way."""

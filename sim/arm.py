@@ -100,6 +100,7 @@ class ArmController:
         self._budget = 0.0
         self._start_span = 1.0
         self._speeds = np.full(5, m.ARM_VELOCITY)
+        self._speed_list = [float(v) for v in self._speeds]
 
     def command_joints(self, q) -> Control:
         """Move to joint vector q (URDF convention); FAILED `JOINT_LIMIT` if out of limits."""
@@ -118,6 +119,7 @@ class ArmController:
         # one with the longest way at the velocity limit.
         delta = np.abs(np.array(q) - cur)
         self._speeds = np.maximum(m.ARM_VELOCITY * delta / self._start_span, MIN_SPEED)
+        self._speed_list = [float(v) for v in self._speeds]
         if self.world.mode == "dynamic":
             for j, qi, spec, v in zip(self.robot.arm_joints, q, m.ARM_JOINTS, self._speeds,
                                       strict=True):
@@ -178,13 +180,17 @@ class ArmController:
         if self.status.state != RUNNING or self.target is None:
             return self.status
         self._elapsed += dt
-        cur = np.array(self.robot.arm_q())
-        goal = np.array(self.target)
+        cur = self.robot.arm_q()
+        goal = self.target
         if self.world.mode == "kinematic":
-            step = np.clip(goal - cur, -self._speeds * dt, self._speeds * dt)
-            cur = cur + step
+            # Python floats, elementwise: the same IEEE operations as numpy's clip and add.
+            moved = []
+            for g, c, v in zip(goal, cur, self._speed_list, strict=True):
+                lim = v * dt
+                moved.append(c + min(max(g - c, -lim), lim))
+            cur = tuple(moved)
             self.robot.set_arm_q(cur)
-        err = float(np.abs(goal - cur).max())
+        err = max(abs(g - c) for g, c in zip(goal, cur, strict=True))
         if err < JOINT_TOL:
             self.status = Control(DONE, progress=1.0)
         elif self._elapsed > self._budget:
@@ -201,10 +207,13 @@ class ArmController:
             return None
         if self.world.mode != "kinematic":
             return 1
-        dist = np.abs(np.array(self.target) - np.array(self.robot.arm_q()))
-        per = self._speeds * self.world.dt
-        k = float(np.max(np.where(dist >= JOINT_TOL, np.floor((dist - JOINT_TOL) / per) + 1, 0)))
-        timeout = math.floor((self._budget - self._elapsed) / self.world.dt) + 1
+        dt = self.world.dt
+        k = 0.0
+        for g, c, v in zip(self.target, self.robot.arm_q(), self._speed_list, strict=True):
+            d = abs(g - c)
+            if d >= JOINT_TOL:
+                k = max(k, math.floor((d - JOINT_TOL) / (v * dt)) + 1.0)
+        timeout = math.floor((self._budget - self._elapsed) / dt) + 1
         return max(1, int(min(k, timeout)))
 
     def hold_current(self) -> None:

@@ -47,7 +47,10 @@ class PlatformMonitor:
         has it)."""
         if name == self.world.gripper.holding:
             return None
-        pos = self.world.body_position(self.world.objects[name].body)
+        return self.slot_at(self.world.body_position(self.world.objects[name].body), base)
+
+    def slot_at(self, pos, base: tuple[float, float, float] | None = None) -> str | None:
+        """The slot a centre `pos` (x, y, z) rests on, or None (`base` as in `slot_of`)."""
         top = m.slot_height()
         if not top - 0.01 < pos[2] < top + 0.08:
             return None

@@ -84,23 +84,42 @@ class Robot:
         for name in ("gripper_finger_link_l", "gripper_finger_link_r"):
             p.changeDynamics(self.body, self.link[name], lateralFriction=1.5,
                              physicsClientId=client)
+        # What PyBullet returned for the joint states and link frames since the last write:
+        # every joint write goes through this class, and physics steps call `forget()`, so
+        # a read between two writes returns the same values without asking PyBullet again.
+        self._states: dict[str, tuple] = {}
+        self._links: dict[str, tuple] = {}
+
+    def forget(self) -> None:
+        """Drop the remembered joint states and link frames (after a physics step, which
+        moves the joints outside this class)."""
+        self._states.clear()
+        self._links.clear()
+
+    def _joint_states(self, group: str, joints: list[int]) -> tuple:
+        states = self._states.get(group)
+        if states is None:
+            states = tuple(p.getJointStates(self.body, joints, physicsClientId=self.client))
+            self._states[group] = states
+        return states
 
     # --- base -----------------------------------------------------------------------
     def base_pose(self) -> tuple[float, float, float]:
         """(x, y, theta) of the base centre in the world."""
-        states = p.getJointStates(self.body, self.base_joints, physicsClientId=self.client)
+        states = self._joint_states("base", self.base_joints)
         return (states[0][0], states[1][0], math.atan2(math.sin(states[2][0]),
                                                        math.cos(states[2][0])))
 
     def base_velocity(self) -> tuple[float, float, float]:
         """(vx, vy, wz) in the world frame."""
-        states = p.getJointStates(self.body, self.base_joints, physicsClientId=self.client)
+        states = self._joint_states("base", self.base_joints)
         return (states[0][1], states[1][1], states[2][1])
 
     def set_base_pose(self, x: float, y: float, theta: float) -> None:
         """Teleport the base (set-up, kinematic mode); velocities are zeroed."""
         # One batched call (3x fewer pybullet round trips; same joint states as
         # resetJointState per joint).
+        self.forget()
         p.resetJointStatesMultiDof(self.body, self.base_joints,
                                    targetValues=[[float(x)], [float(y)], [float(theta)]],
                                    targetVelocities=_ZERO_VEL[:3], physicsClientId=self.client)
@@ -130,40 +149,47 @@ class Robot:
     # --- arm and fingers ------------------------------------------------------------
     def arm_q(self) -> tuple[float, ...]:
         """The five arm joint angles (URDF convention)."""
-        states = p.getJointStates(self.body, self.arm_joints, physicsClientId=self.client)
-        return tuple(s[0] for s in states)
+        return tuple(s[0] for s in self._joint_states("arm", self.arm_joints))
 
     def set_arm_q(self, q) -> None:
         """Set the arm joints directly (set-up, kinematic mode)."""
         values = [[float(v)] for v in q]
         if len(values) != len(self.arm_joints):
             raise ValueError(f"set_arm_q: {len(values)} values for {len(self.arm_joints)} joints")
+        self.forget()
         p.resetJointStatesMultiDof(self.body, self.arm_joints, targetValues=values,
                                    targetVelocities=_ZERO_VEL[:len(values)],
                                    physicsClientId=self.client)
 
     def finger_q(self) -> tuple[float, float]:
         """Left and right finger positions (0 closed .. travel open)."""
-        states = p.getJointStates(self.body, self.finger_joints, physicsClientId=self.client)
+        states = self._joint_states("fingers", self.finger_joints)
         return (states[0][0], states[1][0])
 
     def set_finger_q(self, q: float) -> None:
         """Set both fingers directly."""
+        self.forget()
         for j in self.finger_joints:
             p.resetJointState(self.body, j, float(q), 0.0, physicsClientId=self.client)
 
     def link_pose(self, name: str) -> tuple[np.ndarray, tuple[float, ...]]:
         """World position and orientation (quaternion) of a link frame."""
-        st = p.getLinkState(self.body, self.link[name], computeForwardKinematics=True,
-                            physicsClientId=self.client)
+        st = self._link_state(name)
         return np.array(st[4]), st[5]
 
     def link_com_pose(self, name: str) -> tuple[np.ndarray, tuple[float, ...]]:
         """World position and orientation of a link's centre-of-mass (inertial) frame: the
         frame PyBullet's constraints and dynamics refer to (`link_pose` is the URDF frame)."""
-        st = p.getLinkState(self.body, self.link[name], computeForwardKinematics=True,
-                            physicsClientId=self.client)
+        st = self._link_state(name)
         return np.array(st[0]), st[1]
+
+    def _link_state(self, name: str) -> tuple:
+        st = self._links.get(name)
+        if st is None:
+            st = p.getLinkState(self.body, self.link[name], computeForwardKinematics=True,
+                                physicsClientId=self.client)
+            self._links[name] = st
+        return st
 
     def joint_values(self) -> list[float]:
         """Every non-fixed joint's position (for state hashes)."""

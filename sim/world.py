@@ -204,6 +204,7 @@ class World:
             self.gripper.update(self.dt)
             if self.mode == "dynamic":
                 p.stepSimulation(physicsClientId=self.client)
+                self.robot.forget()
                 self.base.after_physics()
             else:
                 self.gripper.follow()
@@ -289,22 +290,42 @@ class World:
 
     def object_place(self, name: str) -> str | None:
         """Where an object is: a place name (its table), a platform slot, gripper, floor, None."""
-        if name == self.gripper.holding:
-            return "gripper"
-        slot = self.platform.slot_of(name)
-        if slot is not None:
-            return slot
-        table = self.table_of(name)
-        if table is not None:
-            return table
-        return "floor" if self.object_pose(name).z < 0.10 else None
+        return self._place_at(name, self._position(name), None)
+
+    def object_places(self) -> dict[str, str | None]:
+        """`object_place` of every object (in `objects` order), the base pose read once."""
+        base = self.robot.base_pose()
+        return {name: self._place_at(name, self._position(name), base) for name in self.objects}
 
     def table_of(self, name: str) -> str | None:
         """The place whose table an object stands on (by its pose alone), or None."""
-        pose = self.object_pose(name)
+        return self._table_at(self._position(name))
+
+    def _position(self, name: str) -> tuple[float, float, float]:
+        """An object's centre (exact floats of PyBullet's base position)."""
+        return p.getBasePositionAndOrientation(self.objects[name].body,
+                                               physicsClientId=self.client)[0]
+
+    def _place_at(self, name: str, pos: tuple[float, float, float],
+                  base: tuple[float, float, float] | None) -> str | None:
+        """`object_place` of an object whose centre is `pos` (`base`: the base pose, or None
+        to read it): gripper, a platform slot, a table, floor or None, in that order."""
+        if name == self.gripper.holding:
+            return "gripper"
+        slot = self.platform.slot_at(pos, base)
+        if slot is not None:
+            return slot
+        table = self._table_at(pos)
+        if table is not None:
+            return table
+        return "floor" if pos[2] < 0.10 else None
+
+    def _table_at(self, pos: tuple[float, float, float]) -> str | None:
+        """The place whose table top `pos` stands on (`table_of`), or None."""
+        x, y, z = pos
         for place_name, table in self.arena.tables().items():
-            if (self._over_table(table, pose.x, pose.y)
-                    and table.height - 0.01 <= pose.z <= table.height + 0.15):
+            if (self._over_table(table, x, y)
+                    and table.height - 0.01 <= z <= table.height + 0.15):
                 return place_name
         return None
 
