@@ -310,8 +310,33 @@ class Clearance:
         return self._free[row][col]
 
 
+def corridor_rays(ox: float, oy: float, angles: np.ndarray, d: np.ndarray, ahead: float,
+                  side: float, reach: float = BLOCK_SCAN_RANGE, eps: float = 1e-6) -> np.ndarray:
+    """Which rays from (ox, oy) at `angles` (base frame) reach, within `reach`, the corridor
+    `_obstacle_ahead` counts returns in: along the unit direction d between `ahead` and
+    `ahead` + BLOCK_RANGE, across it within `side` (grown by `eps` against rounding). A
+    ray that misses it ends outside it wherever it hits: its return is never counted.
+    Per ray the segment is clipped to both slabs (Liang-Barsky)."""
+    ux, uy = np.cos(angles), np.sin(angles)
+    lo, hi = np.zeros(len(angles)), np.full(len(angles), reach)
+    nx, ny = -float(d[1]), float(d[0])
+    for v0, dv, a, b in ((ox * d[0] + oy * d[1], ux * d[0] + uy * d[1], ahead - eps,
+                          ahead + BLOCK_RANGE + eps),
+                         (ox * nx + oy * ny, ux * nx + uy * ny, -side - eps, side + eps)):
+        flat = np.abs(dv) < 1e-12
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r1, r2 = (a - v0) / dv, (b - v0) / dv
+        inside = bool(a <= v0 <= b)
+        r_lo = np.where(flat, 0.0 if inside else np.inf, np.minimum(r1, r2))
+        r_hi = np.where(flat, reach if inside else -np.inf, np.maximum(r1, r2))
+        lo, hi = np.maximum(lo, r_lo), np.minimum(hi, r_hi)
+    return lo <= hi
+
+
 class BaseController:
     """Drives the base along grid paths; ticked by the World once per step."""
+
+    prune_rays: ClassVar[bool] = True  # `_obstacle_ahead` casts only `corridor_rays` (tests: off)
 
     def __init__(self, world) -> None:
         self.world = world
@@ -669,11 +694,17 @@ class BaseController:
         lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
         ahead = abs(lx * d[0]) + abs(ly * d[1])
         side = abs(lx * d[1]) + abs(ly * d[0])
-        points = []
+        points = [np.zeros((0, 2))]
+        laser = self.world.laser
         for which, (ox, oy, _) in (("front", m.LASER_FRONT), ("back", m.LASER_BACK)):
-            ranges, angles = self.world.laser.scan_with_angles(which, BLOCK_SCAN_RANGE, 2)
             yaw = 0.0 if which == "front" else math.pi
-            hit = ranges < self.world.laser.max_range - 1e-6
+            # only the rays that can end in the corridor counted below (`corridor_rays`)
+            select = corridor_rays(ox, oy, laser.angles[::2] + yaw, d, ahead, side) \
+                if self.prune_rays else None
+            if select is not None and not select.any():
+                continue
+            ranges, angles = laser.scan_with_angles(which, BLOCK_SCAN_RANGE, 2, select)
+            hit = ranges < laser.max_range - 1e-6
             a = angles[hit] + yaw
             points.append(np.stack([ox + ranges[hit] * np.cos(a), oy + ranges[hit] * np.sin(a)], 1))
         pts = np.concatenate(points)

@@ -94,14 +94,19 @@ class Laser:
         self.max_range = max_range
 
     def scan_with_angles(self, which: str = "front", max_range: float | None = None,
-                         every: int = 1) -> tuple[np.ndarray, np.ndarray]:
+                         every: int = 1, select: np.ndarray | None = None
+                         ) -> tuple[np.ndarray, np.ndarray]:
         """Ranges (m) and their angles in the scanner frame (0 = straight ahead).
 
-        `max_range` and `every` (use every n-th ray) make cheaper short-range scans.
+        `max_range` and `every` (use every n-th ray) make cheaper short-range scans;
+        `select` (a boolean mask over those rays) casts only the rays it marks: each ray
+        is cast on its own, so they give what the same rays of the whole scan give.
         """
         link = {"front": "laser_front", "back": "laser_back"}[which]
         reach = self.max_range if max_range is None else max_range
         angles = self.angles[::every]
+        if select is not None:
+            angles = angles[select]
         pos, orn = self.world.robot.link_pose(link)
         yaw = p.getEulerFromQuaternion(orn)[2]
         dirs = np.stack([np.cos(angles + yaw), np.sin(angles + yaw), np.zeros_like(angles)],

@@ -304,3 +304,71 @@ def test_a_base_waiting_before_an_obstacle_checks_once_per_pose(monkeypatch):
     every = _stepped_run(monkeypatch, False, lambda w: _drive_to_s3(w, True))
     assert kept == every and kept[3].reason == "BLOCKED"
     assert set(calls) == set(cast) and len(calls) > len(cast)
+
+
+def test_corridor_rays_keeps_every_ray_that_reaches_the_corridor():
+    """A ray `corridor_rays` drops has no point, up to its reach, inside the corridor the
+    blocked check counts (sampled every mm); it drops most rays of the back scanner."""
+    rng = np.random.default_rng(3)
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 181)[::2]
+    lx, ly = bc.m.BASE_COLLISION[0] / 2, bc.m.BASE_COLLISION[1] / 2
+    r = np.linspace(0.0, bc.BLOCK_SCAN_RANGE, 901)
+    kept = total = 0
+    for k in range(400):
+        a = rng.uniform(-math.pi, math.pi) if k % 4 else math.pi / 2 * (k // 4 % 4)
+        d = np.array([math.cos(a), math.sin(a)])
+        ahead, side = abs(lx * d[0]) + abs(ly * d[1]), abs(lx * d[1]) + abs(ly * d[0])
+        for (ox, oy, _), yaw in ((bc.m.LASER_FRONT, 0.0), (bc.m.LASER_BACK, math.pi)):
+            sel = bc.corridor_rays(ox, oy, angles + yaw, d, ahead, side)
+            kept += int(sel.sum())
+            total += len(sel)
+            px = ox + r[None, :] * np.cos(angles + yaw)[:, None]
+            py = oy + r[None, :] * np.sin(angles + yaw)[:, None]
+            along, lateral = px * d[0] + py * d[1], -px * d[1] + py * d[0]
+            inside = ((along > ahead) & (along < ahead + bc.BLOCK_RANGE)
+                      & (np.abs(lateral) < side)).any(axis=1)
+            assert not (inside & ~sel).any(), (a, yaw)
+    assert kept < total / 2
+
+
+def test_the_blocked_check_casting_corridor_rays_finds_what_all_rays_find(monkeypatch):
+    """`_obstacle_ahead` casting only `corridor_rays` answers as with all rays (the plain
+    check), around an obstacle, a floor object and the arena's tables; a selected scan
+    gives the same ranges as those rays of the whole scan."""
+    import pybullet as p
+
+    from sim import scene
+
+    rng = np.random.default_rng(12)
+    with World(mode="kinematic", seed=2) as w:
+        open_floor = w.arena.occupancy(1.0)
+        x0, y0, x1, y1 = w.arena.bounds
+        mx, my = next((float(x), float(y)) for x in np.arange(x0, x1, 0.1)
+                      for y in np.arange(y0, y1, 0.1)
+                      if open_floor.is_free(x, y) and open_floor.is_free(x + 0.2, y + 0.9))
+        w.obstacles.append((scene.spawn_obstacle(w.client, mx, my), 1e9))
+        obj = next(iter(w.populate({"S3": ["CONTAINER_B"]}).values()))
+        p.resetBasePositionAndOrientation(obj.body, (mx + 0.2, my + 0.9, 0.036), (0, 0, 0, 1),
+                                          physicsClientId=w.client)
+        places = [(pl.x, pl.y) for pl in w.arena.places.values()]
+        seen_any = 0
+        for k in range(600):
+            cx, cy = ((mx, my), (mx + 0.2, my + 0.9), places[k % len(places)])[k % 3]
+            x, y = cx + rng.uniform(-0.9, 0.9), cy + rng.uniform(-0.9, 0.9)
+            th, a = rng.uniform(-math.pi, math.pi, 2)
+            w.robot.set_base_pose(float(x), float(y), float(th))
+            d = np.array([math.cos(a), math.sin(a)])
+            monkeypatch.setattr(bc.BaseController, "prune_rays", False)
+            plain = w.base._obstacle_ahead(d)
+            monkeypatch.setattr(bc.BaseController, "prune_rays", True)
+            assert w.base._obstacle_ahead(d) == plain, (x, y, th, a)
+            seen_any += plain
+            if k % 50 == 0:
+                sel = rng.uniform(size=91) < 0.4
+                for which in ("front", "back"):
+                    full, angles = w.laser.scan_with_angles(which, bc.BLOCK_SCAN_RANGE, 2)
+                    part, part_angles = w.laser.scan_with_angles(which, bc.BLOCK_SCAN_RANGE,
+                                                                 2, sel)
+                    assert np.array_equal(part, full[sel])
+                    assert np.array_equal(part_angles, angles[sel])
+        assert seen_any > 40
