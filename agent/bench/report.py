@@ -194,6 +194,14 @@ def _finite(value: Any) -> bool:
     return isinstance(value, int | float) and math.isfinite(value)
 
 
+def goal_share(row: Row) -> float:
+    """The task's goals achieved, as a share; a task without goals (a navigation task)
+    counts 1 when it COMPLETED and 0 otherwise (an ERROR row has goals_total 0 too)."""
+    if row["goals_total"]:
+        return row["goals_achieved"] / row["goals_total"]
+    return 1.0 if row["status"] == "COMPLETED" else 0.0
+
+
 def goal_ratio(row: Row) -> float | None:
     """Goals achieved over the ceiling (the goals faults left achievable); None when the
     ceiling is 0 or unknown (nothing was achievable)."""
@@ -225,8 +233,7 @@ def summarize(rows: Sequence[Row], fault_order: Sequence[str]) -> list[Cell]:
     for strategy, faults in sorted(groups, key=order):
         group = groups[(strategy, faults)]
         completed = [r for r in group if r["status"] == "COMPLETED"]
-        goal_shares = [r["goals_achieved"] / r["goals_total"] if r["goals_total"] else 0.0
-                       for r in group]
+        goal_shares = [goal_share(r) for r in group]
         plan = [s for r in group if (s := _share(r, "planning_time_s")) is not None]
         rules = [s for r in group if (s := _share(r, "rules_time_s")) is not None]
         decision = [p + q for p, q in zip(plan, rules, strict=False)]
