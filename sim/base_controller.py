@@ -251,6 +251,7 @@ class _Route:
     heading_plan_ok: bool = False
     length: float = 0.0
     law: tuple[list[tuple], list[float]] | None = None
+    collisions: dict = field(default_factory=dict)  # `BaseController._clear_rows`' memo
 
 
 _ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
@@ -423,7 +424,7 @@ class BaseController:
         if self._trackable():
             if route.law is None:
                 route.law = self._run_law()
-            self._plan_track(route.law)
+            self._plan_track(route.law, route.collisions)
         return self.status
 
     def _grid_route(self, sx: float, sy: float, x: float, y: float,
@@ -830,7 +831,7 @@ class BaseController:
             self._vel, self.distance_m = saved_vel, d0
         return rows, moved
 
-    def _plan_track(self, law: tuple[list[tuple], list[float]]) -> None:
+    def _plan_track(self, law: tuple[list[tuple], list[float]], memo: dict | None = None) -> None:
         """The track of this command from its law run ahead (`_run_law`): the footprint
         tested along it, cut where something unmapped is near; `update` then only looks the
         pose up, and `steps_left` says when the command ends."""
@@ -849,7 +850,7 @@ class BaseController:
             if rows:
                 x, y, th, dist, status, state = rows[-1]
                 rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), state)
-        rows = self._clear_rows(start, rows)
+        rows = self._clear_rows(start, rows, memo)
         self._elapsed = 0.0
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
@@ -869,14 +870,48 @@ class BaseController:
         hit = np.nonzero((d < NEAR_UNMAPPED_M).any(axis=1))[0]
         return int(hit[0]) if len(hit) else None
 
-    def _clear_rows(self, start: tuple[float, float, float], rows: list) -> list:
+    def _clear_rows(self, start: tuple[float, float, float], rows: list,
+                    memo: dict | None = None) -> list:
         """The rows up to the first pose whose footprint touches the arena (tested every
-        TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION."""
+        TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION.
+
+        `memo` (a kept route's, whose rows and start are those of its law): the first
+        colliding row found before for as many rows among the same bodies, at the same
+        poses (`_collision_key`): the same poses are tested against the same shapes."""
+        key = (len(rows), self._collision_key()) if memo is not None else None
+        if key is not None and key in memo:
+            i = memo[key]
+            self._near_obstacles()
+            self.robot.set_base_pose(*start)  # as the test leaves it (the joints' raw yaw)
+        else:
+            i = self._first_collision(start, rows)
+            if key is not None:
+                memo[key] = i
+        if i is None:
+            return rows
+        keep = rows[:i]
+        px, py, pth, dist, before, law = keep[-1] if keep else (*start, 0.0, rows[i][4], None)
+        failed = Control(FAILED, "COLLISION", before.progress)
+        return [*keep, (px, py, pth, dist, failed, law)]
+
+    def _collision_key(self) -> tuple:
+        """What `base_in_collision` tests the footprint against: every body's pose and
+        collision shapes (walls, tables, obstacles)."""
+        w = self.world
+        out = []
+        for body in w.bodies.obstacles() + w.obstacle_bodies():
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=w.client)
+            out.append((body, pos, orn,
+                        tuple(p.getCollisionShapeData(body, -1, physicsClientId=w.client))))
+        return tuple(out)
+
+    def _first_collision(self, start: tuple[float, float, float], rows: list) -> int | None:
+        """The index of the first row whose footprint touches the arena (`_clear_rows`)."""
         robot = self.robot
         last = start
         self._near_obstacles()
         try:
-            for i, (x, y, th, _, status, _law) in enumerate(rows):
+            for i, (x, y, th, *_) in enumerate(rows):
                 final = i == len(rows) - 1
                 if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
@@ -886,14 +921,10 @@ class BaseController:
                     continue
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
-                    keep = rows[:i]
-                    px, py, pth, dist, before, law = keep[-1] if keep else (
-                        *start, 0.0, status, None)
-                    failed = Control(FAILED, "COLLISION", before.progress)
-                    return [*keep, (px, py, pth, dist, failed, law)]
+                    return i
         finally:
             robot.set_base_pose(*start)
-        return rows
+        return None
 
     def _follow_track(self, dt: float) -> Control:
         n = max(1, round(dt / self.world.dt))

@@ -72,6 +72,8 @@ def test_base_track_matches_the_stepped_law(monkeypatch):
 def test_track_stops_at_a_collision(monkeypatch):
     """A footprint that touches the arena somewhere on the track ends it FAILED COLLISION
     there (the stepped law would have stopped at the same spot)."""
+    # a fresh route: a kept one takes its collision test from its memo (the same bodies)
+    monkeypatch.setattr(bc, "_ROUTES", type(bc._ROUTES)())
     with World(mode="kinematic", seed=2) as w:
         calls = {"n": 0}
         real = w.base_in_collision
@@ -372,3 +374,56 @@ def test_the_blocked_check_casting_corridor_rays_finds_what_all_rays_find(monkey
                     assert np.array_equal(part, full[sel])
                     assert np.array_equal(part_angles, angles[sel])
         assert seen_any > 40
+
+
+def test_a_kept_route_takes_its_collision_test_only_among_the_same_bodies(monkeypatch):
+    """A kept route's collision test (`_clear_rows`) is taken from its memo only among the
+    same bodies at the same poses, and gives the track the full test gives: with an
+    obstacle near the path (the track is cut), with it elsewhere (tested again), and with
+    a collision on the way (the track ends FAILED COLLISION at the same row)."""
+    from sim import scene
+
+    with World(mode="kinematic", seed=2) as w:
+        w.base.command_place("S3")
+        path = list(w.base.path)
+    spots = [path[len(path) // 2], path[len(path) // 3]]
+    plain = bc.BaseController._first_collision
+    calls = {"n": 0}
+
+    def counted(self, start, rows):
+        calls["n"] += 1
+        return plain(self, start, rows)
+
+    monkeypatch.setattr(bc.BaseController, "_first_collision", counted)
+
+    def track(spot, fresh: bool) -> list:
+        if fresh:
+            monkeypatch.setattr(bc, "_ROUTES", type(bc._ROUTES)())
+        with World(mode="kinematic", seed=2) as w:
+            if spot is not None:
+                w.obstacles.append((scene.spawn_obstacle(w.client, *spot), 1e9))
+            w.base.command_place("S3")
+            return list(w.base._track)
+
+    for spot in (spots[0], spots[1], None):
+        fresh = track(spot, True)
+        n = calls["n"]
+        assert track(spot, False) == fresh and calls["n"] == n  # from the memo
+    # another obstacle pose: tested again, as a fresh plan tests it
+    track(spots[0], True)
+    n = calls["n"]
+    kept = track(spots[1], False)
+    assert calls["n"] == n + 1 and kept == track(spots[1], True)
+    # a collision on the way (late on the track): the kept route ends where the test did
+    real = World.base_in_collision
+    seen = {"n": 0}
+
+    def collide_late(self) -> bool:
+        seen["n"] += 1
+        return seen["n"] > 20 or real(self)
+
+    monkeypatch.setattr(World, "base_in_collision", collide_late)
+    fresh = track(None, True)
+    assert fresh[-1][4].reason == "COLLISION"
+    n = calls["n"]
+    assert track(None, False) == fresh and calls["n"] == n
