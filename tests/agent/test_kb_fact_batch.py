@@ -8,6 +8,7 @@ from agent.kb import fact_batch
 from agent.kb.executive import Executive
 from agent.kb.gateway import Gateway, clips_string
 from domains.arena import load_arena
+from domains.errors import RulesError
 from domains.task_files import read_task_file
 from domains.taskspec import parse_task
 
@@ -93,3 +94,30 @@ def test_a_watched_gateway_asserts_fact_by_fact() -> None:
     fact_batch.assert_rows(gw, [("item", {"name": "a"}), ("item", {"name": "b"})])
     gw.run()
     assert sum(line.startswith("==> f-") for line in lines) == 2
+
+
+def _constrained() -> Gateway:
+    gw = Gateway()
+    gw.env.build("(deftemplate item (slot id (type INTEGER)) (slot outcome (type SYMBOL)"
+                 " (allowed-symbols OK BAD)) (slot n (type INTEGER) (range 0 9))"
+                 " (multislot few (cardinality 0 2)))")
+    return gw
+
+
+@pytest.mark.parametrize("bad", [{"id": "x"}, {"outcome": "MAYBE"}, {"n": 12},
+                                 {"id": 2.5}, {"outcome": clips_string("OK")}])
+def test_a_value_a_constraint_rejects_raises_as_fact_by_fact(bad) -> None:
+    """load-facts would stop at such a fact without an error: the batch is not used."""
+    rows = [("item", {"id": 1, "outcome": "OK"}), ("item", bad), ("item", {"id": 3})]
+    for plain in (True, False):
+        gw = _constrained()
+        with pytest.raises(RulesError):
+            fact_batch.assert_rows(gw, rows, plain=plain)
+        assert [str(f) for f in gw.env.facts()] == ["(item (id 1) (outcome OK) (n 0) (few))"]
+
+
+def test_values_the_constraints_allow_are_batched() -> None:
+    gw = _constrained()
+    assert fact_batch.fact_text(gw, [("item", {"id": 1, "outcome": "BAD"})]) is not None
+    assert fact_batch.fact_text(gw, [("item", {"n": 3})]) is None  # a range: not checked here
+    assert fact_batch.fact_text(gw, [("item", {"few": [1]})]) is None  # nor a cardinality
