@@ -293,6 +293,10 @@ class Clearance:
             dist[win] = np.minimum(dist[win], np.hypot(du, dv))
         self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
         self._shape = (rows, cols)
+        self._boxes = [(cx, cy, sx / 2.0, sy / 2.0, math.cos(yaw), math.sin(yaw))
+                       for cx, cy, sx, sy, yaw in boxes]
+        self._box_arrays = np.array(boxes, dtype=float).reshape(-1, 5)
+        self._near_boxes: dict[tuple[int, int], list[tuple]] = {}
 
     @classmethod
     def of(cls, arena) -> Clearance:
@@ -309,6 +313,43 @@ class Clearance:
         if not (0 <= row < self._shape[0] and 0 <= col < self._shape[1]):
             return False
         return self._free[row][col]
+
+    def clear_pose(self, x: float, y: float, th: float) -> bool:
+        """The footprint at (x, y) and heading th is farther than CLEAR_SLACK from every
+        wall and table box: a separating axis of the two rectangles (either's sides) with a
+        gap beyond the slack, for every box that could come that near from this cell (the
+        others are clear by the class docstring's bound, box by box)."""
+        col = math.floor((x - self.origin[0]) / self.res)
+        row = math.floor((y - self.origin[1]) / self.res)
+        if not (0 <= row < self._shape[0] and 0 <= col < self._shape[1]):
+            return False
+        near = self._near_boxes.get((row, col))
+        if near is None:
+            near = self._near_boxes[(row, col)] = self._boxes_near(row, col)
+        lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
+        c, s = math.cos(th), math.sin(th)
+        for bx, by, hx, hy, cb, sb in near:
+            tx, ty = bx - x, by - y
+            cd, sd = abs(c * cb + s * sb), abs(s * cb - c * sb)  # |cos|, |sin| of yaw - th
+            if (abs(tx * c + ty * s) - lx - hx * cd - hy * sd <= CLEAR_SLACK
+                    and abs(ty * c - tx * s) - ly - hx * sd - hy * cd <= CLEAR_SLACK
+                    and abs(tx * cb + ty * sb) - hx - lx * cd - ly * sd <= CLEAR_SLACK
+                    and abs(ty * cb - tx * sb) - hy - lx * sd - ly * cd <= CLEAR_SLACK):
+                return False  # no axis separates them by more than the slack
+        return True
+
+    def _boxes_near(self, row: int, col: int) -> list[tuple]:
+        """The boxes a footprint centred in cell (row, col) could come within CLEAR_SLACK
+        of: those whose distance from the cell centre, less half a cell diagonal, does not
+        exceed the footprint's half diagonal plus the slack (`reach`)."""
+        gx = self.origin[0] + (col + 0.5) * self.res
+        gy = self.origin[1] + (row + 0.5) * self.res
+        b = self._box_arrays
+        c, s = np.cos(b[:, 4]), np.sin(b[:, 4])
+        du = np.maximum(np.abs(c * (gx - b[:, 0]) + s * (gy - b[:, 1])) - b[:, 2] / 2.0, 0.0)
+        dv = np.maximum(np.abs(-s * (gx - b[:, 0]) + c * (gy - b[:, 1])) - b[:, 3] / 2.0, 0.0)
+        near = np.hypot(du, dv) - self.res * math.sqrt(0.5) <= self.reach + 1e-9
+        return [self._boxes[i] for i in np.flatnonzero(near)]
 
 
 def corridor_rays(ox: float, oy: float, angles: np.ndarray, d: np.ndarray, ahead: float,
@@ -338,6 +379,7 @@ class BaseController:
     """Drives the base along grid paths; ticked by the World once per step."""
 
     prune_rays: ClassVar[bool] = True  # `_obstacle_ahead` casts only `corridor_rays` (tests: off)
+    pose_clearance: ClassVar[bool] = True  # `_clear_at` with a heading: `Clearance.clear_pose`
 
     def __init__(self, world) -> None:
         self.world = world
@@ -771,7 +813,7 @@ class BaseController:
         nx, ny, nth = x + vel[0] * dt, y + vel[1] * dt, th + vel[2] * dt
         sensed = self._sensed is not None
         # Running ahead, pybullet tests only poses the arena could touch (`Clearance`).
-        if not sensed or not self._clear_at(nx, ny):
+        if not sensed or not self._clear_at(nx, ny, nth):
             robot.set_base_pose(nx, ny, nth)
             if self.world.base_in_collision():
                 robot.set_base_pose(x, y, th)
@@ -917,7 +959,7 @@ class BaseController:
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
                     continue
                 last = (x, y, th)
-                if self._clear_at(x, y):  # pybullet would find nothing there
+                if self._clear_at(x, y, th):  # pybullet would find nothing there
                     continue
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
@@ -1037,11 +1079,13 @@ class BaseController:
                     return False
         return True
 
-    def _clear_at(self, x: float, y: float) -> bool:
-        """Whether the footprint centred at (x, y), at any heading, surely touches no wall,
-        table or obstacle (so pybullet's test would find nothing)."""
+    def _clear_at(self, x: float, y: float, th: float | None = None) -> bool:
+        """Whether the footprint centred at (x, y), at any heading (or at heading `th`:
+        `Clearance.clear_pose`), surely touches no wall, table or obstacle (so pybullet's
+        test would find nothing)."""
         assert self._clearance is not None
-        if not self._clearance.clear(x, y):
+        if not self._clearance.clear(x, y) and (
+                th is None or not self.pose_clearance or not self._clearance.clear_pose(x, y, th)):
             return False
         reach = self._clearance.reach + OBSTACLE_REACH
         return all(math.hypot(x - ox, y - oy) > reach for ox, oy in self._near)

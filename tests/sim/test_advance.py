@@ -427,3 +427,27 @@ def test_a_kept_route_takes_its_collision_test_only_among_the_same_bodies(monkey
     assert fresh[-1][4].reason == "COLLISION"
     n = calls["n"]
     assert track(None, False) == fresh and calls["n"] == n
+
+
+def test_pose_clearance_only_clears_poses_pybullet_finds_free():
+    """Where `Clearance.clear_pose` says the footprint at a heading is farther than the
+    slack from every wall and table, pybullet's collision test finds nothing; near the
+    tables it clears many poses the heading-free `clear` does not, and none that touch."""
+    rng = np.random.default_rng(7)
+    with World(mode="kinematic", seed=2) as w:
+        clearance = bc.Clearance.of(w.arena)
+        places = [(pl.x, pl.y) for pl in w.arena.places.values()]
+        extra = touching = 0
+        for k in range(3000):
+            cx, cy = places[k % len(places)]
+            x, y = cx + rng.uniform(-0.8, 0.8), cy + rng.uniform(-0.8, 0.8)
+            th = rng.uniform(-math.pi, math.pi)
+            w.robot.set_base_pose(float(x), float(y), float(th))
+            hit = w.base_in_collision()
+            touching += hit
+            if clearance.clear_pose(float(x), float(y), float(th)):
+                assert not hit, (x, y, th)
+                extra += not clearance.clear(float(x), float(y))
+            else:
+                assert not clearance.clear(float(x), float(y))
+        assert extra > 100 and touching > 100
