@@ -15,6 +15,7 @@ culling, as any renderer culls by bounding boxes): perception renders only those
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -181,7 +182,24 @@ class Intrinsics:
 def camera_in_base(q) -> np.ndarray:
     """4x4 pose of the arm camera in the base frame from the arm joint angles `q` (URDF
     convention): the wrist frame of `sim.ik.chain` (the palm is fixed to it) moved by
-    `CAMERA_MOUNT`. Columns: image up (palm x), jaw y, viewing direction (tool z)."""
+    `CAMERA_MOUNT`. Columns: image up (palm x), jaw y, viewing direction (tool z).
+    Remembered by the angles' bits (an arm at rest is looked from many times): a copy
+    of what `plain_camera_in_base` computes."""
+    key = struct.pack(f"{len(q)}d", *q)
+    hit = _CAMERA_IN_BASE.get(key)
+    if hit is None:
+        if len(_CAMERA_IN_BASE) >= CAMERA_MEMO_SIZE:
+            _CAMERA_IN_BASE.clear()
+        hit = _CAMERA_IN_BASE[key] = plain_camera_in_base(q)
+    return hit.copy()
+
+
+CAMERA_MEMO_SIZE = 512
+_CAMERA_IN_BASE: dict[bytes, np.ndarray] = {}
+
+
+def plain_camera_in_base(q) -> np.ndarray:
+    """`camera_in_base` computed: the arm's forward kinematics, then the camera mount."""
     mount = np.eye(4)
     mount[:3, 3] = m.CAMERA_MOUNT
     return ik.chain(q)[5] @ mount
@@ -213,8 +231,9 @@ def back_project(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, k: Intri
     down = (rows + 1 - k.cy) / k.fy * z
     rot, eye = camera[:3, :3], camera[:3, 3]
     up_axis, view = rot[:, 0], rot[:, 2]
-    return (eye + np.outer(z, view) + np.outer(right, cross(view, up_axis))
-            - np.outer(down, up_axis))
+    # np.outer(a, b) is a[:, None] * b[None, :]
+    return (eye + z[:, None] * view[None, :] + right[:, None] * cross(view, up_axis)[None, :]
+            - down[:, None] * up_axis[None, :])
 
 
 def save_png(frame: Frame, path: Path) -> Path:

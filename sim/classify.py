@@ -69,16 +69,32 @@ def _rendered(rgb: tuple[float, float, float]) -> np.ndarray:
     return COLOUR_GAIN * np.asarray(rgb)
 
 
+def _prediction(otype) -> tuple:
+    """What `distance` takes from a catalogue type: its size, the length's sigma, its
+    rendered colour and its flat-top share (kept per type object: catalogue types are
+    frozen)."""
+    hit = _PREDICTIONS.get(id(otype))
+    if hit is None or hit[0] is not otype:
+        sx, sy, sz = otype.size
+        hit = (otype, sx, sy, sz, SIGMA_LENGTH + SIGMA_LENGTH_REL * sx,
+               _rendered(tuple(otype.rgba[:3])), FLAT_SHARE[top_kind(otype)])
+        _PREDICTIONS[id(otype)] = hit
+    return hit
+
+
+_PREDICTIONS: dict[int, tuple] = {}
+
+
 def distance(fp: Footprint, otype, cut: bool = False, colour: np.ndarray | None = None) -> float:
     """Squared-sigma distance of a footprint to one catalogue type (`colour`: the
     footprint's colour as an array, when the caller has it)."""
-    sx, sy, sz = otype.size
-    dl = _one_sided(fp.length, sx, cut) / (SIGMA_LENGTH + SIGMA_LENGTH_REL * sx)
+    _, sx, sy, sz, sigma_length, rendered, flat_share = _prediction(otype)
+    dl = _one_sided(fp.length, sx, cut) / sigma_length
     dw = _one_sided(fp.width, sy, cut) / SIGMA_WIDTH
     dh = _one_sided(fp.height, sz, cut) / SIGMA_HEIGHT
     colour = np.asarray(fp.colour) if colour is None else colour
-    dc = (colour - _rendered(tuple(otype.rgba[:3]))) / SIGMA_COLOUR
-    df = (fp.flat - FLAT_SHARE[top_kind(otype)]) / SIGMA_FLAT
+    dc = (colour - rendered) / SIGMA_COLOUR
+    df = (fp.flat - flat_share) / SIGMA_FLAT
     return float(dl * dl + dw * dw + dh * dh + df * df + float(dc @ dc))
 
 

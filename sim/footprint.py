@@ -70,12 +70,20 @@ def median(x: np.ndarray) -> float:
     return float(np.mean(np.partition(x, (half - 1, half))[half - 1:half + 1]))
 
 
+def mean(x: np.ndarray, axis: int) -> np.ndarray:
+    """`x.mean(axis)` of a float64 array, bit for bit (numpy's own steps: `np.add.reduce`,
+    then a true division by the count), without its general machinery."""
+    out = np.add.reduce(x, axis=axis)
+    out /= x.shape[axis]
+    return out
+
+
 def covariance(rel: np.ndarray) -> np.ndarray:
     """`np.cov(rel.T)` of (n, 2) points, bit for bit (numpy's own steps: centre on the
     mean, the product with the transpose, times 1 / (n - 1)) without its general
     machinery."""
     x = np.array(rel.T, dtype=float)
-    x -= x.mean(axis=1)[:, None]
+    x -= mean(x, 1)[:, None]
     c = np.dot(x, x.T.conj())
     c *= np.true_divide(1, x.shape[1] - 1)
     return c
@@ -90,19 +98,30 @@ def support_height(obj_z: np.ndarray, background_z: np.ndarray) -> float:
     return median(near) if near.size else low
 
 
+_COARSE = np.radians(np.arange(-45.0, 45.0, 1.0))  # the search's steps around the guess
+_FINE = np.radians(np.arange(-1.0, 1.01, 0.1))
+
+
+def _area(xy: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Area of the rectangle around the points with its sides along each of `angles`: the
+    points' spans along (cos, sin) and (-sin, cos), both directions of every angle in one
+    product (the same sums of products per point as one product per direction)."""
+    c, s = np.cos(angles), np.sin(angles)
+    n = len(angles)
+    axes = np.empty((2, 2 * n))
+    axes[0, :n], axes[1, :n], axes[0, n:], axes[1, n:] = c, s, -s, c
+    uv = xy @ axes
+    span = uv.max(axis=0) - uv.min(axis=0)  # np.ptp
+    return span[:n] * span[n:]
+
+
 def _min_area_yaw(xy: np.ndarray, guess: float) -> float:
     """Yaw of the long side of the smallest rectangle around the points (searched over 90
     degrees in 1-degree steps, then refined to 0.1 degree); `guess` breaks near-ties."""
-    def area(angles: np.ndarray) -> np.ndarray:
-        c, s = np.cos(angles), np.sin(angles)
-        u = xy @ np.stack([c, s])
-        v = xy @ np.stack([-s, c])
-        return (u.max(axis=0) - u.min(axis=0)) * (v.max(axis=0) - v.min(axis=0))  # np.ptp
-
-    coarse = guess + np.radians(np.arange(-45.0, 45.0, 1.0))
-    best = float(coarse[int(np.argmin(area(coarse)))])
-    fine = best + np.radians(np.arange(-1.0, 1.01, 0.1))
-    return float(fine[int(np.argmin(area(fine)))])
+    coarse = guess + _COARSE
+    best = float(coarse[int(np.argmin(_area(xy, coarse)))])
+    fine = best + _FINE
+    return float(fine[int(np.argmin(_area(xy, fine)))])
 
 
 def _half_turn(yaw: float) -> float:
@@ -119,8 +138,8 @@ def measure(points: np.ndarray, rgb: np.ndarray, support_z: float,
             pixel_m: float) -> Footprint:
     """The footprint of one object's points (n, 3) with their colours (n, 3, 0..255)."""
     xy = points[:, :2]
-    mean = xy.mean(axis=0)
-    rel = xy - mean
+    centre = mean(xy, 0)
+    rel = xy - centre
     cov = covariance(rel) if len(xy) > 2 else np.eye(2) * 1e-9
     vals, vecs = np.linalg.eigh(cov)
     pca = math.atan2(vecs[1, 1], vecs[0, 1])
@@ -138,13 +157,13 @@ def measure(points: np.ndarray, rgb: np.ndarray, support_z: float,
     cu, cv = (u0 + u1) / 2, (v0 + v1) / 2
     top = percentile(points[:, 2], TOP_PERCENTILE)
     height = max(top - support_z, 0.0)
-    flat = float(np.mean(points[:, 2] >= top - FLAT_TOL_M))
-    bright = rgb.mean(axis=1)
+    flat = int(np.count_nonzero(points[:, 2] >= top - FLAT_TOL_M)) / len(points)  # np.mean
+    bright = mean(rgb, 1)
     lit = bright >= percentile(bright, BRIGHT_PERCENTILE)
-    colour = rgb[lit].mean(axis=0) / 255.0
+    colour = mean(rgb[lit], 0) / 255.0
     spread = math.sqrt(max(vals[1], 0.0) / max(vals[0], 1e-12))
     return Footprint(
-        x=float(mean[0] + c * cu - s * cv), y=float(mean[1] + s * cu + c * cv), yaw=yaw,
+        x=float(centre[0] + c * cu - s * cv), y=float(centre[1] + s * cu + c * cv), yaw=yaw,
         length=u1 - u0, width=v1 - v0, height=height,
         support_z=support_z, colour=(float(colour[0]), float(colour[1]), float(colour[2])),
         pixel_m=pixel_m, points=len(points), elongation=spread, flat=flat)

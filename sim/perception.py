@@ -206,14 +206,15 @@ class Perception:
                  known_support: float | None) -> Measurement:
         seg, depth = frame.seg, frame.depth
         rows, cols = np.nonzero(seg == body)
-        r0, r1 = max(int(rows.min()) - RING_PX, 0), min(int(rows.max()) + RING_PX, k.height - 1)
-        c0, c1 = max(int(cols.min()) - RING_PX, 0), min(int(cols.max()) + RING_PX, k.width - 1)
+        top, bottom = int(rows.min()), int(rows.max())
+        left, right = int(cols.min()), int(cols.max())
+        r0, r1 = max(top - RING_PX, 0), min(bottom + RING_PX, k.height - 1)
+        c0, c1 = max(left - RING_PX, 0), min(right + RING_PX, k.width - 1)
         crop = seg[r0:r1 + 1, c0:c1 + 1]
         mask = crop == body
         back = ~mask & (crop >= 0)  # a peg on a plate stands on another object
         br, bc = np.nonzero(back)
-        border = (rows.min() == 0 or cols.min() == 0 or rows.max() == k.height - 1
-                  or cols.max() == k.width - 1)
+        border = top == 0 or left == 0 or bottom == k.height - 1 or right == k.width - 1
         # The mask's pixels and the background's around it, back-projected at once.
         both = cam.back_project(depth, np.concatenate((rows, br + r0)),
                                 np.concatenate((cols, bc + c0)), k, pose)
