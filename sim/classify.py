@@ -26,7 +26,7 @@ import numpy as np
 from domains.catalogue import UNKNOWN
 from sim.footprint import Footprint
 
-__all__ = ["UNKNOWN", "Verdict", "classify", "distance", "top_kind"]
+__all__ = ["UNKNOWN", "Verdict", "classify", "distance", "distances", "top_kind"]
 COLOUR_GAIN = 0.90  # rendered lit-face RGB / catalogue RGB (tiny renderer's default light)
 SIGMA_LENGTH = 0.006  # m
 SIGMA_LENGTH_REL = 0.04  # plus this fraction of the predicted length
@@ -98,10 +98,46 @@ def distance(fp: Footprint, otype, cut: bool = False, colour: np.ndarray | None 
     return float(dl * dl + dw * dw + dh * dh + df * df + float(dc @ dc))
 
 
+def _table(types) -> tuple:
+    """Every type's predictions as arrays (names, sizes, length sigmas, rendered colours,
+    flat-top shares), kept for the last list of types (perception passes one list)."""
+    global _LAST_TABLE
+    if len(_LAST_TABLE[0]) == len(types) and all(
+            a is b for a, b in zip(_LAST_TABLE[0], types, strict=True)):
+        return _LAST_TABLE[1]
+    rows = [_prediction(t) for t in types]
+    table = ([t.name for t in types],
+             *(np.array([r[i] for r in rows]) for i in (1, 2, 3, 4)),
+             np.array([r[5] for r in rows]).reshape(len(rows), 3),
+             np.array([r[6] for r in rows]))
+    _LAST_TABLE = (tuple(types), table)
+    return table
+
+
+_LAST_TABLE: tuple = ((), None)
+
+
+def distances(fp: Footprint, types, cut: bool = False) -> list[float]:
+    """`distance` to each of `types`, all at once (the same operations per type, as arrays:
+    the colour term's dot product is numpy's, like `distance`'s)."""
+    _, sx, sy, sz, sigma_length, rendered, flat_share = _table(types)
+    if cut:
+        dl = np.maximum(fp.length - sx, 0.0) / sigma_length
+        dw = np.maximum(fp.width - sy, 0.0) / SIGMA_WIDTH
+        dh = np.maximum(fp.height - sz, 0.0) / SIGMA_HEIGHT
+    else:
+        dl = (fp.length - sx) / sigma_length
+        dw = (fp.width - sy) / SIGMA_WIDTH
+        dh = (fp.height - sz) / SIGMA_HEIGHT
+    dc = (np.asarray(fp.colour) - rendered) / SIGMA_COLOUR
+    df = (fp.flat - flat_share) / SIGMA_FLAT
+    return (dl * dl + dw * dw + dh * dh + df * df + np.vecdot(dc, dc)).tolist()
+
+
 def classify(fp: Footprint, types, cut: bool = False) -> Verdict:
     """The catalogue type (`types`: ObjectType values) the footprint measures, or UNKNOWN."""
-    colour = np.asarray(fp.colour)
-    ranking = sorted(((t.name, distance(fp, t, cut, colour)) for t in types),
+    names = _table(types)[0]
+    ranking = sorted(zip(names, distances(fp, types, cut), strict=True),
                      key=lambda r: (r[1], r[0]))
     best, d0 = ranking[0]
     d1 = ranking[1][1] if len(ranking) > 1 else float("inf")

@@ -103,13 +103,15 @@ def _plain_distance(fp, otype, cut):
     return float(dl * dl + dw * dw + dh * dh + df * df + float(dc @ dc))
 
 
-def test_distance_with_remembered_predictions_is_the_plain_one():
+def test_distances_with_remembered_predictions_are_the_plain_ones():
     types = load_catalogue().appearances()
     rng = np.random.default_rng(19)
     for _ in range(200):
         fp = fpm.Footprint(0.0, 0.0, 0.0, *rng.uniform(0.005, 0.12, 3).tolist(), 0.1,
                            tuple(rng.uniform(0, 1, 3).tolist()), 0.003, 80, 1.2,
                            float(rng.uniform(0, 1)))
-        for t in types:
-            for cut in (False, True):
-                assert cl.distance(fp, t, cut) == _plain_distance(fp, t, cut), t.name
+        for cut in (False, True):
+            plain = [_plain_distance(fp, t, cut) for t in types]
+            assert [cl.distance(fp, t, cut) for t in types] == plain
+            assert cl.distances(fp, types, cut) == plain
+            assert cl.distances(fp, types[::-1], cut) == plain[::-1]  # another list
