@@ -251,6 +251,7 @@ class _Route:
     heading_plan_ok: bool = False
     length: float = 0.0
     law: tuple[list[tuple], list[float]] | None = None
+    collisions: dict = field(default_factory=dict)  # `BaseController._clear_rows`' memo
 
 
 _ROUTES: OrderedDict[tuple, _Route] = OrderedDict()
@@ -310,8 +311,33 @@ class Clearance:
         return self._free[row][col]
 
 
+def corridor_rays(ox: float, oy: float, angles: np.ndarray, d: np.ndarray, ahead: float,
+                  side: float, reach: float = BLOCK_SCAN_RANGE, eps: float = 1e-6) -> np.ndarray:
+    """Which rays from (ox, oy) at `angles` (base frame) reach, within `reach`, the corridor
+    `_obstacle_ahead` counts returns in: along the unit direction d between `ahead` and
+    `ahead` + BLOCK_RANGE, across it within `side` (grown by `eps` against rounding). A
+    ray that misses it ends outside it wherever it hits: its return is never counted.
+    Per ray the segment is clipped to both slabs (Liang-Barsky)."""
+    ux, uy = np.cos(angles), np.sin(angles)
+    lo, hi = np.zeros(len(angles)), np.full(len(angles), reach)
+    nx, ny = -float(d[1]), float(d[0])
+    for v0, dv, a, b in ((ox * d[0] + oy * d[1], ux * d[0] + uy * d[1], ahead - eps,
+                          ahead + BLOCK_RANGE + eps),
+                         (ox * nx + oy * ny, ux * nx + uy * ny, -side - eps, side + eps)):
+        flat = np.abs(dv) < 1e-12
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r1, r2 = (a - v0) / dv, (b - v0) / dv
+        inside = bool(a <= v0 <= b)
+        r_lo = np.where(flat, 0.0 if inside else np.inf, np.minimum(r1, r2))
+        r_hi = np.where(flat, reach if inside else -np.inf, np.maximum(r1, r2))
+        lo, hi = np.maximum(lo, r_lo), np.minimum(hi, r_hi)
+    return lo <= hi
+
+
 class BaseController:
     """Drives the base along grid paths; ticked by the World once per step."""
+
+    prune_rays: ClassVar[bool] = True  # `_obstacle_ahead` casts only `corridor_rays` (tests: off)
 
     def __init__(self, world) -> None:
         self.world = world
@@ -398,7 +424,7 @@ class BaseController:
         if self._trackable():
             if route.law is None:
                 route.law = self._run_law()
-            self._plan_track(route.law)
+            self._plan_track(route.law, route.collisions)
         return self.status
 
     def _grid_route(self, sx: float, sy: float, x: float, y: float,
@@ -669,11 +695,17 @@ class BaseController:
         lx, ly = m.BASE_COLLISION[0] / 2, m.BASE_COLLISION[1] / 2
         ahead = abs(lx * d[0]) + abs(ly * d[1])
         side = abs(lx * d[1]) + abs(ly * d[0])
-        points = []
+        points = [np.zeros((0, 2))]
+        laser = self.world.laser
         for which, (ox, oy, _) in (("front", m.LASER_FRONT), ("back", m.LASER_BACK)):
-            ranges, angles = self.world.laser.scan_with_angles(which, BLOCK_SCAN_RANGE, 2)
             yaw = 0.0 if which == "front" else math.pi
-            hit = ranges < self.world.laser.max_range - 1e-6
+            # only the rays that can end in the corridor counted below (`corridor_rays`)
+            select = corridor_rays(ox, oy, laser.angles[::2] + yaw, d, ahead, side) \
+                if self.prune_rays else None
+            if select is not None and not select.any():
+                continue
+            ranges, angles = laser.scan_with_angles(which, BLOCK_SCAN_RANGE, 2, select)
+            hit = ranges < laser.max_range - 1e-6
             a = angles[hit] + yaw
             points.append(np.stack([ox + ranges[hit] * np.cos(a), oy + ranges[hit] * np.sin(a)], 1))
         pts = np.concatenate(points)
@@ -799,7 +831,7 @@ class BaseController:
             self._vel, self.distance_m = saved_vel, d0
         return rows, moved
 
-    def _plan_track(self, law: tuple[list[tuple], list[float]]) -> None:
+    def _plan_track(self, law: tuple[list[tuple], list[float]], memo: dict | None = None) -> None:
         """The track of this command from its law run ahead (`_run_law`): the footprint
         tested along it, cut where something unmapped is near; `update` then only looks the
         pose up, and `steps_left` says when the command ends."""
@@ -818,7 +850,7 @@ class BaseController:
             if rows:
                 x, y, th, dist, status, state = rows[-1]
                 rows[-1] = (x, y, th, dist, Control(RUNNING, status.progress), state)
-        rows = self._clear_rows(start, rows)
+        rows = self._clear_rows(start, rows, memo)
         self._elapsed = 0.0
         self._idx = 1 if len(self._samples) > 1 else 0
         self._phase = "follow"
@@ -838,14 +870,48 @@ class BaseController:
         hit = np.nonzero((d < NEAR_UNMAPPED_M).any(axis=1))[0]
         return int(hit[0]) if len(hit) else None
 
-    def _clear_rows(self, start: tuple[float, float, float], rows: list) -> list:
+    def _clear_rows(self, start: tuple[float, float, float], rows: list,
+                    memo: dict | None = None) -> list:
         """The rows up to the first pose whose footprint touches the arena (tested every
-        TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION."""
+        TRACK_CHECK_M / TRACK_CHECK_RAD); that one ends the track with FAILED COLLISION.
+
+        `memo` (a kept route's, whose rows and start are those of its law): the first
+        colliding row found before for as many rows among the same bodies, at the same
+        poses (`_collision_key`): the same poses are tested against the same shapes."""
+        key = (len(rows), self._collision_key()) if memo is not None else None
+        if key is not None and key in memo:
+            i = memo[key]
+            self._near_obstacles()
+            self.robot.set_base_pose(*start)  # as the test leaves it (the joints' raw yaw)
+        else:
+            i = self._first_collision(start, rows)
+            if key is not None:
+                memo[key] = i
+        if i is None:
+            return rows
+        keep = rows[:i]
+        px, py, pth, dist, before, law = keep[-1] if keep else (*start, 0.0, rows[i][4], None)
+        failed = Control(FAILED, "COLLISION", before.progress)
+        return [*keep, (px, py, pth, dist, failed, law)]
+
+    def _collision_key(self) -> tuple:
+        """What `base_in_collision` tests the footprint against: every body's pose and
+        collision shapes (walls, tables, obstacles)."""
+        w = self.world
+        out = []
+        for body in w.bodies.obstacles() + w.obstacle_bodies():
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=w.client)
+            out.append((body, pos, orn,
+                        tuple(p.getCollisionShapeData(body, -1, physicsClientId=w.client))))
+        return tuple(out)
+
+    def _first_collision(self, start: tuple[float, float, float], rows: list) -> int | None:
+        """The index of the first row whose footprint touches the arena (`_clear_rows`)."""
         robot = self.robot
         last = start
         self._near_obstacles()
         try:
-            for i, (x, y, th, _, status, _law) in enumerate(rows):
+            for i, (x, y, th, *_) in enumerate(rows):
                 final = i == len(rows) - 1
                 if not final and math.hypot(x - last[0], y - last[1]) < TRACK_CHECK_M \
                         and abs(wrap(th - last[2])) < TRACK_CHECK_RAD:
@@ -855,14 +921,10 @@ class BaseController:
                     continue
                 robot.set_base_pose(x, y, th)
                 if self.world.base_in_collision():
-                    keep = rows[:i]
-                    px, py, pth, dist, before, law = keep[-1] if keep else (
-                        *start, 0.0, status, None)
-                    failed = Control(FAILED, "COLLISION", before.progress)
-                    return [*keep, (px, py, pth, dist, failed, law)]
+                    return i
         finally:
             robot.set_base_pose(*start)
-        return rows
+        return None
 
     def _follow_track(self, dt: float) -> Control:
         n = max(1, round(dt / self.world.dt))
