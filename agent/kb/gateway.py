@@ -36,7 +36,7 @@ from typing import Any
 
 import clips
 
-from agent.kb import clips_release
+from agent.kb import clips_calls, clips_release
 from agent.kb.clp_source import ConstructIndex, quote, read_clp
 from domains import interrupts
 from domains.errors import RulesError
@@ -44,6 +44,7 @@ from domains.files import MAX_BYTES, read_capped
 
 log = logging.getLogger("agent.clips")
 clips_release.install()  # clipspy 1.0.6 never releases a fact Python held
+clips_calls.install()  # a leaner python-function: same values, a third less time
 
 # name in CLIPS -> what it does. The only functions rules may call from Python.
 PYTHON_FUNCTIONS: dict[str, str] = {
