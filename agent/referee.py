@@ -157,18 +157,21 @@ class Referee:
         self.tallies: list[Tally] = [Tally(goals_total=self.goals_achieved()[1])]
 
     # ---- ground truth ----
-    def goals_achieved(self) -> tuple[int, int]:
-        """(achieved, total) task goals on where the simulated objects really are."""
+    def goals_achieved(self, places: dict[str, str | None] | None = None) -> tuple[int, int]:
+        """(achieved, total) task goals on where the simulated objects really are (`places`:
+        `World.object_places()` now, when the caller has it)."""
         if self.task.test == "BNT":
             return self.waypoints_reached, len(self.task.waypoints)
-        present = self.present()
+        present = self.present(places)
         achieved = sum(min(n, present[key]) for key, n in self.wanted.items())
         return achieved, sum(self.wanted.values())
 
-    def present(self) -> Counter[tuple[str, str]]:
-        """(place, type) -> objects there now (places: tables, slots, gripper, floor)."""
+    def present(self, places: dict[str, str | None] | None = None) -> Counter[tuple[str, str]]:
+        """(place, type) -> objects there now (places: tables, slots, gripper, floor;
+        `places` as in `goals_achieved`)."""
         present: Counter[tuple[str, str]] = Counter()
-        places = self.world.object_places()
+        if places is None:
+            places = self.world.object_places()
         for name, obj in self.world.objects.items():
             place = places[name]
             if place is not None:
@@ -207,10 +210,11 @@ class Referee:
                 self._areas[area] = None
         if self.task.final in self.arena.places and self._at(self.task.final):
             self._finish = True
-        achieved, total = self.goals_achieved()
+        places = self.world.object_places()  # nothing moves while the tally is taken
+        achieved, total = self.goals_achieved(places)
         tally = Tally(time_s=round(float(self.world.time), 6), goals_total=total,
                       goals_achieved=achieved, service_areas=tuple(self._areas),
-                      finish=self._finish, grasps=self._grasps(), lost=self._lost(),
+                      finish=self._finish, grasps=self._grasps(), lost=self._lost(places),
                       incorrect=self._incorrect)
         self.tallies.append(tally)
         return tally
@@ -228,8 +232,8 @@ class Referee:
                        if n in self.world.objects)
         return sum(min(n, self.wanted_types[t]) for t, n in held.items())
 
-    def _lost(self) -> int:
-        return sum(1 for place in self.world.object_places().values() if place == "floor")
+    def _lost(self, places: dict[str, str | None]) -> int:
+        return sum(1 for place in places.values() if place == "floor")
 
     def _check_waypoint(self, request: SkillRequest) -> None:
         """Count a BNT waypoint when the real base pose is at the next one, facing its way."""

@@ -104,6 +104,8 @@ class World:
         if start not in self.arena.places:
             raise SimError(f"start place {start!r} is not in arena {self.arena.name}")
         self.start = start
+        self._table_tops = [(name, t, math.cos(t.yaw), math.sin(t.yaw))
+                            for name, t in self.arena.tables().items()]
         self.finger_travel = finger_travel
         self.dt = DT
         self._initial: list[tuple[str, list[str]]] = []
@@ -323,10 +325,13 @@ class World:
     def _table_at(self, pos: tuple[float, float, float]) -> str | None:
         """The place whose table top `pos` stands on (`table_of`), or None."""
         x, y, z = pos
-        for place_name, table in self.arena.tables().items():
-            if (self._over_table(table, x, y)
-                    and table.height - 0.01 <= z <= table.height + 0.15):
-                return place_name
+        for place_name, table, c, s in self._table_tops:
+            if table.height - 0.01 <= z <= table.height + 0.15:
+                # `_over_table`, its cosine and sine computed once per world
+                u = c * (x - table.x) + s * (y - table.y)
+                v = -s * (x - table.x) + c * (y - table.y)
+                if abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2:
+                    return place_name
         return None
 
     def base_in_collision(self) -> bool:
