@@ -139,7 +139,7 @@ class Gripper:
     def _after(self, q: tuple[float, float], steps: int) -> float:
         """Finger position after `steps` kinematic steps from q towards the target."""
         step = m.FINGER_VELOCITY * self.world.dt * steps
-        return q[0] + float(np.clip(self._target - q[0], -step, step))
+        return q[0] + min(max(self._target - q[0], -step), step)  # np.clip's arithmetic
 
     def _contact_step(self, q: tuple[float, float], steps: int) -> int | None:
         """While closing on nothing: the first of the next `steps` steps whose finger

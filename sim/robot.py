@@ -89,12 +89,32 @@ class Robot:
         # a read between two writes returns the same values without asking PyBullet again.
         self._states: dict[str, tuple] = {}
         self._links: dict[str, tuple] = {}
+        # Links whose frame only the base joints move (their ancestors): an arm or a finger
+        # write leaves them where they are.
+        parent = {j: p.getJointInfo(self.body, j, physicsClientId=client)[16]
+                  for j in range(p.getNumJoints(self.body, physicsClientId=client))}
+        base = set(self.base_joints)
+
+        def base_only(j: int) -> bool:
+            while j >= 0:
+                if j not in base:
+                    return False
+                j = parent[j]
+            return True
+
+        self._base_links = frozenset(n for n, j in self.link.items() if base_only(j))
 
     def forget(self) -> None:
         """Drop the remembered joint states and link frames (after a physics step, which
         moves the joints outside this class)."""
         self._states.clear()
         self._links.clear()
+
+    def _moved(self, group: str) -> None:
+        """The joints of `group` (arm or fingers) were written: their states and every link
+        frame below them are stale; the base's states and frames are not."""
+        self._states.pop(group, None)
+        self._links = {n: st for n, st in self._links.items() if n in self._base_links}
 
     def _joint_states(self, group: str, joints: list[int]) -> tuple:
         states = self._states.get(group)
@@ -156,7 +176,7 @@ class Robot:
         values = [[float(v)] for v in q]
         if len(values) != len(self.arm_joints):
             raise ValueError(f"set_arm_q: {len(values)} values for {len(self.arm_joints)} joints")
-        self.forget()
+        self._moved("arm")
         p.resetJointStatesMultiDof(self.body, self.arm_joints, targetValues=values,
                                    targetVelocities=_ZERO_VEL[:len(values)],
                                    physicsClientId=self.client)
@@ -167,10 +187,12 @@ class Robot:
         return (states[0][0], states[1][0])
 
     def set_finger_q(self, q: float) -> None:
-        """Set both fingers directly."""
-        self.forget()
-        for j in self.finger_joints:
-            p.resetJointState(self.body, j, float(q), 0.0, physicsClientId=self.client)
+        """Set both fingers directly (one batched call: the same joint states as
+        resetJointState per finger)."""
+        self._moved("fingers")
+        q = float(q)
+        p.resetJointStatesMultiDof(self.body, self.finger_joints, targetValues=[[q], [q]],
+                                   targetVelocities=_ZERO_VEL[:2], physicsClientId=self.client)
 
     def link_pose(self, name: str) -> tuple[np.ndarray, tuple[float, ...]]:
         """World position and orientation (quaternion) of a link frame."""

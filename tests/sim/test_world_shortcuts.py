@@ -53,7 +53,9 @@ def _check_robot(w: World) -> None:
     assert r.arm_q() == tuple(s[0] for s in arm)
     fingers = p.getJointStates(r.body, r.finger_joints, physicsClientId=w.client)
     assert r.finger_q() == tuple(s[0] for s in fingers)
-    for link in ("base_link", "gripper_palm_link", "gripper_finger_link_l"):
+    for link in r.link:
+        if r.link[link] < 0:
+            continue
         st = p.getLinkState(r.body, r.link[link], computeForwardKinematics=True,
                             physicsClientId=w.client)
         pos, orn = r.link_pose(link)
@@ -89,6 +91,10 @@ def test_remembered_reads_and_places_match_pybullet(mode):
         w.robot.set_finger_q(0.004)
         _check_robot(w)
         _check_places(w)
+        w.robot.set_arm_q((0.5, 1.0, -1.0, 1.5, 2.0))  # the base's frames stay remembered
+        _check_robot(w)
+        w.robot.set_finger_q(0.001)
+        _check_robot(w)
 
 
 def test_arm_step_matches_numpy_reference():
