@@ -136,11 +136,13 @@ class Perception:
 
     def _masks(self, seg: np.ndarray) -> list[tuple[str, int, int]]:
         """(name, body, pixels) of the objects in view (not the held one), by name."""
-        ids, counts = np.unique(seg, return_counts=True)
-        by_body = {o.body: n for n, o in self.world.objects.items()}
+        counts = np.bincount(seg[seg >= 0]).tolist()  # pixels per body id (-1: no body)
         held = self.world.gripper.holding
-        out = [(by_body[b], b, c) for b, c in zip(ids.tolist(), counts.tolist(), strict=True)
-               if b in by_body and c >= MIN_PIXELS and by_body[b] != held]
+        out = []
+        for n, o in self.world.objects.items():
+            b = o.body
+            if b < len(counts) and counts[b] >= MIN_PIXELS and n != held:
+                out.append((n, b, counts[b]))
         return sorted(out)
 
     def _bodies(self) -> list[int]:

@@ -1,5 +1,6 @@
 """Perception from pixels: the camera pose from forward kinematics, no true pose read, types
-from measured features ("unknown" when unlike every type), generic objects told apart."""
+from measured features ("unknown" when unlike every type), generic objects told apart; the
+mask counts are np.unique's."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import pytest
 
 from sim.arm import configurations
 from sim.classify import UNKNOWN
+from sim.perception import MIN_PIXELS, Perception
 from sim.world import World
 
 
@@ -198,3 +200,28 @@ def test_perception_lists_the_catalogues_appearances_once_and_finds_them_by_name
         w.catalogue = copy.copy(cat)
         assert w.perception._appearances() is not listed
         assert w.perception._appearances() == listed
+
+
+def _plain_masks(world, seg):
+    """`Perception._masks` as it was: np.unique over the whole frame."""
+    ids, counts = np.unique(seg, return_counts=True)
+    by_body = {o.body: n for n, o in world.objects.items()}
+    held = world.gripper.holding
+    return sorted((by_body[b], b, c) for b, c in zip(ids.tolist(), counts.tolist(), strict=True)
+                  if b in by_body and c >= MIN_PIXELS and by_body[b] != held)
+
+
+def test_masks_count_each_objects_pixels_like_unique():
+    from types import SimpleNamespace as NS
+
+    rng = np.random.default_rng(23)
+    for _ in range(200):
+        bodies = rng.choice(40, size=int(rng.integers(1, 8)), replace=False).tolist()
+        objects = {f"o{i}": NS(body=b) for i, b in enumerate(bodies)}
+        held = rng.choice([None, *objects])
+        world = NS(objects=objects, gripper=NS(holding=held))
+        seg = rng.choice([-1, *bodies, 41, 60], size=(96, 128)).astype(np.int32)
+        seg[rng.random((96, 128)) < rng.uniform(0.5, 0.999)] = -1
+        perception = Perception.__new__(Perception)
+        perception.world = world
+        assert perception._masks(seg) == _plain_masks(world, seg)
