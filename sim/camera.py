@@ -104,6 +104,9 @@ def _merged(boxes: list[list[int]]) -> list[tuple[int, int, int, int]]:
     return [(a, b, c, d) for a, b, c, d in sorted(out)]
 
 
+# Corner i of a box (lo, hi): bit 2 of i picks x's bound, bit 1 y's, bit 0 z's.
+_CORNER = np.array([[(i >> 2) & 1, (i >> 1) & 1, i & 1] for i in range(8)])
+_XYZ = np.array([0, 1, 2])
 _BOX_EDGES = tuple((a, b) for a in range(8) for b in range(a + 1, 8) if a ^ b in (1, 2, 4))
 
 
@@ -133,15 +136,14 @@ def body_boxes(client: int, eye, forward, up, width: int, height: int, bodies: l
     f = np.asarray(forward, dtype=float)
     u = np.asarray(up, dtype=float)
     r = cross(f, u)
+    e = np.asarray(eye, dtype=float)
     boxes = []
     for body in bodies:
-        lo, hi = p.getAABB(body, physicsClientId=client)
-        corners = np.array([(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                            for z in (lo[2], hi[2])]) - np.asarray(eye, dtype=float)
+        corners = np.array(p.getAABB(body, physicsClientId=client))[_CORNER, _XYZ] - e
         depth = corners @ f
-        if (depth <= NEAR).all():
+        if depth.max() <= NEAR:
             continue  # behind the camera
-        if (depth < NEAR).any():
+        if depth.min() < NEAR:
             corners = _in_front(corners, depth)  # across the near plane: the part beyond it
             depth = corners @ f
         cols = k.cx + k.fx * (corners @ r) / depth

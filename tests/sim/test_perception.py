@@ -225,3 +225,53 @@ def test_masks_count_each_objects_pixels_like_unique():
         perception = Perception.__new__(Perception)
         perception.world = world
         assert perception._masks(seg) == _plain_masks(world, seg)
+
+
+def _plain_body_boxes(client, eye, forward, up, width, height, bodies):
+    """`sim.camera.body_boxes` as it was written first (corners listed per body)."""
+    from sim import camera as cam
+
+    k = cam.Intrinsics.from_fov(width, height)
+    f, u = np.asarray(forward, dtype=float), np.asarray(up, dtype=float)
+    r = cam.cross(f, u)
+    boxes = []
+    for body in bodies:
+        lo, hi = p.getAABB(body, physicsClientId=client)
+        corners = np.array([(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                            for z in (lo[2], hi[2])]) - np.asarray(eye, dtype=float)
+        depth = corners @ f
+        if (depth <= cam.NEAR).all():
+            continue
+        if (depth < cam.NEAR).any():
+            corners = cam._in_front(corners, depth)
+            depth = corners @ f
+        cols = k.cx + k.fx * (corners @ r) / depth
+        rows = k.cy - k.fy * (corners @ u) / depth - 1
+        u0 = max(math.floor(cols.min()) - cam.REGION_MARGIN_PX, 0)
+        u1 = min(math.ceil(cols.max()) + cam.REGION_MARGIN_PX + 1, width)
+        v0 = max(math.floor(rows.min()) - cam.REGION_MARGIN_PX, 0)
+        v1 = min(math.ceil(rows.max()) + cam.REGION_MARGIN_PX + 1, height)
+        if u0 < u1 and v0 < v1:
+            boxes.append([u0, v0, u1, v1])
+    out = cam._merged(boxes)
+    cost = sum((b[2] - b[0]) * (b[3] - b[1]) + cam.REGION_COST_PX for b in out)
+    return None if cost >= width * height else out
+
+
+def test_body_boxes_are_the_plain_computations():
+    from sim.camera import body_boxes
+
+    with World(mode="kinematic", seed=0) as w:
+        names = w.populate({"S1": ["R20", "M20", "F20_20_B"], "S2": ["M30", "S40_40_G"]})
+        w.put_on_slot(next(iter(names)), "platform-left")
+        bodies = [o.body for o in w.objects.values()]
+        seen = 0
+        for place in ("S1", "S2"):
+            w.robot.set_base_pose(*w.arena.places[place].pose)
+            for q in configurations().values():
+                w.robot.set_arm_q(q)
+                eye, forward, up = w.camera.pose()
+                want = _plain_body_boxes(w.client, eye, forward, up, 128, 96, bodies)
+                assert body_boxes(w.client, eye, forward, up, 128, 96, bodies) == want, q
+                seen += bool(want)
+        assert seen >= 4
