@@ -36,7 +36,7 @@ from typing import Any
 
 import clips
 
-from agent.kb import clips_calls, clips_release
+from agent.kb import clips_assert, clips_calls, clips_release
 from agent.kb.clp_source import ConstructIndex, quote, read_clp
 from domains import interrupts
 from domains.errors import RulesError
@@ -397,7 +397,18 @@ class Gateway:
         return tpl
 
     def assert_fact(self, template: str, **slots: Any) -> clips.TemplateFact:
-        """Assert a fact; str values become symbols (pass `clips_string()` for STRING slots)."""
+        """Assert a fact; str values become symbols (pass `clips_string()` for STRING slots).
+        Through `clips_assert.assert_fact`: clipspy's `Template.assert_fact` step for
+        step, the values converted once (`assert_fact_plain` is the reference)."""
+        try:
+            return clips_assert.assert_fact(self.env, self.template(template), slots, _to_clips)
+        except (TypeError, ValueError, clips.CLIPSError) as exc:
+            self._poolable = False
+            conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
+            raise RulesError(f"cannot assert ({template} {conv}): {exc}") from None
+
+    def assert_fact_plain(self, template: str, **slots: Any) -> clips.TemplateFact:
+        """`assert_fact` through clipspy's `Template.assert_fact` (the tests' reference)."""
         conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
         try:
             return self.template(template).assert_fact(**conv)
