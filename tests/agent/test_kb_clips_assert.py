@@ -50,7 +50,7 @@ def test_a_bad_slot_raises_the_same_error(bad) -> None:
     for plain in (False, True):
         gw = _gateway()
         how = gw.assert_fact_plain if plain else gw.assert_fact
-        with pytest.raises(Exception) as caught:  # noqa: PT011 -- compared below
+        with pytest.raises(Exception) as caught:  # compared below
             how("typed", **bad)
         errors.append((type(caught.value), str(caught.value).replace(" at 0x", "@")))
         assert list(gw.env.facts()) == []
