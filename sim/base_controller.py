@@ -412,6 +412,7 @@ class BaseController:
         self._ahead = 0  # steps `run_ahead` took that the next `update` stands for
         self._seen: dict[tuple, bool] = {}  # `run_ahead`: its blocked checks (`_blocked`)
         self._moved = 0.0  # the distance of the last virtual step (`_run_law`)
+        self._arena_shapes: dict[int, tuple] | None = None  # walls', tables' (`_collision_key`)
         # The maps load at start-up, each made once per arena and process: the clearance
         # that skips collision tests, the route graph and its stations' trees.
         self._clearance: Clearance | None = Clearance.of(world.arena)
@@ -940,11 +941,16 @@ class BaseController:
         """What `base_in_collision` tests the footprint against: every body's pose and
         collision shapes (walls, tables, obstacles)."""
         w = self.world
+        if self._arena_shapes is None:  # a body's shapes never change: read once per world
+            self._arena_shapes = {b: tuple(p.getCollisionShapeData(b, -1, physicsClientId=w.client))
+                                  for b in w.bodies.obstacles()}
         out = []
         for body in w.bodies.obstacles() + w.obstacle_bodies():
             pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=w.client)
-            out.append((body, pos, orn,
-                        tuple(p.getCollisionShapeData(body, -1, physicsClientId=w.client))))
+            shapes = self._arena_shapes.get(body)
+            if shapes is None:  # obstacles come and go (their ids may be reused): read now
+                shapes = tuple(p.getCollisionShapeData(body, -1, physicsClientId=w.client))
+            out.append((body, pos, orn, shapes))
         return tuple(out)
 
     def _first_collision(self, start: tuple[float, float, float], rows: list) -> int | None:
