@@ -26,7 +26,7 @@ from typing import Any
 
 import clips
 
-from agent.kb.gateway import Gateway, _String
+from agent.kb.gateway import ClipsString, Gateway
 
 Row = tuple[str, Mapping[str, Any]]  # (template, slots as Gateway.assert_fact takes them)
 
@@ -45,7 +45,7 @@ def _atom(value: Any) -> tuple[str, str] | None:
     if kind is float:
         text = repr(value)
         return (text, "FLOAT") if _FLOAT.match(text) else None
-    if kind is _String:
+    if kind is ClipsString:
         return None if '"' in value or "\\" in value else (f'"{value}"', "STRING")
     if value is None:
         return ("nil", "SYMBOL")

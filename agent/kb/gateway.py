@@ -166,6 +166,9 @@ class _String(str):
     """Marks a value for a STRING slot (plain `str` values become symbols)."""
 
 
+ClipsString = _String  # the type of `clips_string()`'s values (agent.kb.fact_batch)
+
+
 _Symbol = clips.Symbol
 _PASS = frozenset((clips.Symbol, int, float))
 
