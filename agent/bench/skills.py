@@ -75,7 +75,8 @@ def table(results: dict[str, dict[str, dict[str, list]]]) -> str:
         for mode, res in results.items():
             rec = res.get(skill, {"sim": [], "wall": [], "failed": []})
             sim = f"{statistics.median(rec['sim']):.2f}" if rec["sim"] else "-"
-            wall = f"{statistics.median(rec['wall']):.3f}" if rec["wall"] else "-"
+            # 0.1 ms resolution: a kinematic stage takes well under a millisecond now
+            wall = f"{statistics.median(rec['wall']):.4f}" if rec["wall"] else "-"
             failed = ", ".join(rec["failed"]) or "0"
             lines.append(f"| {skill} | {mode} | {sim} | {wall} | {len(rec['sim'])} | {failed} |")
     return "\n".join(lines)
