@@ -327,17 +327,16 @@ class Episode:
 
     def _trace_jump(self) -> int | None:
         """The longest kinematic jump while a trace is written and the base drives: 0.1 s
-        along a track; where the base's law is stepped, up to the step at which the pose
-        is next looked at (the samples of one step at a time). None: no limit."""
+        along a track (the track's rows land where they would in one jump). None: no
+        limit -- also where the base's law is stepped: its jumps end at every 10 Hz check
+        anyway, and cutting them at the pose samples moved the law's steps, so a traced
+        episode was not the untraced one (a blocked wait ended 0.1 s earlier)."""
         world = self.world
         if self.trace is None or not world.base.status.running:
             return None
         if not world.base.stepped():
             return TRACE_JUMP_STEPS
-        k = 1
-        while k < TRACE_JUMP_STEPS and (world.steps + k) * world.dt < self._pose_due_s:
-            k += 1
-        return k
+        return None
 
     def _emit_task_goals(self) -> None:
         rows = task_goal_rows(self.executive.gateway)
