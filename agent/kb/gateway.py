@@ -36,7 +36,7 @@ from typing import Any
 
 import clips
 
-from agent.kb import clips_release
+from agent.kb import clips_assert, clips_calls, clips_release
 from agent.kb.clp_source import ConstructIndex, quote, read_clp
 from domains import interrupts
 from domains.errors import RulesError
@@ -44,6 +44,7 @@ from domains.files import MAX_BYTES, read_capped
 
 log = logging.getLogger("agent.clips")
 clips_release.install()  # clipspy 1.0.6 never releases a fact Python held
+clips_calls.install()  # a leaner python-function: same values, a third less time
 
 # name in CLIPS -> what it does. The only functions rules may call from Python.
 PYTHON_FUNCTIONS: dict[str, str] = {
@@ -163,6 +164,9 @@ class _CaptureRouter(clips.Router):
 
 class _String(str):
     """Marks a value for a STRING slot (plain `str` values become symbols)."""
+
+
+ClipsString = _String  # the type of `clips_string()`'s values (agent.kb.fact_batch)
 
 
 _Symbol = clips.Symbol
@@ -396,7 +400,18 @@ class Gateway:
         return tpl
 
     def assert_fact(self, template: str, **slots: Any) -> clips.TemplateFact:
-        """Assert a fact; str values become symbols (pass `clips_string()` for STRING slots)."""
+        """Assert a fact; str values become symbols (pass `clips_string()` for STRING slots).
+        Through `clips_assert.assert_fact`: clipspy's `Template.assert_fact` step for
+        step, the values converted once (`assert_fact_plain` is the reference)."""
+        try:
+            return clips_assert.assert_fact(self.env, self.template(template), slots, _to_clips)
+        except (TypeError, ValueError, clips.CLIPSError) as exc:
+            self._poolable = False
+            conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
+            raise RulesError(f"cannot assert ({template} {conv}): {exc}") from None
+
+    def assert_fact_plain(self, template: str, **slots: Any) -> clips.TemplateFact:
+        """`assert_fact` through clipspy's `Template.assert_fact` (the tests' reference)."""
         conv = {k.replace("_", "-"): _to_clips(v) for k, v in slots.items()}
         try:
             return self.template(template).assert_fact(**conv)
