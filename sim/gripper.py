@@ -4,8 +4,7 @@
 both touch the same object, the object is held by a fixed constraint between the
 palm and the object (dynamic mode) or follows the palm (kinematic mode); while
 held, its collisions with the robot are off. `release()` opens the fingers and
-lets go. `break_grasp()` is the grasp-slip fault. (Collision filters matter to physics
-steps alone: kinematic mode, which never steps physics, sets none.)
+lets go. `break_grasp()` is the grasp-slip fault.
 """
 
 from __future__ import annotations
@@ -243,7 +242,11 @@ class Gripper:
         opos, oorn = p.getBasePositionAndOrientation(body, physicsClientId=client)
         inv = p.invertTransform(ppos, porn)
         self.rel = p.multiplyTransforms(*inv, opos, oorn)
-        self._filter_robot(body, 0)
+        fingers = set(self.robot.finger_joints)
+        for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
+            if link not in fingers:  # the fingers keep touching it (the grasp monitor's contacts)
+                p.setCollisionFilterPair(self.robot.body, body, link, -1, 0,
+                                         physicsClientId=client)
         if self.world.mode == "dynamic":
             # A constraint's parent frame is given in the link's centre-of-mass frame, not
             # its URDF frame (the palm's inertial origin sits PALM_BOX[2] / 2 up the tool
@@ -267,21 +270,6 @@ class Gripper:
         self.lost = False
         self.world.on_grasp(name)
 
-    def _filter_robot(self, body: int, enable: int) -> None:
-        """Turn the held object's collisions with the robot off (0: every link but the
-        fingers, which keep touching it: the grasp monitor's contacts) or on again (1: every
-        link). Only physics steps generate contacts, and only dynamic mode steps physics:
-        the closest-point and ray queries of kinematic mode ignore these pair filters
-        (tests/sim/test_world_shortcuts.py checks it), so kinematic mode leaves them be."""
-        if self.world.mode != "dynamic":
-            return
-        client = self.world.client
-        fingers = () if enable else set(self.robot.finger_joints)
-        for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
-            if link not in fingers:
-                p.setCollisionFilterPair(self.robot.body, body, link, -1, enable,
-                                         physicsClientId=client)
-
     def _detach(self) -> None:
         if self.holding is None:
             return
@@ -290,7 +278,8 @@ class Gripper:
         if self._constraint is not None:
             p.removeConstraint(self._constraint, physicsClientId=client)
             self._constraint = None
-        self._filter_robot(body, 1)
+        for link in range(-1, p.getNumJoints(self.robot.body, physicsClientId=client)):
+            p.setCollisionFilterPair(self.robot.body, body, link, -1, 1, physicsClientId=client)
         name = self.holding
         self.holding = None
         self.rel = None

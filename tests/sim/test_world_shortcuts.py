@@ -120,33 +120,3 @@ def test_arm_step_matches_numpy_reference():
             arm.update(n * dt)
             assert w.robot.arm_q() == tuple(float(v) for v in want)
         assert arm.status.state == "DONE"
-
-
-def test_kinematic_queries_ignore_collision_pair_filters(pick):
-    """Why kinematic mode sets no collision filters on a grasp: with the robot's
-    collisions with the held object off, every closest-point query (the fingers' contact
-    test, the base's collision check) and a ray through both read the same as with them on."""
-    with World(mode="kinematic", seed=2) as w:
-        w.populate({"S1": ["S40_40_G"]})
-        pl = w.arena.places["S1"]
-        w.robot.set_base_pose(*pl.pose)
-        assert pick(w, "s40_40_g-1", pl.table.height)
-        body, robot, c = w.objects["s40_40_g-1"].body, w.robot.body, w.client
-        links = range(-1, p.getNumJoints(robot, physicsClientId=c))
-
-        def reads() -> list:
-            out = [p.getClosestPoints(robot, body, 0.05, link, -1, physicsClientId=c)
-                   for link in links]
-            pos = w.body_position(body)
-            out.append(p.rayTest((pos[0], pos[1], pos[2] + 0.3), (pos[0], pos[1], -0.05),
-                                 physicsClientId=c))
-            return out
-
-        plain = reads()
-        assert any(plain[:-1])  # the fingers are within 5 cm of what they hold
-        for link in links:
-            p.setCollisionFilterPair(robot, body, link, -1, 0, physicsClientId=c)
-        assert reads() == plain
-        for link in links:
-            p.setCollisionFilterPair(robot, body, link, -1, 1, physicsClientId=c)
-        assert reads() == plain
