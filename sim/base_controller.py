@@ -288,9 +288,8 @@ class Clearance:
             win = box_window(self.origin, resolution, (rows, cols), (cx, cy, sx, sy, yaw),
                              threshold)
             c, s = math.cos(yaw), math.sin(yaw)
-            du = np.maximum(np.abs(c * (gx[win] - cx) + s * (gy[win] - cy)) - sx / 2.0, 0.0)
-            dv = np.maximum(np.abs(-s * (gx[win] - cx) + c * (gy[win] - cy)) - sy / 2.0, 0.0)
-            dist[win] = np.minimum(dist[win], np.hypot(du, dv))
+            dist[win] = np.minimum(dist[win], box_distance(gx[win], gy[win], cx, cy, sx, sy,
+                                                           c, s))
         self._free = (dist - resolution * math.sqrt(0.5) > self.reach).tolist()
         self._shape = (rows, cols)
         self._boxes = [(cx, cy, sx / 2.0, sy / 2.0, math.cos(yaw), math.sin(yaw))
@@ -346,10 +345,22 @@ class Clearance:
         gy = self.origin[1] + (row + 0.5) * self.res
         b = self._box_arrays
         c, s = np.cos(b[:, 4]), np.sin(b[:, 4])
-        du = np.maximum(np.abs(c * (gx - b[:, 0]) + s * (gy - b[:, 1])) - b[:, 2] / 2.0, 0.0)
-        dv = np.maximum(np.abs(-s * (gx - b[:, 0]) + c * (gy - b[:, 1])) - b[:, 3] / 2.0, 0.0)
-        near = np.hypot(du, dv) - self.res * math.sqrt(0.5) <= self.reach + 1e-9
+        dist = box_distance(gx, gy, b[:, 0], b[:, 1], b[:, 2], b[:, 3], c, s)
+        near = dist - self.res * math.sqrt(0.5) <= self.reach + 1e-9
         return [self._boxes[i] for i in np.flatnonzero(near)]
+
+
+ArrayOrFloat = np.ndarray | float
+
+
+def box_distance(x: ArrayOrFloat, y: ArrayOrFloat, cx: ArrayOrFloat, cy: ArrayOrFloat,
+                 sx: ArrayOrFloat, sy: ArrayOrFloat, c: ArrayOrFloat, s: ArrayOrFloat
+                 ) -> np.ndarray:
+    """Distance from points (x, y) to boxes centred at (cx, cy), sized sx by sy, turned by
+    the angle whose cosine and sine are c and s (0 inside); numpy broadcasting."""
+    du = np.maximum(np.abs(c * (x - cx) + s * (y - cy)) - sx / 2.0, 0.0)
+    dv = np.maximum(np.abs(-s * (x - cx) + c * (y - cy)) - sy / 2.0, 0.0)
+    return np.hypot(du, dv)
 
 
 def corridor_rays(ox: float, oy: float, angles: np.ndarray, d: np.ndarray, ahead: float,

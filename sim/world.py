@@ -326,12 +326,9 @@ class World:
         """The place whose table top `pos` stands on (`table_of`), or None."""
         x, y, z = pos
         for place_name, table, c, s in self._table_tops:
-            if table.height - 0.01 <= z <= table.height + 0.15:
-                # `_over_table`, its cosine and sine computed once per world
-                u = c * (x - table.x) + s * (y - table.y)
-                v = -s * (x - table.x) + c * (y - table.y)
-                if abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2:
-                    return place_name
+            if table.height - 0.01 <= z <= table.height + 0.15 \
+                    and self._over_top(table, c, s, x, y):
+                return place_name
         return None
 
     def base_in_collision(self) -> bool:
@@ -500,7 +497,11 @@ class World:
     @staticmethod
     def _over_table(table, x: float, y: float) -> bool:
         """Whether (x, y) lies over the table's top."""
-        c, s = math.cos(table.yaw), math.sin(table.yaw)
+        return World._over_top(table, math.cos(table.yaw), math.sin(table.yaw), x, y)
+
+    @staticmethod
+    def _over_top(table, c: float, s: float, x: float, y: float) -> bool:
+        """`_over_table` with the cosine and sine of the table's yaw given."""
         u = c * (x - table.x) + s * (y - table.y)
         v = -s * (x - table.x) + c * (y - table.y)
         return abs(u) <= table.size_x / 2 and abs(v) <= table.size_y / 2
